@@ -1,0 +1,41 @@
+# realgap pipeline parameters: one section per stage; dvc.yaml makes each stage depend on its section.
+# Profile: default (2 cores). Paper-scale: see README "Profiles".
+
+droid:
+  seed: 0
+  demo:
+    start_pose: a            # Fig. 5.3 (a); the validation demo uses b
+    validation_pose: b
+    open_angle_deg: 40.0
+    rate: 1000.0             # Hz
+  measure:
+    n_trials: 10             # N real trajectories (thesis: 10)
+    variants: [door, door_1spring, door_2spring]   # Fig. 5.2d: 0, 1, 2 hinge springs
+    noise: {tau: 0.05, q: 0.0001, dq: 0.002, door_angle: 0.005}
+    trial_jitter: 0.0
+  identify:
+    popsize: 30              # Algorithm 3: M
+    elite: 5                 # x best
+    max_iter: 40
+    sigma0: 0.3
+    warm_start: true
+    floor_factor: 1.2
+    penalty: 10.0            # c of Eq. 5.1
+    nthread: 2
+  # Model spec identified by the droid pipeline: the plain door model plus the rest of Tab. 5.1.
+  # Free elements carry mean/std (Phi_init = Tab. 5.1 mu_init, Sigma_init as standard deviations).
+  model:
+    task: door
+    effects:
+      door_mass: {mass: {mean: 1.144, std: 0.5}}
+      knob_mass: {mass: {mean: 0.199, std: 0.1}}
+      hinge_damping: {damping: {mean: 2.0, std: 1.0}}
+      joint_damping:
+        damping: {mean: [100, 100, 100, 100, 100, 10, 0.4], std: [2, 2, 2, 2, 2, 1, 0.2]}
+      hinge_spring:
+        stiffness: {mean: 0.01, std: 0.005}
+        rest_angle: {value: 0.0}
+      hinge_friction: {frictionloss: {mean: 0.05, std: 0.025}}
+      finger_friction:
+        sliding: {mean: [0.5, 0.5], std: [0.25, 0.25]}
+        torsional: {mean: [0.5, 0.5], std: [0.25, 0.25]}

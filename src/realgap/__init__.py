@@ -1,0 +1,1 @@
+"""realgap: close the reality gap between MuJoCo models and robot measurements."""

@@ -1,0 +1,186 @@
+"""DROID identification (thesis Algorithm 3): CMA-ES over the distribution Phi = N(mu, Sigma).
+
+CMA-ES works on scaled coordinates z = (phi - mu_init) / sigma_init, so every parameter starts
+with unit spread whatever its unit. Each generation's population is one batched rollout;
+samples outside physical bounds are resampled. The search distribution at the end is Phi*.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass, field
+
+import cma
+import numpy as np
+from tqdm.auto import tqdm
+
+from realgap.gap.cost import droid_cost, grasp_phase
+from realgap.gap.leastsq import map_fit
+from realgap.gap.sensitivity import noise_floor
+from realgap.gap.spec import ModelSpec
+from realgap.sim.replay import Command, Replayer
+
+
+@dataclass(frozen=True)
+class IdentifyConfig:
+    popsize: int = 30  # M samples per generation
+    elite: int = 5  # x best update mu and Sigma
+    max_iter: int = 40  # generation budget
+    tol: float = 2e-3  # stop when the best cost improves by less than this fraction ...
+    patience: int = 10  # ... over this many generations
+    penalty: float = 10.0  # c of Eq. 5.1 when the simulated gripper loses the knob
+    lost_distance: float = 0.03  # m between knob and grip site that counts as lost
+    max_resample: int = 50
+    warm_start: bool = True  # start CMA-ES at the regularised least-squares (MAP) estimate
+    warm_iters: int = 6
+    sigma0: float = 0.3  # initial CMA-ES step, in units of Sigma_init (1: the thesis's Phi_init spread)
+    floor_factor: float = 1.2  # converged once the population's mean cost is within this of the noise floor
+    seed: int = 0
+    nthread: int | None = None
+
+    def __post_init__(self):
+        if self.popsize < 2 or not 1 <= self.elite < self.popsize:
+            raise ValueError(f"identify: need popsize >= 2 and 1 <= elite < popsize, got {self.popsize}, {self.elite}")
+        if self.max_iter < 1:
+            raise ValueError(f"identify.max_iter must be >= 1, got {self.max_iter}")
+
+
+@dataclass
+class IdentifyResult:
+    spec: ModelSpec  # input spec with free elements replaced by Phi*
+    names: list[str]
+    units: list[str]
+    mu_init: np.ndarray
+    sigma_init: np.ndarray
+    mu: np.ndarray
+    cov: np.ndarray
+    cost_init: float  # mean J over samples of Phi_init
+    cost_final: float  # mean J over samples of Phi*
+    trace: list[dict] = field(default_factory=list)  # per generation
+    steps: int = 0  # simulated steps
+    wall_time: float = 0.0
+    stop_reason: str = ""
+
+    @property
+    def sigma(self) -> np.ndarray:
+        return np.sqrt(np.diag(self.cov))
+
+    def summary(self) -> dict:
+        return {
+            "cost_init": self.cost_init,
+            "cost_final": self.cost_final,
+            "cost_reduction": 1.0 - self.cost_final / self.cost_init if self.cost_init > 0 else 0.0,
+            "parameters": self.names,
+            "units": dict(zip(self.names, self.units)),
+            "mu": dict(zip(self.names, self.mu.tolist())),
+            "sigma": dict(zip(self.names, self.sigma.tolist())),
+            "mu_init": dict(zip(self.names, self.mu_init.tolist())),
+            "sigma_init": dict(zip(self.names, self.sigma_init.tolist())),
+            "generations": len(self.trace),
+            "steps": self.steps,
+            "wall_time_s": self.wall_time,
+            "steps_per_s": self.steps / self.wall_time if self.wall_time > 0 else 0.0,
+            "stop_reason": self.stop_reason,
+        }
+
+
+class DroidObjective:
+    """J(phi) for batches of physical parameter vectors against N measured trials."""
+
+    def __init__(self, spec: ModelSpec, measurements, cfg: IdentifyConfig, command: Command | None = None):
+        self.spec, self.cfg = spec, cfg
+        self.command = command or Command.from_measurements(measurements)
+        self.replayer = Replayer(spec, self.command, nthread=cfg.nthread)
+        self.tau_real = measurements.array("tau")
+        self.phase = grasp_phase(self.command.gripper_cmd) if spec.task == "door" else np.zeros(len(self.command.t), bool)
+        self.steps = 0
+
+    def __call__(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        sig = self.replayer.simulate(X)
+        self.steps += len(X) * self.replayer.nstep
+        return droid_cost(sig, self.tau_real, self.phase, self.cfg.penalty, self.cfg.lost_distance)
+
+    def close(self):
+        self.replayer.close()
+
+
+def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig(),
+             progress: bool = True, on_generation=None) -> IdentifyResult:
+    """Identify Phi* for the free elements of `spec` from `measurements`."""
+    free = spec.free
+    if not free:
+        raise ValueError(f"{spec.source}: nothing to identify: no parameter of the spec has a 'mean' and 'std'")
+    mu0, sd0 = spec.mean(), spec.std()
+    lo, hi = spec.bounds()
+    rng = np.random.default_rng(cfg.seed)
+    obj = DroidObjective(spec, measurements, cfg)
+    t0 = time.perf_counter()
+    try:
+        cost_init = float(obj(spec.sample(rng, cfg.popsize))[0].mean())
+        floor = noise_floor(obj.tau_real)
+        z0, x_map = np.zeros(len(free)), None
+        if cfg.warm_start and np.isfinite(floor):
+            x_map, _ = map_fit(obj.replayer, obj.tau_real.mean(axis=0), floor, cfg.warm_iters)
+            obj.steps += (2 * len(free) + 5) * obj.replayer.nstep * cfg.warm_iters
+            z0 = (x_map - mu0) / sd0
+        es = cma.CMAEvolutionStrategy(z0, cfg.sigma0, {
+            "popsize": cfg.popsize, "CMA_mu": cfg.elite, "seed": cfg.seed + 1, "maxiter": cfg.max_iter,
+            "verbose": -9, "CMA_diagonal": False})
+        to_phys = lambda z: mu0 + sd0 * np.asarray(z)  # noqa: E731
+        feasible = lambda z: bool(np.all((to_phys(z) >= lo) & (to_phys(z) <= hi)))  # noqa: E731
+        trace, best_hist, reason = [], [], "budget"
+        bar = tqdm(total=cfg.max_iter, desc="identify (CMA-ES)", unit="gen", disable=not progress, leave=False)
+        for it in range(cfg.max_iter):
+            Z = es.ask()
+            for k in range(len(Z)):
+                for _ in range(cfg.max_resample):
+                    if feasible(Z[k]):
+                        break
+                    Z[k] = es.ask(1)[0]
+                else:
+                    Z[k] = (np.clip(to_phys(Z[k]), lo, hi) - mu0) / sd0
+            J, lost = obj(np.array([to_phys(z) for z in Z]))
+            es.tell(Z, J.tolist())
+            mu, cov = _phys_distribution(es, mu0, sd0)
+            rec = {"iteration": it, "cost_mean": float(J.mean()), "cost_best": float(J.min()),
+                   "cost_elite": float(np.sort(J)[: cfg.elite].mean()), "lost": int(lost.sum()),
+                   "mu": mu.tolist(), "sigma": np.sqrt(np.diag(cov)).tolist()}
+            trace.append(rec)
+            best_hist.append(rec["cost_elite"])
+            bar.update(1)
+            bar.set_postfix(cost=f"{rec['cost_mean']:.3f}", elite=f"{rec['cost_elite']:.3f}")
+            if on_generation:
+                on_generation(rec)
+            if np.isfinite(floor) and rec["cost_mean"] <= cfg.floor_factor * floor:
+                reason = f"converged: mean cost within {cfg.floor_factor:g}x the noise floor {floor:.4f} N·m"
+                break
+            if len(best_hist) > cfg.patience:
+                old = best_hist[-cfg.patience - 1]
+                if old - best_hist[-1] < cfg.tol * old:
+                    reason = f"converged: elite cost improved < {cfg.tol:.1%} in {cfg.patience} generations"
+                    break
+            if es.stop():
+                reason = "cma: " + ", ".join(es.stop())
+                break
+        bar.close()
+        mu, cov = _phys_distribution(es, mu0, sd0)
+        if x_map is not None:
+            # CMA-ES's mean random-walks along weakly sensed directions; keep the least-squares
+            # point instead when it reproduces the measurements better.
+            J_pts = obj(np.array([mu, x_map]))[0]
+            if J_pts[1] < J_pts[0]:
+                mu, reason = x_map, reason + "; mean: least-squares estimate (lower cost than the CMA-ES mean)"
+        final_spec = spec.with_distribution(mu, cov)
+        cost_final = float(obj(final_spec.sample(rng, cfg.popsize))[0].mean())
+        wall = time.perf_counter() - t0
+        return IdentifyResult(final_spec, [e.name for e in free], [e.unit for e in free], mu0, sd0, mu, cov,
+                              cost_init, cost_final, trace, obj.steps, wall, reason)
+    finally:
+        obj.close()
+
+
+def _phys_distribution(es: cma.CMAEvolutionStrategy, mu0: np.ndarray, sd0: np.ndarray):
+    """CMA-ES mean and covariance (sigma^2 C) mapped back to physical units."""
+    mean = mu0 + sd0 * es.mean
+    C = es.sigma**2 * es.C
+    return mean, C * np.outer(sd0, sd0)

@@ -1,0 +1,58 @@
+"""Which parameters do the torques identify? Finite-difference sensitivity in one batched rollout.
+
+For each free element j the simulated torque's derivative J_j is taken by central differences
+(all 2p variants are one rollout call). With measurement noise s, the Fisher information is
+J^T J / s^2; combined with the prior N(mu_init, Sigma_init) it gives a posterior spread. An element
+counts as identified when the data shrink its spread below `shrink` of the prior.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from realgap.gap.spec import ModelSpec
+from realgap.sim.replay import Replayer
+
+
+def noise_floor(tau_real: np.ndarray) -> float:
+    """Per-sample noise std [N·m] from the spread between repeated trials (N >= 2)."""
+    N = tau_real.shape[0]
+    if N < 2:
+        return float("nan")
+    dev = tau_real - tau_real.mean(axis=0, keepdims=True)
+    return float(np.sqrt((dev**2).sum() / ((N - 1) * dev[0].size)))
+
+
+def jacobian(replayer: Replayer, x: np.ndarray, step: np.ndarray, group: str = "tau") -> np.ndarray:
+    """d signal / d x, shape (T*C, p), by central differences with per-element `step`."""
+    p = len(x)
+    lo, hi = replayer.spec.bounds()
+    X = np.repeat(x[None], 2 * p, 0)
+    h = np.empty(p)
+    for j in range(p):
+        up, dn = min(x[j] + step[j], hi[j]), max(x[j] - step[j], lo[j])
+        X[2 * j, j], X[2 * j + 1, j] = up, dn
+        h[j] = up - dn
+    sig = replayer.simulate(X)[group]
+    D = (sig[0::2] - sig[1::2]) / h[:, None, None]
+    return D.reshape(p, -1).T
+
+
+def identifiability(spec: ModelSpec, replayer: Replayer, x: np.ndarray, sigma_noise: float,
+                    shrink: float = 0.25) -> dict:
+    """Per free element: torque sensitivity, prior and posterior std, and whether it is identified."""
+    sd0 = spec.std()
+    J = jacobian(replayer, x, 0.2 * sd0)
+    info = J.T @ J / sigma_noise**2
+    post = np.linalg.inv(info + np.diag(1.0 / sd0**2))
+    post_sd = np.sqrt(np.diag(post))
+    # RMS torque change [N·m] for a one-prior-sigma change of the element
+    sens = np.sqrt((J**2).mean(axis=0)) * sd0
+    names = spec.free_names
+    return {
+        "noise_floor": sigma_noise,
+        "sensitivity": dict(zip(names, sens.tolist())),
+        "prior_sigma": dict(zip(names, sd0.tolist())),
+        "posterior_sigma": dict(zip(names, post_sd.tolist())),
+        "identified": [n for n, a, b in zip(names, post_sd, sd0) if a < shrink * b],
+    }

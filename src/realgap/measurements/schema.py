@@ -1,0 +1,207 @@
+"""Column schema, task registry, the Measurements container and its validation.
+
+One row per sample; simulated and real-robot files share this schema, so every
+check here is about the data, never about where it came from.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+N_JOINTS = 7
+
+
+def _joints(prefix: str) -> list[str]:
+    return [f"{prefix}{i}" for i in range(1, N_JOINTS + 1)]
+
+
+# Canonical unit of every known column ("1" = dimensionless).
+UNITS: dict[str, str] = {
+    "t": "s",
+    "trial": "1",
+    **{c: "rad" for c in _joints("q")},
+    **{c: "rad/s" for c in _joints("dq")},
+    **{c: "N·m" for c in _joints("tau")},
+    **{c: "rad" for c in _joints("q_cmd")},
+    "gripper_cmd": "m",  # commanded opening of each finger
+    "door_angle": "rad",
+}
+
+# Spellings accepted on read; always written canonically.
+UNIT_ALIASES: dict[str, str] = {"Nm": "N·m", "N*m": "N·m", "N.m": "N·m"}
+
+_ARM = ["t", "trial", *_joints("q"), *_joints("dq"), *_joints("tau")]
+TASKS: dict[str, dict[str, list[str]]] = {
+    "door": {"required": [*_ARM, *_joints("q_cmd"), "gripper_cmd"], "optional": ["door_angle"]},
+    "arm": {"required": _ARM, "optional": _joints("q_cmd")},  # free motion, no contact
+}
+
+# Words seen in hand-made logs, mapped onto schema names so 'torque1' is caught as 'tau1'.
+_SYNONYMS = {"torque": "tau", "effort": "tau", "time": "t", "pos": "q", "position": "q",
+             "vel": "dq", "velocity": "dq"}
+_CLOSE_CUTOFF = 0.85  # high enough that e.g. 'tau_ext1' or 'door_angle_cmd' stay legal extras
+SAMPLE_RATE_TOL = 0.01  # relative mismatch allowed between sample_rate and 1/median(dt)
+
+
+class MeasurementError(ValueError):
+    """One problem with a measurement file: which file, which column, what was expected."""
+
+    def __init__(self, file, problem: str, expected: str, column: str | None = None):
+        self.file, self.column, self.expected, self.problem = str(file), column, expected, problem
+        where = f"column '{column}': " if column is not None else ""
+        super().__init__(f"{self.file}: {where}{problem}; expected {expected}")
+
+
+@dataclass(eq=False)  # == on a DataFrame field would be ambiguous
+class Measurements:
+    data: pd.DataFrame
+    task: str
+    robot: str = "panda"
+    source: str = "unknown"
+    sample_rate: float | None = None  # Hz; None -> inferred from the median dt by validate()
+    info: dict = field(default_factory=dict)  # free-form JSON (e.g. hidden sim parameters)
+    units: dict[str, str] = field(default_factory=dict)  # missing = canonical ("" for extras)
+
+    @property
+    def trials(self) -> list[int]:
+        return sorted(int(k) for k in pd.unique(self.data["trial"]))
+
+    @property
+    def n_trials(self) -> int:
+        return len(self.trials)
+
+    def array(self, prefix: str) -> np.ndarray:
+        """Stack `prefix`1..`prefix`7 (or the single column `prefix`) -> (n_trials, n_samples, k)."""
+        cols = [c for c in _joints(prefix) if c in self.data] or (
+            [prefix] if prefix in self.data else [])
+        if not cols:
+            raise KeyError(f"no column '{prefix}' or '{prefix}1'..'{prefix}{N_JOINTS}'")
+        # Stable sort keeps each trial's sample order even if trials are interleaved.
+        d = self.data.sort_values("trial", kind="stable")
+        return d[cols].to_numpy(dtype=float).reshape(self.n_trials, -1, len(cols))
+
+    channel = array
+
+    def time(self) -> np.ndarray:
+        """Sample times of trial 0 (all trials have equal length after validation)."""
+        return self.data.loc[self.data["trial"] == self.trials[0], "t"].to_numpy(dtype=float)
+
+    def unit(self, column: str) -> str:
+        return self.units.get(column, UNITS.get(column, ""))
+
+
+def _norm(name: str) -> str:
+    key = re.sub(r"[^a-z0-9]", "", name.lower())
+    m = re.fullmatch(r"([a-z]*)(\d*)", key)
+    return _SYNONYMS.get(m[1], m[1]) + m[2] if m else key
+
+
+_NORM_KNOWN = {_norm(k): k for k in UNITS}
+
+
+def _near_miss(col: str) -> str | None:
+    """Known name that `col` is probably a misspelling of, else None."""
+    if col in UNITS:
+        return None
+    if _norm(col) in _NORM_KNOWN:
+        return _NORM_KNOWN[_norm(col)]
+    close = difflib.get_close_matches(col, list(UNITS), n=1, cutoff=_CLOSE_CUTOFF)
+    return close[0] if close else None
+
+
+def _row_desc(df: pd.DataFrame, i: int) -> str:
+    t = df["t"].iloc[i] if "t" in df else None
+    return f"row {i}" + (f" (t={t:g} s)" if isinstance(t, (int, float, np.number)) else "")
+
+
+def validate(m: Measurements, path="<memory>") -> Measurements:
+    """Raise MeasurementError for the first problem found; return a copy with the
+    sample_rate inferred (if missing) and unit aliases canonicalised."""
+    def err(problem, expected, column=None):
+        return MeasurementError(path, problem, expected, column)
+
+    df = m.data
+    if len(df) == 0:
+        raise err("file has zero sample rows", "at least one row per sample")
+    if m.task not in TASKS:
+        raise err(f"unknown task {m.task!r}", f"one of {sorted(TASKS)}")
+    for key in ("robot", "source"):
+        if not isinstance(getattr(m, key), str):
+            raise err(f"metadata {key!r} is {getattr(m, key)!r}", "a string")
+    if not isinstance(m.info, dict):
+        raise err(f"metadata 'info' is a {type(m.info).__name__}", "a dict")
+
+    # Column names: near-misses first, so 'tau_1' is reported as a typo, not 'tau1' missing.
+    for col in df.columns:
+        if not isinstance(col, str):
+            raise err(f"column name {col!r} is not a string", "string column names")
+        hit = _near_miss(col)
+        if hit is not None:
+            raise err(f"found {col!r}, did you mean {hit!r}?", f"{hit!r}", col)
+    spec = TASKS[m.task]
+    for col in spec["required"]:
+        if col not in df:
+            raise err(f"missing required column for task {m.task!r}", f"column {col!r}", col)
+    known = [c for c in df.columns if c in UNITS]
+
+    units = {c: UNIT_ALIASES.get(u, u) for c, u in m.units.items()}
+    for col in known:
+        unit = units.get(col, UNITS[col])
+        if unit != UNITS[col]:
+            raise err(f"found unit {unit!r}" if unit else "no unit given", f"{UNITS[col]!r}", col)
+
+    for col in known:
+        s = df[col]
+        if col == "trial":
+            if not pd.api.types.is_integer_dtype(s):
+                raise err(f"dtype {s.dtype} is not integer", "integer trial ids 0..N-1", col)
+        elif not pd.api.types.is_numeric_dtype(s) or pd.api.types.is_bool_dtype(s):
+            raise err(f"non-numeric dtype {s.dtype}", "numeric values", col)
+    for col in known:
+        bad = ~np.isfinite(df[col].to_numpy(dtype=float, na_value=np.nan))
+        if bad.any():
+            first = int(np.argmax(bad))
+            raise err(f"{int(bad.sum())} NaN/inf value(s), first at {_row_desc(df, first)}",
+                      "finite numbers", col)
+
+    trial = df["trial"]
+    ids = sorted(int(k) for k in pd.unique(trial))
+    if ids != list(range(len(ids))):
+        raise err(f"trial ids {ids[:5]}{'...' if len(ids) > 5 else ''}",
+                  f"consecutive integers 0..{len(ids) - 1}", "trial")
+    dt = df.groupby("trial", sort=False)["t"].diff()  # NaN at each trial's first sample
+    bad = (dt <= 0).to_numpy()
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise err(f"time not strictly increasing in trial {int(trial.iloc[i])} at "
+                  f"{_row_desc(df, i)}, previous t={df['t'].iloc[i] - dt.iloc[i]:g} s",
+                  "strictly increasing time within each trial", "t")
+    counts = trial.value_counts().sort_index()
+    n0 = int(counts.iloc[0])
+    for k, n in counts.items():
+        if n != n0:
+            raise err(f"trial {int(k)} has {int(n)} samples", f"{n0} samples like trial 0",
+                      "trial")
+
+    median_dt = float(np.nanmedian(dt)) if n0 > 1 else math.nan
+    rate = m.sample_rate
+    if rate is None:
+        if not median_dt > 0:
+            raise err("sample_rate missing and cannot be inferred from 1 sample per trial",
+                      "sample_rate in the metadata (Hz)")
+        rate = 1.0 / median_dt
+    else:
+        if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not rate > 0 \
+                or not math.isfinite(rate):
+            raise err(f"sample_rate is {rate!r}", "a positive number of Hz")
+        if median_dt > 0 and abs(rate * median_dt - 1.0) > SAMPLE_RATE_TOL:
+            raise err(f"sample_rate {rate:g} Hz disagrees with median time step {median_dt:g} s",
+                      f"within {SAMPLE_RATE_TOL:.0%} of {1 / median_dt:g} Hz", "t")
+    return dataclasses.replace(m, sample_rate=float(rate), units=units, info=dict(m.info))

@@ -1,0 +1,1 @@
+"""Scenes, controllers and batched rollouts: the only hot path of realgap."""

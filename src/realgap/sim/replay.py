@@ -1,0 +1,145 @@
+"""Replay a joint-position command with PD control in many model variants at once.
+
+Every variant of a batch (a CMA-ES population, a finite-difference stencil, N reality trials)
+is one `mujoco.rollout` call on a thread pool: no Python loop over simulation steps.
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from mujoco import rollout as mj_rollout
+
+from realgap.gap.spec import ModelSpec
+from realgap.sim.scene import N_ARM, load_model, sensor_slices
+
+# Signal groups recorded by the scene's sensors, in channel order.
+GROUPS = {
+    "tau": [f"tau{i}" for i in range(1, 8)],
+    "q": [f"q{i}" for i in range(1, 8)],
+    "dq": [f"dq{i}" for i in range(1, 8)],
+    "door_angle": ["door_angle"],
+    "knob_offset": ["knob_offset"],
+}
+
+
+@dataclass
+class Command:
+    """What the robot is told to do: joint targets and finger opening over time."""
+
+    t: np.ndarray  # (T,) s, starting at 0
+    q_cmd: np.ndarray  # (T, 7) rad
+    gripper_cmd: np.ndarray  # (T,) m, opening of each finger
+    q0: np.ndarray | None = None  # (7,) initial joint positions; default q_cmd[0]
+    door0: float = 0.0
+
+    def __post_init__(self):
+        self.t = np.asarray(self.t, float)
+        self.q_cmd = np.asarray(self.q_cmd, float)
+        self.gripper_cmd = np.asarray(self.gripper_cmd, float)
+        if self.q0 is None:
+            self.q0 = self.q_cmd[0].copy()
+
+    @classmethod
+    def from_measurements(cls, m) -> "Command":
+        """The command of a measurements file (identical in every trial); q0 from the measured q."""
+        d = m.data[m.data["trial"] == m.trials[0]]
+        q0 = m.array("q")[:, 0, :].mean(axis=0)
+        door0 = float(m.array("door_angle")[:, 0, 0].mean()) if "door_angle" in m.data else 0.0
+        return cls(t=d["t"].to_numpy() - d["t"].iloc[0], q_cmd=d[[f"q_cmd{i}" for i in range(1, 8)]].to_numpy(),
+                   gripper_cmd=d["gripper_cmd"].to_numpy(), q0=q0, door0=door0)
+
+
+def default_threads() -> int:
+    return max(1, min(len(os.sched_getaffinity(0)), 8))
+
+
+class Replayer:
+    """Simulates a spec's task under `command` for batches of free-parameter vectors."""
+
+    def __init__(self, spec: ModelSpec, command: Command, nthread: int | None = None):
+        self.spec, self.command = spec, command
+        self.base = load_model(spec.task)
+        spec.apply(self.base)  # fixed elements and means; free elements overwritten per variant
+        self.dt = float(self.base.opt.timestep)
+        self.nthread = nthread or default_threads()
+        self.nstep = int(round(command.t[-1] / self.dt)) + 1
+        t_sim = np.arange(self.nstep) * self.dt
+        self.t = t_sim
+        # Sample k of a rollout is sensed at t = k*dt with control k applied (mj_step senses first).
+        ctrl = np.empty((self.nstep, self.base.nu))
+        for j in range(N_ARM):
+            ctrl[:, j] = np.interp(t_sim, command.t, command.q_cmd[:, j])
+        ctrl[:, N_ARM:] = np.interp(t_sim, command.t, command.gripper_cmd)[:, None]
+        self.ctrl = ctrl
+        self._slices = sensor_slices(self.base)
+        self._spec_state = mujoco.mjtState.mjSTATE_FULLPHYSICS
+        self.initial_state = self._initial_state()
+        self._resample = not (len(command.t) == self.nstep and np.allclose(command.t, t_sim, atol=1e-9))
+        self._pool = mj_rollout.Rollout(nthread=self.nthread)
+        self._datas = [mujoco.MjData(self.base) for _ in range(self.nthread)]
+        self._scratch = mujoco.MjData(self.base)
+
+    def _initial_state(self) -> np.ndarray:
+        m, d = self.base, mujoco.MjData(self.base)
+        d.qpos[:N_ARM] = self.command.q0
+        d.qpos[m.joint("finger_left").qposadr[0]] = self.command.gripper_cmd[0]
+        d.qpos[m.joint("finger_right").qposadr[0]] = self.command.gripper_cmd[0]
+        d.qpos[m.joint("door_hinge").qposadr[0]] = self.command.door0
+        mujoco.mj_forward(m, d)
+        state = np.empty(mujoco.mj_stateSize(m, self._spec_state))
+        mujoco.mj_getState(m, d, state, self._spec_state)
+        return state
+
+    def models(self, X: np.ndarray) -> list[mujoco.MjModel]:
+        """One MjModel per row of X (free elements of the spec)."""
+        out = []
+        for x in np.atleast_2d(X):
+            m = copy.copy(self.base)
+            self.spec.apply(m, x)
+            mujoco.mj_setConst(m, self._scratch)  # derived constants (inverse weights) after mass changes
+            out.append(m)
+        return out
+
+    def simulate(self, X: np.ndarray) -> dict[str, np.ndarray]:
+        """Signals per group, shape (B, T, channels), sampled at the command's times."""
+        X = np.atleast_2d(np.asarray(X, float))
+        return self.simulate_models(self.models(X), X)
+
+    def simulate_models(self, models: list[mujoco.MjModel], X: np.ndarray | None = None) -> dict[str, np.ndarray]:
+        _, sens = self._pool.rollout(models, self._datas, self.initial_state[None, :], self.ctrl[None, :, :])
+        sig = {g: np.concatenate([sens[:, :, self._slices[n]] for n in names], axis=-1)
+               for g, names in GROUPS.items()}
+        if X is not None and self.spec.sensor_effects():
+            sig = self._sensor_effects(sig, X)
+        if self._resample:
+            sig = {g: _interp_time(self.t, v, self.command.t) for g, v in sig.items()}
+        return sig
+
+    def _sensor_effects(self, sig, X):
+        out = {g: v.copy() for g, v in sig.items()}
+        for b, x in enumerate(X):
+            vals = self.spec.values(x)
+            one = {g: v[b] for g, v in out.items()}
+            for eff in self.spec.sensor_effects():
+                one = eff.transform(one, vals[eff.name], self.dt)
+            for g in out:
+                out[g][b] = one[g]
+        return out
+
+    def steps_per_call(self, batch: int) -> int:
+        return batch * self.nstep
+
+    def close(self):
+        self._pool.close()
+
+
+def _interp_time(t_src: np.ndarray, v: np.ndarray, t_dst: np.ndarray) -> np.ndarray:
+    """Linear interpolation along axis 1 of (B, T, C) arrays."""
+    idx = np.clip(np.searchsorted(t_src, t_dst) - 1, 0, len(t_src) - 2)
+    w = ((t_dst - t_src[idx]) / (t_src[idx + 1] - t_src[idx]))[None, :, None]
+    return v[:, idx] * (1 - w) + v[:, idx + 1] * w

@@ -1,0 +1,9 @@
+"""DVC stage droid-identify: CMA-ES identification of Phi* per dataset."""
+
+from _common import ROOT, folder, params
+
+from realgap.droid.pipeline import stage_identify
+
+if __name__ == "__main__":
+    stage_identify(params("droid"), ROOT / "data/droid/measurements", folder("models", "droid"),
+                   folder("reports", "droid"))
