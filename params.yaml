@@ -17,9 +17,10 @@ droid:
     popsize: 30              # Algorithm 3: M
     elite: 5                 # x best
     max_iter: 40
-    sigma0: 0.3
+    sigma0: 1.0
+    min_iter: 5
     warm_start: true
-    floor_factor: 1.2
+    floor_factor: 1.1
     penalty: 10.0            # c of Eq. 5.1
     nthread: 2
   # Model spec identified by the droid pipeline: the plain door model plus the rest of Tab. 5.1.

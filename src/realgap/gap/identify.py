@@ -33,8 +33,9 @@ class IdentifyConfig:
     max_resample: int = 50
     warm_start: bool = True  # start CMA-ES at the regularised least-squares (MAP) estimate
     warm_iters: int = 6
-    sigma0: float = 0.3  # initial CMA-ES step, in units of Sigma_init (1: the thesis's Phi_init spread)
-    floor_factor: float = 1.2  # converged once the population's mean cost is within this of the noise floor
+    sigma0: float = 1.0  # initial CMA-ES step, in units of the per-parameter scale
+    min_iter: int = 5  # generations before the noise-floor test may stop the search
+    floor_factor: float = 1.1  # converged once the population's mean cost is within this of the noise floor
     seed: int = 0
     nthread: int | None = None
 
@@ -118,15 +119,19 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
     try:
         cost_init = float(obj(spec.sample(rng, cfg.popsize))[0].mean())
         floor = noise_floor(obj.tau_real)
-        z0, x_map = np.zeros(len(free)), None
+        # CMA-ES coordinates: z = (phi - centre) / scale. Without a warm start, centre and scale
+        # are mu_init and sigma_init (the thesis's Phi_init). With one, the centre is the
+        # least-squares estimate and each parameter's scale shrinks to 3 Laplace sigmas where the
+        # torques pin it down, so every direction moves the cost comparably.
+        centre, scale, x_map = mu0.copy(), sd0.copy(), None
         if cfg.warm_start and np.isfinite(floor):
-            x_map, _ = map_fit(obj.replayer, obj.tau_real.mean(axis=0), floor, cfg.warm_iters)
+            x_map, post, _ = map_fit(obj.replayer, obj.tau_real.mean(axis=0), floor, cfg.warm_iters)
             obj.steps += (2 * len(free) + 5) * obj.replayer.nstep * cfg.warm_iters
-            z0 = (x_map - mu0) / sd0
-        es = cma.CMAEvolutionStrategy(z0, cfg.sigma0, {
+            centre, scale = x_map, np.minimum(sd0, 3.0 * np.sqrt(np.diag(post)))
+        es = cma.CMAEvolutionStrategy(np.zeros(len(free)), cfg.sigma0, {
             "popsize": cfg.popsize, "CMA_mu": cfg.elite, "seed": cfg.seed + 1, "maxiter": cfg.max_iter,
             "verbose": -9, "CMA_diagonal": False})
-        to_phys = lambda z: mu0 + sd0 * np.asarray(z)  # noqa: E731
+        to_phys = lambda z: centre + scale * np.asarray(z)  # noqa: E731
         feasible = lambda z: bool(np.all((to_phys(z) >= lo) & (to_phys(z) <= hi)))  # noqa: E731
         trace, best_hist, reason = [], [], "budget"
         bar = tqdm(total=cfg.max_iter, desc="identify (CMA-ES)", unit="gen", disable=not progress, leave=False)
@@ -138,10 +143,10 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
                         break
                     Z[k] = es.ask(1)[0]
                 else:
-                    Z[k] = (np.clip(to_phys(Z[k]), lo, hi) - mu0) / sd0
+                    Z[k] = (np.clip(to_phys(Z[k]), lo, hi) - centre) / scale
             J, lost = obj(np.array([to_phys(z) for z in Z]))
             es.tell(Z, J.tolist())
-            mu, cov = _phys_distribution(es, mu0, sd0)
+            mu, cov = _phys_distribution(es, centre, scale)
             rec = {"iteration": it, "cost_mean": float(J.mean()), "cost_best": float(J.min()),
                    "cost_elite": float(np.sort(J)[: cfg.elite].mean()), "lost": int(lost.sum()),
                    "mu": mu.tolist(), "sigma": np.sqrt(np.diag(cov)).tolist()}
@@ -151,7 +156,7 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
             bar.set_postfix(cost=f"{rec['cost_mean']:.3f}", elite=f"{rec['cost_elite']:.3f}")
             if on_generation:
                 on_generation(rec)
-            if np.isfinite(floor) and rec["cost_mean"] <= cfg.floor_factor * floor:
+            if it + 1 >= cfg.min_iter and np.isfinite(floor) and rec["cost_mean"] <= cfg.floor_factor * floor:
                 reason = f"converged: mean cost within {cfg.floor_factor:g}x the noise floor {floor:.4f} N·m"
                 break
             if len(best_hist) > cfg.patience:
@@ -163,7 +168,7 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
                 reason = "cma: " + ", ".join(es.stop())
                 break
         bar.close()
-        mu, cov = _phys_distribution(es, mu0, sd0)
+        mu, cov = _phys_distribution(es, centre, scale)
         if x_map is not None:
             # CMA-ES's mean random-walks along weakly sensed directions; keep the least-squares
             # point instead when it reproduces the measurements better.

@@ -16,10 +16,14 @@ LAMBDAS = (1e-3, 1e-2, 1e-1, 1.0)
 
 
 def map_fit(replayer: Replayer, target: np.ndarray, sigma_noise: float, iters: int = 6,
-            group: str = "tau") -> tuple[np.ndarray, list[float]]:
-    """MAP estimate of the free elements and the objective per iteration."""
+            group: str = "tau", prior_scale: float = 10.0) -> tuple[np.ndarray, np.ndarray, list[float]]:
+    """MAP estimate of the free elements, its Laplace covariance, and the objective per iteration.
+
+    The prior is widened by `prior_scale`: it only keeps directions the data do not see at their
+    initial values, and does not pull a well-measured parameter back towards a wrong guess.
+    """
     spec = replayer.spec
-    mu0, sd0 = spec.mean(), spec.std()
+    mu0, sd0 = spec.mean(), spec.std() * prior_scale
     lo, hi = spec.bounds()
     y = target.reshape(-1)
 
@@ -29,6 +33,7 @@ def map_fit(replayer: Replayer, target: np.ndarray, sigma_noise: float, iters: i
     x = mu0.copy()
     f = objective(replayer.simulate(x[None])[group][0].reshape(-1), x)
     history = [f]
+    H = np.diag(1.0 / sd0**2)
     for _ in range(iters):
         J = jacobian(replayer, x, 0.05 * sd0, group)
         r = replayer.simulate(x[None])[group][0].reshape(-1) - y
@@ -44,4 +49,4 @@ def map_fit(replayer: Replayer, target: np.ndarray, sigma_noise: float, iters: i
             break
         x, f = cands[k], fs[k]
         history.append(f)
-    return x, history
+    return x, np.linalg.inv(H), history

@@ -36,6 +36,8 @@ def read_measurements(path, task: str | None = None) -> Measurements:
     """Read and validate a file; `task` is used only when the file does not name one."""
     path = Path(path)
     kind = _kind(path)
+    if not path.is_file():
+        raise MeasurementError(path, "file not found", "an existing measurements file")
     if path.stat().st_size == 0:
         raise MeasurementError(path, "file is empty", "at least one row per sample")
     data, meta, units = _read_parquet(path) if kind == "parquet" else _read_csv(path)

@@ -1,0 +1,162 @@
+"""The `realgap` command: measure, identify, compare (each with --json), spec, demo."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Close the reality gap between a MuJoCo model and robot measurements.")
+
+DEFAULT_MODEL = "params.yaml:droid.model"
+
+
+def _fail(msg: str) -> None:
+    typer.echo(f"error: {msg}", err=True)
+    raise typer.Exit(2)
+
+
+def _load_spec(model: str):
+    from realgap.gap.spec import ModelSpec, SpecError
+
+    path, _, key = model.partition(":")
+    try:
+        return ModelSpec.load(path, key or None)
+    except SpecError as exc:
+        _fail(str(exc))
+
+
+def _load_data(path: Path, task: Optional[str] = None):
+    from realgap.measurements import MeasurementError, read_measurements
+
+    try:
+        return read_measurements(path, task=task)
+    except MeasurementError as exc:
+        _fail(str(exc))
+
+
+def _emit(obj: dict, as_json: bool, text: str) -> None:
+    typer.echo(json.dumps(obj, indent=2) if as_json else text)
+
+
+@app.command()
+def demo(out: Path = typer.Option(..., help="Parquet file for the command (t, q_cmd1..7, gripper_cmd)"),
+         start_pose: str = typer.Option("a", help="start pose: a (Fig. 5.3a) or b"),
+         open_angle: float = typer.Option(40.0, help="door opening angle [deg]")):
+    """Write the scripted door-opening demonstration q_d."""
+    from realgap.sim.demo import DemoConfig, make_demo, save_command
+
+    try:
+        cmd = make_demo(DemoConfig(start_pose=start_pose, open_angle_deg=open_angle))
+    except ValueError as exc:
+        _fail(str(exc))
+    save_command(cmd, out, info={"start_pose": start_pose})
+    typer.echo(f"wrote {out}: {len(cmd.t)} samples, {cmd.t[-1]:.2f} s")
+
+
+@app.command()
+def measure(out: Path = typer.Option(..., help="measurements file to write (.parquet or .csv)"),
+            variant: str = typer.Option("door", help="reality: door, door_1spring, door_2spring"),
+            demo_file: Optional[Path] = typer.Option(None, "--demo", help="command file; default: scripted demo"),
+            start_pose: str = typer.Option("a", help="start pose of the scripted demo when --demo is not given"),
+            trials: int = typer.Option(10, min=1, help="N repetitions of the demonstration"),
+            noise_tau: float = typer.Option(0.05, min=0.0, help="torque sensor noise std [N·m]"),
+            seed: int = typer.Option(0),
+            as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """Replay the demonstration in the reality stand-in (hidden parameters + noise)."""
+    from realgap.gap.reality import Noise, Reality, reality_spec
+    from realgap.measurements import write_measurements
+    from realgap.sim.demo import DemoConfig, load_command, make_demo
+
+    try:
+        spec = reality_spec(variant)
+        cmd = load_command(demo_file) if demo_file else make_demo(DemoConfig(start_pose=start_pose))
+    except ValueError as exc:
+        _fail(str(exc))
+    m = Reality(spec, Noise(tau=noise_tau), seed=seed).measure(cmd, n_trials=trials)
+    write_measurements(m, out)
+    angle = float(m.array("door_angle")[:, -1, 0].mean() * 57.29578)
+    _emit({"out": str(out), "variant": variant, "trials": trials, "samples": len(cmd.t), "door_angle_deg": angle},
+          as_json, f"wrote {out}: {trials} trials x {len(cmd.t)} samples, door opened to {angle:.1f} deg")
+
+
+@app.command()
+def identify(data: Path = typer.Option(..., help="measurements file"),
+             model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
+             out: Optional[Path] = typer.Option(None, help="write the identified spec here"),
+             max_iter: int = typer.Option(40, min=1, help="CMA-ES generation budget"),
+             seed: int = typer.Option(0),
+             threads: Optional[int] = typer.Option(None, min=1, help="simulation threads (default: all cores)"),
+             as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """Identify the distribution Phi* of the spec's free parameters (DROID, CMA-ES)."""
+    from realgap.gap.identify import IdentifyConfig
+    from realgap.gap.identify import identify as run_identify
+
+    spec = _load_spec(model)
+    m = _load_data(data, task=spec.task)
+    if m.task != spec.task:
+        _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
+    if not spec.free:
+        if out:
+            spec.save(out)
+        _emit({"parameters": [], "mu": {}, "sigma": {}, "cost_init": None, "cost_final": None,
+               "message": "nothing to identify: no parameter has a mean and std"}, as_json,
+              f"nothing to identify in {spec.source}: every parameter is fixed" + (f"; wrote it unchanged to {out}" if out else ""))
+        return
+    res = run_identify(spec, m, IdentifyConfig(max_iter=max_iter, seed=seed, nthread=threads), progress=not as_json)
+    if out:
+        res.spec.save(out)
+    s = res.summary()
+    lines = [f"cost {s['cost_init']:.4f} -> {s['cost_final']:.4f} N·m ({s['cost_reduction']:.0%} lower) "
+             f"in {s['generations']} generations, {s['wall_time_s']:.1f} s; {s['stop_reason']}"]
+    lines += [f"  {n:36s} {s['mu'][n]:11.4g} ± {s['sigma'][n]:.3g} {s['units'][n]}" for n in s["parameters"]]
+    if out:
+        lines.append(f"wrote {out}")
+    _emit(s, as_json, "\n".join(lines))
+
+
+@app.command()
+def compare(data: Path = typer.Option(..., help="measurements file"),
+            model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
+            as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """Current model vs measurements: torque RMSE per joint and overall."""
+    from realgap.gap.compare import compare as run_compare
+
+    spec = _load_spec(model)
+    m = _load_data(data, task=spec.task)
+    if m.task != spec.task:
+        _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
+    r = run_compare(spec, m)
+    text = f"RMSE {r['rmse']:.4f} N·m over {r['trials']} trials\n" + "\n".join(
+        f"  {k}: {v:.4f} N·m (NRMSE {r['nrmse_per_channel'][k]:.3f})" for k, v in r["rmse_per_channel"].items())
+    _emit(r, as_json, text)
+
+
+@app.command()
+def spec(task: str = typer.Option("door", help="task: door or arm"),
+         out: Optional[Path] = typer.Option(None, help="write here instead of printing")):
+    """Print or write the droid pipeline's default model spec for a task."""
+    import yaml
+
+    from realgap.gap.spec import ModelSpec
+    from realgap.tracking import project_root
+
+    if task != "door":
+        _fail(f"no default spec for task {task!r} yet; expected door")
+    s = _load_spec(str(project_root() / "params.yaml") + ":droid.model") if (project_root() / "params.yaml").exists() \
+        else None
+    if s is None:
+        _fail("params.yaml not found")
+    if out:
+        ModelSpec.save(s, out)
+        typer.echo(f"wrote {out}")
+    else:
+        yaml.safe_dump(s.to_dict(), sys.stdout, sort_keys=False)
+
+
+if __name__ == "__main__":
+    app()

@@ -1,0 +1,57 @@
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from realgap.cli import app
+
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def data(tmp_path_factory):
+    path = tmp_path_factory.mktemp("cli") / "m.parquet"
+    r = runner.invoke(app, ["measure", "--out", str(path), "--trials", "3", "--json"])
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.output)["door_angle_deg"] > 30
+    return path
+
+
+def test_compare_json(data, tmp_path):
+    r = runner.invoke(app, ["compare", "--data", str(data), "--json"])
+    assert r.exit_code == 0, r.output
+    out = json.loads(r.output)
+    assert set(out["rmse_per_channel"]) == {f"tau{i}" for i in range(1, 8)}
+    assert out["rmse"] > 0.1  # Phi_init is far from the hidden reality
+
+
+def test_identify_json_small_spec(data, tmp_path):
+    spec = tmp_path / "m.yaml"
+    spec.write_text("task: door\neffects:\n  hinge_friction: {frictionloss: {mean: 0.05, std: 0.025}}\n"
+                    "  joint_damping: {damping: {mean: [100, 100, 100, 100, 100, 10, 0.4], std: 2.0}}\n")
+    out = tmp_path / "m2.yaml"
+    r = runner.invoke(app, ["identify", "--data", str(data), "--model", str(spec), "--max-iter", "3",
+                            "--out", str(out), "--json"])
+    assert r.exit_code == 0, r.output
+    s = json.loads(r.output)
+    assert {"cost_init", "cost_final", "mu", "sigma", "parameters"} <= set(s)
+    assert s["cost_final"] < s["cost_init"]
+    assert out.exists()
+
+
+def test_identify_nothing_free_writes_spec_unchanged(data, tmp_path):
+    spec = tmp_path / "fixed.yaml"
+    spec.write_text("task: door\neffects:\n  hinge_friction: {frictionloss: {value: 0.1}}\n")
+    out = tmp_path / "same.yaml"
+    r = runner.invoke(app, ["identify", "--data", str(data), "--model", str(spec), "--out", str(out)])
+    assert r.exit_code == 0 and "nothing to identify" in r.output
+    assert out.exists()
+
+
+def test_bad_inputs_exit_with_clear_message(data, tmp_path):
+    r = runner.invoke(app, ["compare", "--data", str(tmp_path / "missing.parquet")])
+    assert r.exit_code == 2 and "missing.parquet: file not found" in r.output
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("task: door\neffects:\n  hinge_sprong: {}\n")
+    r = runner.invoke(app, ["compare", "--data", str(data), "--model", str(bad)])
+    assert r.exit_code == 2 and "field 'effects.hinge_sprong'" in r.output

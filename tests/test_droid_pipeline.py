@@ -1,0 +1,56 @@
+"""End-to-end: the droid stage functions on a tiny profile, with MLflow tracking on."""
+
+import copy
+import json
+
+import numpy as np
+import pytest
+
+from realgap.droid import pipeline
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory, droid_params):
+    p = copy.deepcopy(droid_params)
+    p["measure"].update(n_trials=3, variants=["door", "door_2spring"])
+    p["identify"].update(popsize=10, elite=3, max_iter=6, warm_iters=3, min_iter=2)
+    return p, tmp_path_factory.mktemp("droid")
+
+
+def test_pipeline_tiny_profile(tiny, monkeypatch):
+    p, root = tiny
+    monkeypatch.setenv("REALGAP_MLFLOW", "1")
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{root / 'mlflow.db'}")
+    d = {k: root / k for k in ("demo", "meas", "models", "reports")}
+    for v in d.values():
+        v.mkdir()
+    pipeline.stage_demo(p, d["demo"])
+    pipeline.stage_measure(p, d["demo"], d["meas"])
+    ident = pipeline.stage_identify(p, d["meas"], d["models"], d["reports"], progress=False)
+    ev = pipeline.stage_evaluate(p, d["meas"], d["models"], d["reports"])
+
+    # the cost falls from Phi_init
+    for name, v in ident["variants"].items():
+        assert v["cost_final"] < 0.5 * v["cost_init"], name
+    # identified parameters move toward the hidden truth
+    truth = json.loads((d["meas"] / "reality_truth.json").read_text())["door"]
+    init = {n: m for n, m in ident["variants"]["door"]["mu"].items()}
+    from realgap.gap.spec import ModelSpec
+
+    spec0 = ModelSpec.from_dict(p["model"])
+    for k, n in enumerate(spec0.free_names):
+        if n.startswith("joint_damping") or n == "hinge_damping.damping":
+            assert abs(init[n] - truth[n]) < abs(spec0.mean()[k] - truth[n]), n
+    # two springs: a stiffer hinge than none
+    assert ev["stiffness_by_variant"]["door_2spring"] > ev["stiffness_by_variant"]["door"] + 0.5
+    for f in ("identify.json", "evaluate.json", "table_5_1.md", "torque_before_after.csv",
+              "figures/fig5_5a_torque.png", "figures/fig5_5c_cost.png", "figures/fig5_4_poses.png"):
+        assert (d["reports"] / f).stat().st_size > 0, f
+    # one MLflow run per stage execution, tagged with its stage
+    import mlflow
+
+    mlflow.set_tracking_uri(f"sqlite:///{root / 'mlflow.db'}")
+    runs = mlflow.search_runs(experiment_names=["droid"])
+    stages = set(runs["tags.stage"])
+    assert {"droid-demo", "droid-measure", "droid-identify", "droid-evaluate"} <= stages
+    assert "metrics.cost_final" in runs and runs["metrics.cost_final"].notna().any()
