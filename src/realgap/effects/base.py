@@ -20,6 +20,10 @@ class Param:
     upper: float
     size: int = 1
     labels: tuple[str, ...] = ()  # element names of a vector parameter, e.g. joint1..joint7
+    # False for parameters that matter through stick and slip (contact friction): while contacts
+    # stick they move the torques only through MuJoCo's soft-contact regularisation, so a
+    # gradient-based fit must not chase them.
+    smooth: bool = True
 
     def __post_init__(self):
         if len(self.nominal) != self.size:

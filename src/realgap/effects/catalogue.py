@@ -73,8 +73,8 @@ CATALOGUE: dict[str, Effect] = {
                (Param("damping", "N·m·s/rad", (100.0,) * 5 + (10.0, 0.4), 0.0, 500.0, 7, ARM_JOINTS),),
                ("door", "arm"), apply=_joint_damping),
         Effect("finger_friction", "sliding and torsional friction of the finger pads on the knob",
-               (Param("sliding", "1", (0.5, 0.5), 0.0, 5.0, 2, FINGERS),
-                Param("torsional", "m", (0.5, 0.5), 0.0, 5.0, 2, FINGERS)),
+               (Param("sliding", "1", (0.5, 0.5), 0.0, 5.0, 2, FINGERS, smooth=False),
+                Param("torsional", "m", (0.5, 0.5), 0.0, 5.0, 2, FINGERS, smooth=False)),
                _DOOR, apply=_finger_friction,
                notes="MuJoCo's torsional coefficient is a length; values follow thesis Tab. 5.1"),
     ]

@@ -32,7 +32,7 @@ class IdentifyConfig:
     lost_distance: float = 0.03  # m between knob and grip site that counts as lost
     max_resample: int = 50
     warm_start: bool = True  # start CMA-ES at the regularised least-squares (MAP) estimate
-    warm_iters: int = 6
+    warm_iters: int = 10
     sigma0: float = 1.0  # initial CMA-ES step, in units of the per-parameter scale
     min_iter: int = 5  # generations before the noise-floor test may stop the search
     floor_factor: float = 1.1  # converged once the population's mean cost is within this of the noise floor
@@ -94,11 +94,13 @@ class DroidObjective:
         self.replayer = Replayer(spec, self.command, nthread=cfg.nthread)
         self.tau_real = measurements.array("tau")
         self.phase = grasp_phase(self.command.gripper_cmd) if spec.task == "door" else np.zeros(len(self.command.t), bool)
-        self.steps = 0
+
+    @property
+    def steps(self) -> int:
+        return self.replayer.steps
 
     def __call__(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         sig = self.replayer.simulate(X)
-        self.steps += len(X) * self.replayer.nstep
         return droid_cost(sig, self.tau_real, self.phase, self.cfg.penalty, self.cfg.lost_distance)
 
     def close(self):
@@ -126,7 +128,6 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
         centre, scale, x_map = mu0.copy(), sd0.copy(), None
         if cfg.warm_start and np.isfinite(floor):
             x_map, post, _ = map_fit(obj.replayer, obj.tau_real.mean(axis=0), floor, cfg.warm_iters)
-            obj.steps += (2 * len(free) + 5) * obj.replayer.nstep * cfg.warm_iters
             centre, scale = x_map, np.minimum(sd0, 3.0 * np.sqrt(np.diag(post)))
         es = cma.CMAEvolutionStrategy(np.zeros(len(free)), cfg.sigma0, {
             "popsize": cfg.popsize, "CMA_mu": cfg.elite, "seed": cfg.seed + 1, "maxiter": cfg.max_iter,

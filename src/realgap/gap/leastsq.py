@@ -12,41 +12,64 @@ import numpy as np
 from realgap.gap.sensitivity import jacobian
 from realgap.sim.replay import Replayer
 
-LAMBDAS = (1e-3, 1e-2, 1e-1, 1.0)
+LAMBDAS = (1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0)
 
 
 def map_fit(replayer: Replayer, target: np.ndarray, sigma_noise: float, iters: int = 6,
             group: str = "tau", prior_scale: float = 10.0) -> tuple[np.ndarray, np.ndarray, list[float]]:
     """MAP estimate of the free elements, its Laplace covariance, and the objective per iteration.
 
-    The prior is widened by `prior_scale`: it only keeps directions the data do not see at their
-    initial values, and does not pull a well-measured parameter back towards a wrong guess.
+    The prior is widened by `prior_scale` for elements whose simulated torques respond smoothly:
+    it then only holds directions the data do not see, and does not pull a well-measured
+    parameter back towards a wrong initial guess. Elements the catalogue marks as acting through
+    stick and slip, or whose finite differences disagree between two step sizes, keep their full
+    prior: the data still move them (a slipping grasp changes every torque), but their Jacobian
+    is not trusted far from the initial guess.
     """
     spec = replayer.spec
-    mu0, sd0 = spec.mean(), spec.std() * prior_scale
+    mu0, sd_init = spec.mean(), spec.std()
+    smooth = np.array([e.smooth for e in spec.free]) & smooth_elements(replayer, mu0, sd_init, group)
+    cols = np.arange(len(mu0))
+    sd0 = sd_init * np.where(smooth, prior_scale, 1.0)
     lo, hi = spec.bounds()
     y = target.reshape(-1)
 
-    def objective(sim_flat, x):
-        return float(((sim_flat - y) ** 2).sum() / sigma_noise**2 + (((x - mu0) / sd0) ** 2).sum())
+    def full(xa):
+        x = mu0.copy()
+        x[cols] = xa
+        return x
 
-    x = mu0.copy()
-    f = objective(replayer.simulate(x[None])[group][0].reshape(-1), x)
+    def objective(sim_flat, xa):
+        return float(((sim_flat - y) ** 2).sum() / sigma_noise**2 + (((xa - mu0[cols]) / sd0) ** 2).sum())
+
+    xa = mu0[cols].copy()
+    sim = replayer.simulate(full(xa)[None])[group][0].reshape(-1)
+    f = objective(sim, xa)
     history = [f]
     H = np.diag(1.0 / sd0**2)
     for _ in range(iters):
-        J = jacobian(replayer, x, 0.05 * sd0, group)
-        r = replayer.simulate(x[None])[group][0].reshape(-1) - y
+        J = jacobian(replayer, full(xa), 0.5 * sd_init, group, cols=cols)  # wide steps average contact chatter
         Jw = J / sigma_noise
         H = Jw.T @ Jw + np.diag(1.0 / sd0**2)
-        g = Jw.T @ (r / sigma_noise) + (x - mu0) / sd0**2
+        g = Jw.T @ ((sim - y) / sigma_noise) + (xa - mu0[cols]) / sd0**2
         D = np.diag(np.diag(H))
-        cands = np.array([np.clip(x - np.linalg.solve(H + lam * D, g), lo, hi) for lam in LAMBDAS])
-        sims = replayer.simulate(cands)[group].reshape(len(cands), -1)
-        fs = [objective(s, c) for s, c in zip(sims, cands)]
+        cands = np.array([np.clip(xa - np.linalg.solve(H + lam * D, g), lo, hi) for lam in LAMBDAS])
+        sims = replayer.simulate(np.array([full(c) for c in cands]))[group].reshape(len(cands), -1)
+        fs = [objective(s_, c) for s_, c in zip(sims, cands)]
         k = int(np.argmin(fs))
         if fs[k] >= f:
             break
-        x, f = cands[k], fs[k]
+        xa, f, sim = cands[k], fs[k], sims[k]
         history.append(f)
-    return x, np.linalg.inv(H), history
+    cov = np.diag(sd_init**2)
+    cov[np.ix_(cols, cols)] = np.linalg.inv(H)
+    return full(xa), cov, history
+
+
+def smooth_elements(replayer: Replayer, x: np.ndarray, sd: np.ndarray, group: str = "tau",
+                    tol: float = 0.3) -> np.ndarray:
+    """Elements whose central differences at steps 0.5 and 0.25 sigma agree within `tol`."""
+    J1 = jacobian(replayer, x, 0.5 * sd, group)
+    J2 = jacobian(replayer, x, 0.25 * sd, group)
+    n1 = np.linalg.norm(J1, axis=0)
+    return np.linalg.norm(J1 - J2, axis=0) <= tol * np.maximum(n1, 1e-12)

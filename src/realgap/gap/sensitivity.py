@@ -23,19 +23,20 @@ def noise_floor(tau_real: np.ndarray) -> float:
     return float(np.sqrt((dev**2).sum() / ((N - 1) * dev[0].size)))
 
 
-def jacobian(replayer: Replayer, x: np.ndarray, step: np.ndarray, group: str = "tau") -> np.ndarray:
-    """d signal / d x, shape (T*C, p), by central differences with per-element `step`."""
-    p = len(x)
+def jacobian(replayer: Replayer, x: np.ndarray, step: np.ndarray, group: str = "tau",
+             cols: np.ndarray | None = None) -> np.ndarray:
+    """d signal / d x[cols], shape (T*C, len(cols)), by central differences with per-element `step`."""
+    cols = np.arange(len(x)) if cols is None else np.asarray(cols)
     lo, hi = replayer.spec.bounds()
-    X = np.repeat(x[None], 2 * p, 0)
-    h = np.empty(p)
-    for j in range(p):
+    X = np.repeat(x[None], 2 * len(cols), 0)
+    h = np.empty(len(cols))
+    for i, j in enumerate(cols):
         up, dn = min(x[j] + step[j], hi[j]), max(x[j] - step[j], lo[j])
-        X[2 * j, j], X[2 * j + 1, j] = up, dn
-        h[j] = up - dn
+        X[2 * i, j], X[2 * i + 1, j] = up, dn
+        h[i] = up - dn
     sig = replayer.simulate(X)[group]
     D = (sig[0::2] - sig[1::2]) / h[:, None, None]
-    return D.reshape(p, -1).T
+    return D.reshape(len(cols), -1).T
 
 
 def identifiability(spec: ModelSpec, replayer: Replayer, x: np.ndarray, sigma_noise: float,
@@ -54,5 +55,6 @@ def identifiability(spec: ModelSpec, replayer: Replayer, x: np.ndarray, sigma_no
         "sensitivity": dict(zip(names, sens.tolist())),
         "prior_sigma": dict(zip(names, sd0.tolist())),
         "posterior_sigma": dict(zip(names, post_sd.tolist())),
-        "identified": [n for n, a, b in zip(names, post_sd, sd0) if a < shrink * b],
+        # stick-slip parameters are not identified by a local sensitivity, however large
+        "identified": [e.name for e, a, b in zip(spec.free, post_sd, sd0) if a < shrink * b and e.smooth],
     }

@@ -52,6 +52,7 @@ class Element:
     mean: float
     std: float
     free: bool
+    smooth: bool = True  # see Param.smooth
 
 
 @dataclass
@@ -176,7 +177,7 @@ class ModelSpec:
                 std = _as_vector(entry["std"], p.size) if free else np.zeros(p.size)
                 for i, n in enumerate(p.element_names(ename)):
                     out.append(Element(n, ename, p.name, i, p.unit, p.lower, p.upper,
-                                       float(mean[i]), float(std[i]), free and std[i] > 0))
+                                       float(mean[i]), float(std[i]), free and std[i] > 0, p.smooth))
         return out
 
     @property

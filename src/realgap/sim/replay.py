@@ -48,8 +48,10 @@ class Command:
     def from_measurements(cls, m) -> "Command":
         """The command of a measurements file (identical in every trial); q0 from the measured q."""
         d = m.data[m.data["trial"] == m.trials[0]]
-        q0 = m.array("q")[:, 0, :].mean(axis=0)
-        door0 = float(m.array("door_angle")[:, 0, 0].mean()) if "door_angle" in m.data else 0.0
+        q0 = m.array("q")[:, 0, :].mean(axis=0)  # the arm sags under gravity from the first sample on
+        # The door rests until the gripper reaches it: average its tracked angle over 0.1 s (camera
+        # noise), and never start it beyond its closed stop.
+        door0 = max(0.0, float(m.array("door_angle")[:, :100, 0].mean())) if "door_angle" in m.data else 0.0
         return cls(t=d["t"].to_numpy() - d["t"].iloc[0], q_cmd=d[[f"q_cmd{i}" for i in range(1, 8)]].to_numpy(),
                    gripper_cmd=d["gripper_cmd"].to_numpy(), q0=q0, door0=door0)
 
@@ -83,6 +85,7 @@ class Replayer:
         self._pool = mj_rollout.Rollout(nthread=self.nthread)
         self._datas = [mujoco.MjData(self.base) for _ in range(self.nthread)]
         self._scratch = mujoco.MjData(self.base)
+        self.steps = 0  # simulated steps so far, over all batches
 
     def _initial_state(self) -> np.ndarray:
         m, d = self.base, mujoco.MjData(self.base)
@@ -112,6 +115,7 @@ class Replayer:
 
     def simulate_models(self, models: list[mujoco.MjModel], X: np.ndarray | None = None) -> dict[str, np.ndarray]:
         _, sens = self._pool.rollout(models, self._datas, self.initial_state[None, :], self.ctrl[None, :, :])
+        self.steps += len(models) * self.nstep
         sig = {g: np.concatenate([sens[:, :, self._slices[n]] for n in names], axis=-1)
                for g, names in GROUPS.items()}
         if X is not None and self.spec.sensor_effects():
@@ -130,9 +134,6 @@ class Replayer:
             for g in out:
                 out[g][b] = one[g]
         return out
-
-    def steps_per_call(self, batch: int) -> int:
-        return batch * self.nstep
 
     def close(self):
         self._pool.close()
