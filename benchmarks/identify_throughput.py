@@ -26,28 +26,6 @@ from realgap.sim.replay import Command, Replayer
 POP = 30  # IdentifyConfig().popsize: one generation's batch
 
 
-class StepCounter:
-    """Counts the steps every Replayer actually simulates.
-
-    identify's own `steps` adds an estimate for the least-squares warm start (warm_iters full
-    iterations), which over-counts if that fit stops early; this count is exact, so the
-    benchmark reports both.
-    """
-
-    def __init__(self):
-        self.steps = 0
-        self._orig = Replayer.simulate_models
-
-        def counted(rep, models, X=None):
-            self.steps += len(models) * rep.nstep
-            return self._orig(rep, models, X)
-
-        Replayer.simulate_models = counted
-
-    def close(self):
-        Replayer.simulate_models = self._orig
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--nthread", type=int, default=2)
@@ -84,15 +62,9 @@ def main():
     cfg = IdentifyConfig(nthread=args.nthread)
     runs = []
     for _ in range(args.repeats):
-        counter = StepCounter()
-        try:
-            res = identify(spec, meas, cfg, progress=False)
-        finally:
-            counter.close()
-        s = res.summary()
-        runs.append({"wall_time_s": s["wall_time_s"], "steps_reported": s["steps"],
-                     "steps_per_s_reported": s["steps_per_s"], "steps_counted": counter.steps,
-                     "steps_per_s_counted": counter.steps / s["wall_time_s"], "generations": s["generations"],
+        s = identify(spec, meas, cfg, progress=False).summary()  # steps: counted by the Replayer
+        runs.append({"wall_time_s": s["wall_time_s"], "steps": s["steps"],
+                     "steps_per_s": s["steps_per_s"], "generations": s["generations"],
                      "cost_init": s["cost_init"], "cost_final": s["cost_final"], "stop_reason": s["stop_reason"]})
     best = min(runs, key=lambda r: r["wall_time_s"])
     # Raw again after the long identify runs: load from other jobs may have changed meanwhile,
@@ -106,9 +78,8 @@ def main():
         ("raw mujoco.rollout (persistent pool)", raw_sps, 1.0, ""),
         ("raw mujoco.rollout.rollout (fn)", steps_batch / t_raw_fn, t_raw / t_raw_fn, ""),
         ("Replayer.simulate (pop 30)", sim_sps, sim_sps / raw_sps, ""),
-        ("identify, summary steps_per_s", best["steps_per_s_reported"], best["steps_per_s_reported"] / raw_sps,
+        ("identify (all its simulation / wall time)", best["steps_per_s"], best["steps_per_s"] / raw_sps,
          "target >= 0.9"),
-        ("identify, counted steps / wall", best["steps_per_s_counted"], best["steps_per_s_counted"] / raw_sps, ""),
     ]
     print(f"\nidentify throughput  (spec: {spec_src}; {len(spec.free)} free; nthread={args.nthread}; "
           f"{POP} x {rep.nstep} steps per batch; best of {args.repeats})")
@@ -119,19 +90,13 @@ def main():
     print(f"\nidentify wall time: best {best['wall_time_s']:.1f} s (all: {walls} s; target <= 60 s); "
           f"{best['generations']} generations; cost {best['cost_init']:.4f} -> {best['cost_final']:.4f} N·m")
     print(f"  stop: {best['stop_reason']}")
-    if best["steps_reported"] != best["steps_counted"]:
-        print(f"  note: identify reports {best['steps_reported']:,} steps, the replayers simulated "
-              f"{best['steps_counted']:,} ({best['steps_reported'] / best['steps_counted'] - 1:+.1%})")
 
     path = write_json("identify_throughput", {
         "spec": spec_src, "free": spec.free_names, "nthread": args.nthread, "repeats": args.repeats,
         "population": POP, "nstep": rep.nstep, "environment": environment(),
         "raw_steps_per_s": raw_sps, "raw_steps_per_s_after_identify": steps_batch / t_raw_after, "raw_fn_steps_per_s": steps_batch / t_raw_fn,
         "simulate_steps_per_s": sim_sps, "simulate_ratio": sim_sps / raw_sps,
-        "identify_steps_per_s_reported": best["steps_per_s_reported"],
-        "identify_ratio_reported": best["steps_per_s_reported"] / raw_sps,
-        "identify_steps_per_s_counted": best["steps_per_s_counted"],
-        "identify_ratio_counted": best["steps_per_s_counted"] / raw_sps,
+        "identify_steps_per_s": best["steps_per_s"], "identify_ratio": best["steps_per_s"] / raw_sps,
         "identify_wall_time_s": best["wall_time_s"], "targets": {"ratio": 0.9, "wall_time_s": 60.0},
         "identify_runs": runs,
     })

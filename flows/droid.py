@@ -1,6 +1,6 @@
 """Prefect flow over the droid stage functions (the same ones `dvc repro` runs).
 
-Run once, offline (Prefect starts a temporary local API, ~15 s):
+Run once, offline (Prefect starts a temporary local API, ~15 s; outputs under the project):
     .venv/bin/python flows/droid.py
 Serve on a schedule (nightly at 02:00; needs `prefect server start` and PREFECT_API_URL):
     .venv/bin/python flows/droid.py --serve --cron "0 2 * * *"
@@ -20,40 +20,44 @@ from realgap.droid import pipeline
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def _dir(*parts) -> Path:
-    p = ROOT.joinpath(*parts)
+def _dir(root: str, *parts) -> Path:
+    p = Path(root).joinpath(*parts)
     p.mkdir(parents=True, exist_ok=True)
     return p
 
 
 @task
-def demo(p: dict) -> str:
-    pipeline.stage_demo(p, _dir("data", "droid", "demo"))
-    return str(ROOT / "data/droid/demo")
+def demo(p: dict, root: str) -> str:
+    out = _dir(root, "data", "droid", "demo")
+    pipeline.stage_demo(p, out)
+    return str(out)
 
 
 @task
-def measure(p: dict, demo_dir: str) -> str:
-    pipeline.stage_measure(p, Path(demo_dir), _dir("data", "droid", "measurements"))
-    return str(ROOT / "data/droid/measurements")
+def measure(p: dict, root: str, demo_dir: str) -> str:
+    out = _dir(root, "data", "droid", "measurements")
+    pipeline.stage_measure(p, Path(demo_dir), out)
+    return str(out)
 
 
 @task
-def identify(p: dict, meas_dir: str) -> str:
-    pipeline.stage_identify(p, Path(meas_dir), _dir("models", "droid"), _dir("reports", "droid"), progress=False)
-    return str(ROOT / "models/droid")
+def identify(p: dict, root: str, meas_dir: str) -> str:
+    out = _dir(root, "models", "droid")
+    pipeline.stage_identify(p, Path(meas_dir), out, _dir(root, "reports", "droid"), progress=False)
+    return str(out)
 
 
 @task
-def evaluate(p: dict, meas_dir: str, models_dir: str) -> dict:
-    return pipeline.stage_evaluate(p, Path(meas_dir), Path(models_dir), _dir("reports", "droid"))
+def evaluate(p: dict, root: str, meas_dir: str, models_dir: str) -> dict:
+    return pipeline.stage_evaluate(p, Path(meas_dir), Path(models_dir), _dir(root, "reports", "droid"))
 
 
 @flow(name="droid")
-def droid_flow(params_file: str = str(ROOT / "params.yaml")) -> dict:
+def droid_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = str(ROOT)) -> dict:
+    """demo -> measure -> identify -> evaluate, writing under `out_root` (default: the project)."""
     p = yaml.safe_load(Path(params_file).read_text())["droid"]
-    meas = measure(p, demo(p))
-    return evaluate(p, meas, identify(p, meas))
+    meas = measure(p, out_root, demo(p, out_root))
+    return evaluate(p, out_root, meas, identify(p, out_root, meas))
 
 
 if __name__ == "__main__":

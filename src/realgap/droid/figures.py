@@ -46,7 +46,8 @@ def cost_trace(traces: dict[str, list[dict]], path):
     ax.set(xlabel="iteration", ylabel="mean cost J [N·m]", yscale="log", title="CMA-ES cost")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    if path is not None:
+        fig.savefig(path, dpi=110)
     return fig
 
 

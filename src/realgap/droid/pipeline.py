@@ -84,7 +84,8 @@ def stage_identify(p: dict, meas_dir: Path, models_dir: Path, reports_dir: Path,
     with tracking.stage_run(PIPELINE, "droid-identify", {"identify": p["identify"], "model": p["model"]}) as parent:
         for name in datasets(p):
             m = read_measurements(Path(meas_dir) / f"{name}.parquet")
-            with tracking.stage_run(PIPELINE, "droid-identify", run_name=f"identify-{name}", nested=True) as run:
+            with tracking.stage_run(PIPELINE, "droid-identify", {"dataset": name, **p["identify"]},
+                                    run_name=f"identify-{name}", nested=True) as run:
                 res = identify(spec, m, cfg, progress=progress,
                                on_generation=lambda r: run.log_metrics(
                                    {"cost_mean": r["cost_mean"], "cost_elite": r["cost_elite"]}, step=r["iteration"]))
@@ -92,6 +93,9 @@ def stage_identify(p: dict, meas_dir: Path, models_dir: Path, reports_dir: Path,
                 run.log_metrics({k: s[k] for k in ("cost_init", "cost_final", "cost_reduction", "wall_time_s")})
                 res.spec.save(models_dir / f"phi_{name}.yaml")
                 run.log_artifact(models_dir / f"phi_{name}.yaml")
+                fig = figures.cost_trace({name: res.trace}, None)
+                run.log_figure(fig, f"cost_{name}.png")
+                figures.close(fig)
             metrics["variants"][name] = {k: s[k] for k in ("cost_init", "cost_final", "cost_reduction", "mu", "sigma",
                                                           "generations", "wall_time_s", "stop_reason")}
             trace_rows += [{"dataset": name, "iteration": r["iteration"], "cost_mean": r["cost_mean"],

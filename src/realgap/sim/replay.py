@@ -86,6 +86,7 @@ class Replayer:
         self._datas = [mujoco.MjData(self.base) for _ in range(self.nthread)]
         self._scratch = mujoco.MjData(self.base)
         self.steps = 0  # simulated steps so far, over all batches
+        self._out: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
     def _initial_state(self) -> np.ndarray:
         m, d = self.base, mujoco.MjData(self.base)
@@ -114,7 +115,9 @@ class Replayer:
         return self.simulate_models(self.models(X), X)
 
     def simulate_models(self, models: list[mujoco.MjModel], X: np.ndarray | None = None) -> dict[str, np.ndarray]:
-        _, sens = self._pool.rollout(models, self._datas, self.initial_state[None, :], self.ctrl[None, :, :])
+        state, sens = self._buffers(len(models))
+        self._pool.rollout(models, self._datas, self.initial_state[None, :], self.ctrl[None, :, :],
+                           state=state, sensordata=sens)
         self.steps += len(models) * self.nstep
         sig = {g: np.concatenate([sens[:, :, self._slices[n]] for n in names], axis=-1)
                for g, names in GROUPS.items()}
@@ -123,6 +126,13 @@ class Replayer:
         if self._resample:
             sig = {g: _interp_time(self.t, v, self.command.t) for g, v in sig.items()}
         return sig
+
+    def _buffers(self, batch: int) -> tuple[np.ndarray, np.ndarray]:
+        """Rollout outputs reused across calls of one batch size (tens of MB: allocation shows)."""
+        if batch not in self._out:
+            self._out[batch] = (np.empty((batch, self.nstep, len(self.initial_state))),
+                                np.empty((batch, self.nstep, self.base.nsensordata)))
+        return self._out[batch]
 
     def _sensor_effects(self, sig, X):
         out = {g: v.copy() for g, v in sig.items()}

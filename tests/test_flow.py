@@ -1,0 +1,30 @@
+"""The Prefect flow runs offline (ephemeral API) over the same stage functions."""
+
+import copy
+import importlib.util
+import json
+
+import yaml
+
+from realgap.tracking import project_root
+
+
+def test_droid_flow_offline(tmp_path, droid_params, monkeypatch):
+    monkeypatch.setenv("PREFECT_HOME", str(tmp_path / "prefect"))
+    monkeypatch.delenv("PREFECT_API_URL", raising=False)
+    p = copy.deepcopy(droid_params)
+    p["measure"].update(n_trials=2, variants=["door"])
+    p["identify"].update(popsize=8, elite=3, max_iter=2, warm_iters=2, min_iter=1)
+    params = tmp_path / "params.yaml"
+    params.write_text(yaml.safe_dump({"droid": p}))
+    spec = importlib.util.spec_from_file_location("droid_flow", project_root() / "flows" / "droid.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    from prefect.testing.utilities import prefect_test_harness
+
+    with prefect_test_harness(server_startup_timeout=120):  # a temporary local API, stopped here
+        out = mod.droid_flow(params_file=str(params), out_root=str(tmp_path))
+    assert set(out["datasets"]) == {"door", "door_poseb"}
+    ident = json.loads((tmp_path / "reports/droid/identify.json").read_text())
+    assert ident["cost_final"] < ident["cost_init"]
+    assert (tmp_path / "models/droid/phi_door.yaml").exists()
