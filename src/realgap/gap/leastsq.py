@@ -29,41 +29,33 @@ def map_fit(replayer: Replayer, target: np.ndarray, sigma_noise: float, iters: i
     spec = replayer.spec
     mu0, sd_init = spec.mean(), spec.std()
     smooth = np.array([e.smooth for e in spec.free]) & smooth_elements(replayer, mu0, sd_init, group)
-    cols = np.arange(len(mu0))
     sd0 = sd_init * np.where(smooth, prior_scale, 1.0)
     lo, hi = spec.bounds()
     y = target.reshape(-1)
 
-    def full(xa):
-        x = mu0.copy()
-        x[cols] = xa
-        return x
+    def objective(sim_flat, x):
+        return float(((sim_flat - y) ** 2).sum() / sigma_noise**2 + (((x - mu0) / sd0) ** 2).sum())
 
-    def objective(sim_flat, xa):
-        return float(((sim_flat - y) ** 2).sum() / sigma_noise**2 + (((xa - mu0[cols]) / sd0) ** 2).sum())
-
-    xa = mu0[cols].copy()
-    sim = replayer.simulate(full(xa)[None])[group][0].reshape(-1)
-    f = objective(sim, xa)
+    x = mu0.copy()
+    sim = replayer.simulate(x[None])[group][0].reshape(-1)
+    f = objective(sim, x)
     history = [f]
     H = np.diag(1.0 / sd0**2)
     for _ in range(iters):
-        J = jacobian(replayer, full(xa), 0.5 * sd_init, group, cols=cols)  # wide steps average contact chatter
+        J = jacobian(replayer, x, 0.5 * sd_init, group)  # wide steps average contact chatter
         Jw = J / sigma_noise
         H = Jw.T @ Jw + np.diag(1.0 / sd0**2)
-        g = Jw.T @ ((sim - y) / sigma_noise) + (xa - mu0[cols]) / sd0**2
+        g = Jw.T @ ((sim - y) / sigma_noise) + (x - mu0) / sd0**2
         D = np.diag(np.diag(H))
-        cands = np.array([np.clip(xa - np.linalg.solve(H + lam * D, g), lo, hi) for lam in LAMBDAS])
-        sims = replayer.simulate(np.array([full(c) for c in cands]))[group].reshape(len(cands), -1)
+        cands = np.array([np.clip(x - np.linalg.solve(H + lam * D, g), lo, hi) for lam in LAMBDAS])
+        sims = replayer.simulate(cands)[group].reshape(len(cands), -1)
         fs = [objective(s_, c) for s_, c in zip(sims, cands)]
         k = int(np.argmin(fs))
         if fs[k] >= f:
             break
-        xa, f, sim = cands[k], fs[k], sims[k]
+        x, f, sim = cands[k], fs[k], sims[k]
         history.append(f)
-    cov = np.diag(sd_init**2)
-    cov[np.ix_(cols, cols)] = np.linalg.inv(H)
-    return full(xa), cov, history
+    return x, np.linalg.inv(H), history
 
 
 def smooth_elements(replayer: Replayer, x: np.ndarray, sd: np.ndarray, group: str = "tau",

@@ -23,27 +23,26 @@ def noise_floor(tau_real: np.ndarray) -> float:
     return float(np.sqrt((dev**2).sum() / ((N - 1) * dev[0].size)))
 
 
-def jacobian(replayer: Replayer, x: np.ndarray, step: np.ndarray, group: str = "tau",
-             cols: np.ndarray | None = None) -> np.ndarray:
-    """d signal / d x[cols], shape (T*C, len(cols)), by central differences with per-element `step`."""
-    cols = np.arange(len(x)) if cols is None else np.asarray(cols)
+def jacobian(replayer: Replayer, x: np.ndarray, step: np.ndarray, group: str = "tau") -> np.ndarray:
+    """d signal / d x, shape (T*C, p), by central differences with per-element `step`."""
+    p = len(x)
     lo, hi = replayer.spec.bounds()
-    X = np.repeat(x[None], 2 * len(cols), 0)
-    h = np.empty(len(cols))
-    for i, j in enumerate(cols):
+    X = np.repeat(x[None], 2 * p, 0)
+    h = np.empty(p)
+    for j in range(p):
         up, dn = min(x[j] + step[j], hi[j]), max(x[j] - step[j], lo[j])
-        X[2 * i, j], X[2 * i + 1, j] = up, dn
-        h[i] = up - dn
+        X[2 * j, j], X[2 * j + 1, j] = up, dn
+        h[j] = up - dn
     sig = replayer.simulate(X)[group]
     D = (sig[0::2] - sig[1::2]) / h[:, None, None]
-    return D.reshape(len(cols), -1).T
+    return D.reshape(p, -1).T
 
 
 def identifiability(spec: ModelSpec, replayer: Replayer, x: np.ndarray, sigma_noise: float,
                     shrink: float = 0.25) -> dict:
     """Per free element: torque sensitivity, prior and posterior std, and whether it is identified."""
     sd0 = spec.std()
-    J = jacobian(replayer, x, 0.2 * sd0)
+    J = jacobian(replayer, x, 0.5 * sd0)  # the step the least-squares fit uses
     info = J.T @ J / sigma_noise**2
     post = np.linalg.inv(info + np.diag(1.0 / sd0**2))
     post_sd = np.sqrt(np.diag(post))
