@@ -15,11 +15,11 @@ def table_5_1(init: ModelSpec, identified: dict[str, ModelSpec], truth: dict[str
         head.append("hidden (door)")
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for k, n in enumerate(names):
-        row = [n, units[n], f"{init.mean()[k]:.4g}", f"{init.std()[k]:.4g}"]
+        row = [n, units[n], f"{init.mean()[k]:.5g}", f"{init.std()[k]:.4g}"]
         for spec in identified.values():
-            row += [f"{spec.mean()[k]:.4g}", f"{spec.std()[k]:.3g}"]
+            row += [f"{spec.mean()[k]:.5g}", f"{spec.std()[k]:.3g}"]
         if truth:
-            row.append(f"{truth[n]:.4g}")
+            row.append(f"{truth[n]:.5g}")
         lines.append("| " + " | ".join(row) + " |")
     note = ("\nSigma values are standard deviations. `hidden` is the stand-in reality's value "
             "(thesis Tab. 5.1, door without spring, mu_opt).\n")

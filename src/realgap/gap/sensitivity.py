@@ -2,8 +2,11 @@
 
 For each free element j the simulated torque's derivative J_j is taken by central differences
 (all 2p variants are one rollout call). With measurement noise s, the Fisher information is
-J^T J / s^2; combined with the prior N(mu_init, Sigma_init) it gives a posterior spread. An element
-counts as identified when the data shrink its spread below `shrink` of the prior.
+J^T J / s^2; combined with a weak prior (Sigma_init widened by `prior_scale`, as in the
+least-squares fit) it gives a posterior spread. An element
+counts as identified when that spread is below `shrink` of its scale: the larger of its prior
+spread and how far the estimate moved from mu_init (so a narrow, wrong prior, e.g. no spring
+where there are two, does not hide a well-measured parameter).
 """
 
 from __future__ import annotations
@@ -39,12 +42,13 @@ def jacobian(replayer: Replayer, x: np.ndarray, step: np.ndarray, group: str = "
 
 
 def identifiability(spec: ModelSpec, replayer: Replayer, x: np.ndarray, sigma_noise: float,
-                    shrink: float = 0.25) -> dict:
+                    shrink: float = 0.25, prior_scale: float = 10.0) -> dict:
     """Per free element: torque sensitivity, prior and posterior std, and whether it is identified."""
     sd0 = spec.std()
     J = jacobian(replayer, x, 0.5 * sd0)  # the step the least-squares fit uses
     info = J.T @ J / sigma_noise**2
-    post = np.linalg.inv(info + np.diag(1.0 / sd0**2))
+    # the weak prior of the least-squares fit: what the data alone pin down
+    post = np.linalg.inv(info + np.diag(1.0 / (prior_scale * sd0) ** 2))
     post_sd = np.sqrt(np.diag(post))
     # RMS torque change [N·m] for a one-prior-sigma change of the element
     sens = np.sqrt((J**2).mean(axis=0)) * sd0
@@ -55,5 +59,6 @@ def identifiability(spec: ModelSpec, replayer: Replayer, x: np.ndarray, sigma_no
         "prior_sigma": dict(zip(names, sd0.tolist())),
         "posterior_sigma": dict(zip(names, post_sd.tolist())),
         # stick-slip parameters are not identified by a local sensitivity, however large
-        "identified": [e.name for e, a, b in zip(spec.free, post_sd, sd0) if a < shrink * b and e.smooth],
+        "identified": [e.name for e, a, b in zip(spec.free, post_sd, np.maximum(sd0, np.abs(x - spec.mean())))
+                       if a < shrink * b and e.smooth],
     }
