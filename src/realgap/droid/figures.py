@@ -22,8 +22,12 @@ def torque_overlay(t, real, before, after, joint: int, path):
     return fig
 
 
-def mu_sigma_trace(trace: list[dict], names: list[str], show: list[str], path):
-    """Fig. 5.5b: mean and +-sigma band of selected parameters per CMA-ES iteration."""
+def mu_sigma_trace(trace: list[dict], names: list[str], show: list[str], path, final=None, truth=None):
+    """Fig. 5.5b: mean and +-sigma band of selected parameters per CMA-ES iteration.
+
+    Iteration 0 follows the least-squares warm start; `final` (mu of Phi*) and `truth` (the
+    stand-in's hidden value) are drawn as horizontal lines when given.
+    """
     it = np.array([r["iteration"] for r in trace])
     fig, axes = plt.subplots(1, len(show), figsize=(3.4 * len(show), 3), squeeze=False)
     for ax, name in zip(axes[0], show):
@@ -31,8 +35,13 @@ def mu_sigma_trace(trace: list[dict], names: list[str], show: list[str], path):
         mu = np.array([r["mu"][k] for r in trace])
         sd = np.array([r["sigma"][k] for r in trace])
         ax.plot(it, mu, color="tab:red")
-        ax.fill_between(it, mu - sd, mu + sd, color="tab:red", alpha=0.25)
+        ax.fill_between(it, mu - sd, mu + sd, color="tab:red", alpha=0.25, label="CMA-ES mu ± sigma")
+        if final is not None:
+            ax.axhline(final[k], color="tab:red", ls="--", lw=1, label="Phi* mean")
+        if truth is not None:
+            ax.axhline(truth[k], color="k", ls=":", lw=1, label="hidden value")
         ax.set(title=name, xlabel="iteration")
+    axes[0][0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     return fig

@@ -170,7 +170,8 @@ def stage_evaluate(p: dict, meas_dir: Path, models_dir: Path, reports_dir: Path)
                  "sigma": [r[f"sigma:{n}"] for n in names]} for _, r in main.iterrows()]
         show = [n for n in ("hinge_friction.frictionloss", "hinge_damping.damping", "joint_damping.damping[joint1]") if n in names]
         for fig, fname in (
-            (figures.mu_sigma_trace(recs, names, show, fig_dir / "fig5_5b_mu_sigma.png"), "fig5_5b_mu_sigma.png"),
+            (figures.mu_sigma_trace(recs, names, show, fig_dir / "fig5_5b_mu_sigma.png", phis[variants[0]].mean(),
+                                    [truth[variants[0]][n] for n in names]), "fig5_5b_mu_sigma.png"),
             (figures.cost_trace({d: [{"iteration": int(r.iteration), "cost_mean": r.cost_mean} for _, r in g.iterrows()]
                                  for d, g in trace.groupby("dataset", sort=False)}, fig_dir / "fig5_5c_cost.png"), "fig5_5c_cost.png"),
             (figures.pose_distributions(names, a.mean(), a.std(), b.mean(), b.std(), fig_dir / "fig5_4_poses.png"), "fig5_4_poses.png"),
