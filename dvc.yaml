@@ -4,6 +4,7 @@ stages:
     cmd: python stages/droid_demo.py
     deps:
       - stages/droid_demo.py
+      - src/realgap/droid/pipeline.py
       - src/realgap/sim
     params:
       - droid.demo
@@ -13,7 +14,9 @@ stages:
     cmd: python stages/droid_measure.py
     deps:
       - stages/droid_measure.py
+      - src/realgap/droid/pipeline.py
       - src/realgap/gap/reality.py
+      - src/realgap/measurements
       - src/realgap/sim
       - data/droid/demo
     params:
@@ -25,7 +28,9 @@ stages:
     cmd: python stages/droid_identify.py
     deps:
       - stages/droid_identify.py
+      - src/realgap/droid/pipeline.py
       - src/realgap/gap
+      - src/realgap/measurements
       - src/realgap/effects
       - src/realgap/sim
       - data/droid/measurements

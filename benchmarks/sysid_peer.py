@@ -55,7 +55,7 @@ def _set(spec: mujoco.MjSpec, effect: str, param: str, label: str | None, v: flo
     elif effect == "finger_friction":
         spec.geom(f"pad_{label}").friction[{"sliding": 0, "torsional": 1}[param]] = v
     else:
-        raise NotImplementedError(f"no MjSpec mapping for {effect}.{param}")
+        raise KeyError(f"sysid peer: no MjSpec mapping for {effect}.{param}; add one to _set")
 
 
 def _label(name: str) -> str | None:

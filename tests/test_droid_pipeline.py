@@ -54,3 +54,10 @@ def test_pipeline_tiny_profile(tiny, monkeypatch):
     stages = set(runs["tags.stage"])
     assert {"droid-demo", "droid-measure", "droid-identify", "droid-evaluate"} <= stages
     assert "metrics.cost_final" in runs and runs["metrics.cost_final"].notna().any()
+
+
+def test_unknown_identify_setting_is_refused(droid_params):
+    p = copy.deepcopy(droid_params)
+    p["identify"]["popsze"] = 3
+    with pytest.raises(ValueError, match="field 'droid.identify.popsze': unknown"):
+        pipeline.identify_config(p)

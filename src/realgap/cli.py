@@ -142,17 +142,16 @@ def spec(task: str = typer.Option("door", help="task: door or arm"),
     """Print or write the droid pipeline's default model spec for a task."""
     import yaml
 
-    from realgap.gap.spec import ModelSpec
     from realgap.tracking import project_root
 
     if task != "door":
         _fail(f"no default spec for task {task!r} yet; expected door")
-    s = _load_spec(str(project_root() / "params.yaml") + ":droid.model") if (project_root() / "params.yaml").exists() \
-        else None
-    if s is None:
-        _fail("params.yaml not found")
+    params = project_root() / "params.yaml"
+    if not params.exists():
+        _fail(f"{params}: not found; run from a realgap project")
+    s = _load_spec(f"{params}:droid.model")
     if out:
-        ModelSpec.save(s, out)
+        s.save(out)
         typer.echo(f"wrote {out}")
     else:
         yaml.safe_dump(s.to_dict(), sys.stdout, sort_keys=False)

@@ -11,7 +11,6 @@ import hashlib
 import json
 import os
 import subprocess
-import tempfile
 from pathlib import Path
 
 MARKERS = ("dvc.yaml", "params.yaml", "pyproject.toml")
@@ -115,7 +114,3 @@ def _flatten(d: dict, prefix: str = "") -> dict:
         else:
             out[key] = v
     return out
-
-
-def artifact_dir() -> Path:
-    return Path(tempfile.mkdtemp(prefix="realgap-"))

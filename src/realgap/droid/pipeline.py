@@ -69,9 +69,12 @@ def stage_measure(p: dict, demo_dir: Path, out_dir: Path) -> dict[str, Path]:
 
 
 def identify_config(p: dict) -> IdentifyConfig:
-    ip = p["identify"]
-    keys = IdentifyConfig.__dataclass_fields__
-    return IdentifyConfig(**{k: v for k, v in ip.items() if k in keys}, seed=p["seed"])
+    ip = dict(p["identify"])
+    unknown = sorted(set(ip) - set(IdentifyConfig.__dataclass_fields__) - {"seed"})
+    if unknown:
+        raise ValueError(f"params.yaml: field 'droid.identify.{unknown[0]}': unknown; expected one of "
+                         f"{', '.join(k for k in IdentifyConfig.__dataclass_fields__ if k != 'seed')}")
+    return IdentifyConfig(**ip, seed=p["seed"])
 
 
 def stage_identify(p: dict, meas_dir: Path, models_dir: Path, reports_dir: Path, progress: bool = True) -> dict:
