@@ -65,18 +65,20 @@ def measure(out: Path = typer.Option(..., help="measurements file to write (.par
             start_pose: str = typer.Option("a", help="start pose of the scripted demo when --demo is not given"),
             trials: int = typer.Option(10, min=1, help="N repetitions of the demonstration"),
             noise_tau: float = typer.Option(0.05, min=0.0, help="torque sensor noise std [N·m]"),
+            effect: list[str] = typer.Option([], "--effect", help="hidden effect NAME=VALUE or NAME.PARAM=VALUE (repeatable)"),
             seed: int = typer.Option(0),
             as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
-    """Replay the demonstration in the reality stand-in (hidden parameters + noise)."""
+    """Replay the demonstration in the reality stand-in (hidden parameters, hidden effects, noise)."""
     from realgap.gap.reality import Noise, Reality, reality_spec
+    from realgap.gap.spec import SpecError, with_values
     from realgap.measurements import write_measurements
     from realgap.sim.demo import DemoConfig, load_command, make_demo
 
     try:
-        spec = reality_spec(variant)
+        spec = with_values(reality_spec(variant), effect)
         cmd = load_command(demo_file) if demo_file else make_demo(DemoConfig(start_pose=start_pose))
-    except ValueError as exc:
-        _fail(str(exc))
+    except (ValueError, KeyError, SpecError) as exc:
+        _fail(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc))
     m = Reality(spec, Noise(tau=noise_tau), seed=seed).measure(cmd, n_trials=trials)
     write_measurements(m, out)
     angle = float(m.array("door_angle")[:, -1, 0].mean() * 57.29578)
@@ -139,22 +141,97 @@ def compare(data: Path = typer.Option(..., help="measurements file"),
 @app.command()
 def spec(task: str = typer.Option("door", help="task: door or arm"),
          out: Optional[Path] = typer.Option(None, help="write here instead of printing")):
-    """Print or write the droid pipeline's default model spec for a task."""
+    """Print or write the task's plain model spec: the starting point of the gap loop."""
     import yaml
 
-    from realgap.tracking import project_root
+    from realgap.gap.spec import SpecError, plain_spec
 
-    if task != "door":
-        _fail(f"no default spec for task {task!r} yet; expected door")
-    params = project_root() / "params.yaml"
-    if not params.exists():
-        _fail(f"{params}: not found; run from a realgap project")
-    s = _load_spec(f"{params}:droid.model")
+    try:
+        s = plain_spec(task)
+    except SpecError as exc:
+        _fail(str(exc))
     if out:
         s.save(out)
         typer.echo(f"wrote {out}")
     else:
         yaml.safe_dump(s.to_dict(), sys.stdout, sort_keys=False)
+
+
+effects_app = typer.Typer(no_args_is_help=True, help="The effect catalogue; switch effects on and off in a spec.")
+app.add_typer(effects_app, name="effects")
+
+
+@effects_app.command("list")
+def effects_list(task: Optional[str] = typer.Option(None, help="only effects for this task"),
+                 as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """Every catalogued effect: physics, parameters with units, nominal values and bounds."""
+    from realgap.effects import CATALOGUE
+
+    rows = [{"name": e.name, "kind": e.kind, "physics": e.physics, "tasks": list(e.tasks),
+             "enters": "MjModel fields (physics)" if e.kind == "physics" else "recorded signals (sensor)",
+             "params": [{"name": p.name, "unit": p.unit, "nominal": list(p.nominal), "bounds": [p.lower, p.upper],
+                         "size": p.size} for p in e.params]}
+            for e in CATALOGUE.values() if task is None or task in e.tasks]
+    if as_json:
+        typer.echo(json.dumps(rows, indent=2))
+        return
+    for r in rows:
+        typer.echo(f"{r['name']:16s} {r['kind']:8s} {r['physics']}")
+        for p in r["params"]:
+            nom = p["nominal"][0] if len(set(p["nominal"])) == 1 else p["nominal"]
+            per = f" x{p['size']}" if p["size"] > 1 else ""
+            typer.echo(f"{'':26s}{p['name']}{per} [{p['unit']}] nominal {nom}, bounds {p['bounds']}")
+
+
+def _edit_spec(model: str, edit) -> str:
+    """Apply `edit` to the spec at FILE or FILE:section; write back only if it succeeds."""
+    from realgap.gap.spec import SpecError
+    from realgap.io import atomic_write_text
+
+    path, _, key = model.partition(":")
+    spec = _load_spec(model)
+    try:
+        new = edit(spec)
+    except SpecError as exc:
+        _fail(str(exc))
+    if not key:
+        new.save(path)
+        return path
+    import io
+
+    from ruamel.yaml import YAML
+
+    yml = YAML()  # round-trip: keeps the comments and order of params.yaml
+    doc = yml.load(Path(path).read_text())
+    node = doc
+    parts = key.split(".")
+    for part in parts[:-1]:
+        node = node[part]
+    node[parts[-1]] = new.to_dict()
+    buf = io.StringIO()
+    yml.dump(doc, buf)
+    atomic_write_text(path, buf.getvalue())
+    return f"{path}:{key}"
+
+
+@effects_app.command("add")
+def effects_add(name: str = typer.Argument(..., help="effect name (see `realgap effects list`)"),
+                model: str = typer.Option(DEFAULT_MODEL, help="spec to edit: FILE or FILE:dotted.key")):
+    """Switch an effect on in a model spec, so the next identification fits it."""
+    from realgap.gap.spec import add_effect
+
+    where = _edit_spec(model, lambda s: add_effect(s, name))
+    typer.echo(f"added {name} to {where}")
+
+
+@effects_app.command("remove")
+def effects_remove(name: str = typer.Argument(..., help="effect name"),
+                   model: str = typer.Option(DEFAULT_MODEL, help="spec to edit: FILE or FILE:dotted.key")):
+    """Switch an effect off in a model spec."""
+    from realgap.gap.spec import remove_effect
+
+    where = _edit_spec(model, lambda s: remove_effect(s, name))
+    typer.echo(f"removed {name} from {where}")
 
 
 if __name__ == "__main__":

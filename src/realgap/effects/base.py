@@ -24,6 +24,7 @@ class Param:
     # stick they move the torques only through MuJoCo's soft-contact regularisation, so a
     # gradient-based fit must not chase them.
     smooth: bool = True
+    spread: float = 0.0  # prior std given when `effects add` frees the parameter (0: added fixed)
 
     def __post_init__(self):
         if len(self.nominal) != self.size:

@@ -299,3 +299,84 @@ def _plain(obj):
     if isinstance(obj, np.generic):
         return obj.item()
     return obj
+
+
+# The model a user starts from (`realgap spec --task T`): the plain scene with the parameters one
+# would identify first; every other effect is off until the gap loop adds it.
+PLAIN = {
+    "door": {
+        "door_mass": {"mass": {"mean": 1.144, "std": 0.5}},
+        "knob_mass": {"mass": {"mean": 0.199, "std": 0.1}},
+        "hinge_damping": {"damping": {"mean": 2.0, "std": 1.0}},
+        "joint_damping": {"damping": {"mean": [100.0] * 5 + [10.0, 0.4], "std": [2.0] * 5 + [1.0, 0.2]}},
+    },
+    "arm": {},  # the arm with its published inertial parameters and nothing else
+}
+
+
+def plain_spec(task: str) -> ModelSpec:
+    if task not in PLAIN:
+        raise SpecError("<default>", "task", f"unknown task {task!r}; expected one of {', '.join(PLAIN)}")
+    return ModelSpec(task, copy.deepcopy(PLAIN[task]), source=f"plain:{task}")
+
+
+def add_effect(spec: ModelSpec, name: str) -> ModelSpec:
+    """The spec with effect `name` switched on: parameters with a catalogue spread are free at
+    their nominal value, the others fixed there."""
+    try:
+        eff = get_effect(name)
+    except KeyError as exc:
+        raise SpecError(spec.source, f"effects.{name}", exc.args[0]) from None
+    if name in spec.effects:
+        raise SpecError(spec.source, f"effects.{name}", "effect already present; remove it first to reset it")
+    if spec.task not in eff.tasks:
+        raise SpecError(spec.source, f"effects.{name}",
+                        f"effect is for task(s) {', '.join(eff.tasks)}, not {spec.task!r}")
+    entry = {}
+    for p in eff.params:
+        val = list(p.nominal) if p.size > 1 else p.nominal[0]
+        entry[p.name] = {"mean": val, "std": p.spread} if p.spread > 0 else {"value": val}
+    effects = {**copy.deepcopy(spec.effects), name: entry}
+    return ModelSpec(spec.task, effects, source=spec.source)
+
+
+def remove_effect(spec: ModelSpec, name: str) -> ModelSpec:
+    if name not in spec.effects:
+        present = ", ".join(spec.effects) or "none"
+        raise SpecError(spec.source, f"effects.{name}", f"effect not in the spec (present: {present})")
+    effects = {k: copy.deepcopy(v) for k, v in spec.effects.items() if k != name}
+    return ModelSpec(spec.task, effects, source=spec.source)
+
+
+def parse_assignment(text: str) -> tuple[str, str | None, list[float]]:
+    """`NAME=VALUE` (one-parameter effect) or `NAME.PARAM=VALUE`; VALUE is a number or a
+    comma-separated list."""
+    key, sep, val = text.partition("=")
+    if not sep:
+        raise ValueError(f"--effect {text!r}: expected NAME=VALUE or NAME.PARAM=VALUE")
+    name, _, param = key.strip().partition(".")
+    try:
+        values = [float(v) for v in val.split(",")]
+    except ValueError:
+        raise ValueError(f"--effect {text!r}: value {val!r} is not a number or a list of numbers") from None
+    eff = get_effect(name)
+    if not param:
+        if len(eff.params) != 1:
+            raise ValueError(f"--effect {text!r}: {name} has parameters {', '.join(p.name for p in eff.params)}; "
+                             f"write {name}.PARAM=VALUE")
+        param = eff.params[0].name
+    eff.param(param)
+    return name, param, values
+
+
+def with_values(spec: ModelSpec, assignments: list[str]) -> ModelSpec:
+    """The spec with fixed values set from `--effect` assignments (effects switched on as needed)."""
+    effects = copy.deepcopy(spec.effects)
+    for text in assignments:
+        name, param, values = parse_assignment(text)
+        p = get_effect(name).param(param)
+        if len(values) not in (1, p.size):
+            raise ValueError(f"--effect {text!r}: expected 1 or {p.size} values for {name}.{param}")
+        v = values * p.size if len(values) == 1 else values
+        effects.setdefault(name, {})[param] = {"value": v if p.size > 1 else v[0]}
+    return ModelSpec(spec.task, effects, source=spec.source)

@@ -78,6 +78,10 @@
                       <inertial mass="0.73" pos="-0.01 0 0.03" diaginertia="0.001 0.0025 0.0017"/>
                       <geom type="box" size="0.02 0.1 0.03" pos="0 0 0.03"/>
                       <site name="grip" pos="0 0 0.1034" size="0.005" rgba="1 0 0 1"/>
+                      <!-- carries the `payload` effect: a point mass on the hand, ~0 unless set -->
+                      <body name="payload" pos="0 0 0.06">
+                        <inertial mass="1e-6" pos="0 0 0" diaginertia="1e-12 1e-12 1e-12"/>
+                      </body>
                       <body name="left_finger" pos="0 0 0.0584">
                         <inertial mass="0.015" pos="0 0 0.02" diaginertia="2.375e-06 2.375e-06 7.5e-07"/>
                         <joint name="finger_left" class="finger"/>
