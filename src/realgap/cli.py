@@ -139,6 +139,28 @@ def compare(data: Path = typer.Option(..., help="measurements file"),
 
 
 @app.command()
+def diagnose(data: Path = typer.Option(..., help="measurements file"),
+             model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
+             top: int = typer.Option(3, min=1, help="candidates refitted nonlinearly"),
+             as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """Which catalogued effect is missing: ranked by the share of the squared error it removes."""
+    from realgap.gap.diagnose import diagnose as run_diagnose
+
+    spec = _load_spec(model)
+    m = _load_data(data, task=spec.task)
+    if m.task != spec.task:
+        _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
+    d = run_diagnose(spec, m, top=top)
+    lines = [f"verdict: {d['verdict']}: {d['explanation']}",
+             f"RMSE {d['rmse']:.4f} N·m, noise floor {d['noise_floor']:.4f} N·m", "ranking (share of squared error removed):"]
+    for e in d["ranking"][:8]:
+        fitted = ", ".join(f"{k.split('.', 1)[1]}={v:.4g}±{e['uncertainty'][k]:.2g}" for k, v in list(e["fitted"].items())[:4])
+        tie = f"  [ties: {', '.join(e['ties'])}; {e['tell_apart'][0]}]" if e.get("ties") else ""
+        lines.append(f"  {e['effect']:20s} {e['predicted_reduction']:6.1%} ({e['method']}) {fitted}{tie}")
+    _emit(d, as_json, "\n".join(lines))
+
+
+@app.command()
 def spec(task: str = typer.Option("door", help="task: door or arm"),
          out: Optional[Path] = typer.Option(None, help="write here instead of printing")):
     """Print or write the task's plain model spec: the starting point of the gap loop."""

@@ -29,11 +29,21 @@ _NO_SPRING = {
 SPRING_STIFFNESS = 1.0  # N·m/rad added by each door-closer spring (thesis Fig. 5.2d variants)
 
 
+PLAIN_EFFECTS = ("door_mass", "knob_mass", "hinge_damping", "joint_damping")
+
+
 def reality_spec(variant: str = "door") -> ModelSpec:
-    """Hidden model of a reality variant: `door`, `door_1spring`, `door_2spring`."""
+    """Hidden model of a reality variant.
+
+    `door`, `door_1spring`, `door_2spring`: every Tab. 5.1 parameter hidden (Fig. 5.2d variants).
+    `plain`: only the plain model's parameters hidden, every other effect off: the base to which
+    `measure --effect` adds hidden effects for the gap loop.
+    """
     springs = {"door": 0, "door_1spring": 1, "door_2spring": 2}
+    if variant == "plain":
+        return ModelSpec("door", {k: dict(_NO_SPRING[k]) for k in PLAIN_EFFECTS}, source="reality:plain")
     if variant not in springs:
-        raise ValueError(f"unknown reality variant {variant!r}; expected one of {', '.join(springs)}")
+        raise ValueError(f"unknown reality variant {variant!r}; expected one of plain, {', '.join(springs)}")
     effects = {k: {p: dict(v) for p, v in params.items()} for k, params in _NO_SPRING.items()}
     effects["hinge_spring"]["stiffness"] = {"value": 0.002 + SPRING_STIFFNESS * springs[variant]}
     return ModelSpec("door", effects, source=f"reality:{variant}")
