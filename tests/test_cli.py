@@ -23,6 +23,10 @@ def test_compare_json(data, tmp_path):
     out = json.loads(r.output)
     assert set(out["rmse_per_channel"]) == {f"tau{i}" for i in range(1, 8)}
     assert out["rmse"] > 0.1  # Phi_init is far from the hidden reality
+    seg = out["worst_segments"]
+    assert len(seg) == 3 and all(s["text"].startswith("tau") and "door angle" in s["text"] for s in seg)
+    assert seg[0]["rms"] >= seg[-1]["rms"]
+    assert set(out["residual_correlation"]["tau1"]) >= {"position", "velocity", "sign of velocity", "acceleration"}
 
 
 def test_identify_json_small_spec(data, tmp_path):

@@ -135,6 +135,10 @@ def compare(data: Path = typer.Option(..., help="measurements file"),
     r = run_compare(spec, m)
     text = f"RMSE {r['rmse']:.4f} N·m over {r['trials']} trials\n" + "\n".join(
         f"  {k}: {v:.4f} N·m (NRMSE {r['nrmse_per_channel'][k]:.3f})" for k, v in r["rmse_per_channel"].items())
+    text += "\nworst segments:\n" + "\n".join(f"  {s['text']}" for s in r["worst_segments"])
+    j = max(r["rmse_per_channel"], key=r["rmse_per_channel"].get)
+    c = r["residual_correlation"][j]
+    text += f"\nresidual of {j} correlates with: " + ", ".join(f"{k} {v:+.2f}" for k, v in c.items())
     _emit(r, as_json, text)
 
 
