@@ -59,3 +59,18 @@ def test_bad_inputs_exit_with_clear_message(data, tmp_path):
     bad.write_text("task: door\neffects:\n  hinge_sprong: {}\n")
     r = runner.invoke(app, ["compare", "--data", str(data), "--model", str(bad)])
     assert r.exit_code == 2 and "field 'effects.hinge_sprong'" in r.output
+
+
+def test_history_records_each_revision(data, tmp_path, monkeypatch):
+    monkeypatch.setenv("REALGAP_MLFLOW", "1")
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{tmp_path / 'm.db'}")
+    spec = tmp_path / "M.yaml"
+    assert runner.invoke(app, ["spec", "--task", "door", "--out", str(spec)]).exit_code == 0
+    assert runner.invoke(app, ["compare", "--data", str(data), "--model", str(spec)]).exit_code == 0
+    assert runner.invoke(app, ["effects", "add", "hinge_friction", "--model", str(spec)]).exit_code == 0
+    assert runner.invoke(app, ["compare", "--data", str(data), "--model", str(spec)]).exit_code == 0
+    r = runner.invoke(app, ["history", "--json"])
+    assert r.exit_code == 0, r.output
+    revs = json.loads(r.output[r.output.index("["):])
+    assert [("hinge_friction" in x["effects"]) for x in revs] == [False, True]
+    assert all(x["rmse"] > 0 for x in revs)

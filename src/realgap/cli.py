@@ -39,6 +39,20 @@ def _load_data(path: Path, task: Optional[str] = None):
         _fail(str(exc))
 
 
+def _log_revision(spec, data: Path, m, command: str, extra: dict | None = None, rmse: float | None = None) -> None:
+    """Record this model revision and its error against the data (MLflow; see `realgap history`)."""
+    from realgap import tracking
+
+    if rmse is None:
+        from realgap.gap.compare import compare as run_compare
+
+        rmse = run_compare(spec, m)["rmse"]
+    try:
+        tracking.log_revision(spec, str(Path(data).resolve()), rmse, command, extra)
+    except Exception as exc:  # noqa: BLE001 - tracking must never lose the user's result
+        typer.echo(f"warning: could not log to MLflow ({exc})", err=True)
+
+
 def _emit(obj: dict, as_json: bool, text: str) -> None:
     typer.echo(json.dumps(obj, indent=2) if as_json else text)
 
@@ -113,6 +127,7 @@ def identify(data: Path = typer.Option(..., help="measurements file"),
     if out:
         res.spec.save(out)
     s = res.summary()
+    _log_revision(res.spec, data, m, "identify", {"cost_init": s["cost_init"], "cost_final": s["cost_final"]})
     lines = [f"cost {s['cost_init']:.4f} -> {s['cost_final']:.4f} N·m ({s['cost_reduction']:.0%} lower) "
              f"in {s['generations']} generations, {s['wall_time_s']:.1f} s; {s['stop_reason']}"]
     lines += [f"  {n:36s} {s['mu'][n]:11.4g} ± {s['sigma'][n]:.3g} {s['units'][n]}" for n in s["parameters"]]
@@ -133,6 +148,7 @@ def compare(data: Path = typer.Option(..., help="measurements file"),
     if m.task != spec.task:
         _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
     r = run_compare(spec, m)
+    _log_revision(spec, data, m, "compare", rmse=r["rmse"])
     text = f"RMSE {r['rmse']:.4f} N·m over {r['trials']} trials\n" + "\n".join(
         f"  {k}: {v:.4f} N·m (NRMSE {r['nrmse_per_channel'][k]:.3f})" for k, v in r["rmse_per_channel"].items())
     text += "\nworst segments:\n" + "\n".join(f"  {s['text']}" for s in r["worst_segments"])
@@ -155,6 +171,7 @@ def diagnose(data: Path = typer.Option(..., help="measurements file"),
     if m.task != spec.task:
         _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
     d = run_diagnose(spec, m, top=top)
+    _log_revision(spec, data, m, "diagnose", rmse=d["rmse"])
     lines = [f"verdict: {d['verdict']}: {d['explanation']}",
              f"RMSE {d['rmse']:.4f} N·m, noise floor {d['noise_floor']:.4f} N·m", "ranking (share of squared error removed):"]
     for e in d["ranking"][:8]:
@@ -162,6 +179,25 @@ def diagnose(data: Path = typer.Option(..., help="measurements file"),
         tie = f"  [ties: {', '.join(e['ties'])}; {e['tell_apart'][0]}]" if e.get("ties") else ""
         lines.append(f"  {e['effect']:20s} {e['predicted_reduction']:6.1%} ({e['method']}) {fitted}{tie}")
     _emit(d, as_json, "\n".join(lines))
+
+
+@app.command()
+def history(model: Optional[str] = typer.Option(None, help="only revisions of this spec (as given to --model)"),
+            as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """The error of every model revision, in order: watch it fall as effects are added."""
+    from realgap import tracking
+
+    revs = tracking.revisions(model)
+    if as_json:
+        typer.echo(json.dumps(revs, indent=2))
+        return
+    if not revs:
+        typer.echo(f"no model revisions recorded in {tracking.tracking_uri()}")
+        return
+    top = max(r["rmse"] for r in revs if r["rmse"] is not None)
+    for k, r in enumerate(revs):
+        bar = "#" * int(round(40 * r["rmse"] / top)) if top else ""
+        typer.echo(f"{k:3d} {r['time'][:19]} {r['command']:9s} rmse {r['rmse']:.4f} N·m {bar}  [{r['effects']}]")
 
 
 @app.command()

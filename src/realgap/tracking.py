@@ -114,3 +114,41 @@ def _flatten(d: dict, prefix: str = "") -> dict:
         else:
             out[key] = v
     return out
+
+
+GAP_EXPERIMENT = "gap-loop"
+
+
+def log_revision(spec, data: str, rmse: float, command: str, extra: dict | None = None) -> None:
+    """One MLflow run per model revision seen by compare/diagnose/identify: its effects and error."""
+    if not enabled():
+        return
+    import mlflow
+
+    mlflow.set_tracking_uri(tracking_uri())
+    mlflow.set_experiment(GAP_EXPERIMENT)
+    tags = {"pipeline": "gap", "stage": command, "git_commit": git_commit(), "model": spec.source,
+            "data": str(data), "effects": ",".join(sorted(spec.effects))}
+    with mlflow.start_run(run_name=f"{command}:{spec.source}", tags=tags):
+        mlflow.log_metric("rmse", float(rmse))
+        for k, v in (extra or {}).items():
+            mlflow.log_metric(k, float(v))
+        mlflow.log_dict(spec.to_dict(), "model_spec.yaml")
+
+
+def revisions(model: str | None = None) -> list[dict]:
+    """Model revisions in time order: when, command, effects, rmse (optionally for one model)."""
+    import mlflow
+
+    mlflow.set_tracking_uri(tracking_uri())
+    exp = mlflow.get_experiment_by_name(GAP_EXPERIMENT)
+    if exp is None:
+        return []
+    runs = mlflow.search_runs([exp.experiment_id], order_by=["attributes.start_time ASC"])
+    out = []
+    for _, r in runs.iterrows():
+        if model and r.get("tags.model") != model:
+            continue
+        out.append({"time": str(r["start_time"]), "command": r.get("tags.stage"), "model": r.get("tags.model"),
+                    "data": r.get("tags.data"), "effects": r.get("tags.effects") or "", "rmse": r.get("metrics.rmse")})
+    return out
