@@ -182,6 +182,29 @@ def diagnose(data: Path = typer.Option(..., help="measurements file"),
 
 
 @app.command()
+def report(data: Path = typer.Option(..., help="measurements file"),
+           model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
+           out: Path = typer.Option(Path("report.html"), help="HTML file to write"),
+           with_diagnosis: bool = typer.Option(True, "--diagnose/--no-diagnose", help="include the effect ranking")):
+    """A static HTML page: overlays, residual heat-map, effect ranking, error per model revision."""
+    from realgap import tracking
+    from realgap.gap.compare import compare as run_compare
+    from realgap.gap.diagnose import diagnose as run_diagnose
+    from realgap.gap.report import render
+    from realgap.io import atomic_write_text
+
+    spec = _load_spec(model)
+    m = _load_data(data, task=spec.task)
+    if m.task != spec.task:
+        _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
+    cmp = run_compare(spec, m)
+    diag = run_diagnose(spec, m) if with_diagnosis else None
+    revs = tracking.revisions(spec.source) if tracking.enabled() else []
+    atomic_write_text(out, render(spec, m, cmp, diag, revs, f"realgap report: {Path(data).name}"))
+    typer.echo(f"wrote {out}")
+
+
+@app.command()
 def history(model: Optional[str] = typer.Option(None, help="only revisions of this spec (as given to --model)"),
             as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
     """The error of every model revision, in order: watch it fall as effects are added."""

@@ -1,0 +1,99 @@
+"""One static HTML page per model vs measurements: overlays, residual heat-map, effect ranking,
+error per model revision. No server: figures are embedded PNGs."""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from realgap.sim.replay import Command, Replayer  # noqa: E402
+
+
+def _png(fig) -> str:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90)
+    plt.close(fig)
+    return base64.b64encode(buf.getvalue()).decode()
+
+
+def _overlay(t, real, sim):
+    fig, axes = plt.subplots(7, 1, figsize=(9, 11), sharex=True)
+    for j, ax in enumerate(axes):
+        ax.plot(t, real[:, j], color="k", lw=0.8, label="measured (mean of trials)")
+        ax.plot(t, sim[:, j], color="tab:red", lw=1.0, ls="--", label="model")
+        ax.set_ylabel(f"tau{j + 1}\n[N·m]", fontsize=8)
+    axes[0].legend(fontsize=7, loc="upper right")
+    axes[-1].set_xlabel("t [s]")
+    fig.tight_layout()
+    return fig
+
+
+def _heatmap(t, resid):
+    fig, ax = plt.subplots(figsize=(9, 2.8))
+    lim = float(np.abs(resid).max()) or 1.0
+    im = ax.imshow(resid.T, aspect="auto", cmap="RdBu_r", vmin=-lim, vmax=lim,
+                   extent=(t[0], t[-1], 7.5, 0.5), interpolation="nearest")
+    ax.set(xlabel="t [s]", ylabel="channel (tau)", yticks=range(1, 8), title="residual measured - model [N·m]")
+    fig.colorbar(im, ax=ax)
+    fig.tight_layout()
+    return fig
+
+
+def _ranking(ranking):
+    top = ranking[:10]
+    fig, ax = plt.subplots(figsize=(7, 0.35 * len(top) + 1))
+    ax.barh([e["effect"] for e in top][::-1], [100 * e["predicted_reduction"] for e in top][::-1], color="tab:blue")
+    ax.set(xlabel="share of squared error removed [%]", xlim=(0, 100), title="which effect is missing")
+    fig.tight_layout()
+    return fig
+
+
+def _revisions(revs):
+    fig, ax = plt.subplots(figsize=(7, 3))
+    ax.plot(range(len(revs)), [r["rmse"] for r in revs], "o-", color="tab:green")
+    ax.set(xlabel="model revision", ylabel="RMSE [N·m]", title="error per model revision")
+    ax.set_xticks(range(len(revs)))
+    fig.tight_layout()
+    return fig
+
+
+def render(spec, measurements, cmp: dict, diag: dict | None, revs: list[dict], title: str) -> str:
+    """The report page as an HTML string."""
+    rep = Replayer(spec, Command.from_measurements(measurements))
+    try:
+        sim = rep.simulate(spec.mean()[None])["tau"][0]
+    finally:
+        rep.close()
+    t = measurements.time()
+    real = measurements.array("tau").mean(axis=0)
+    esc = html.escape
+    parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>{esc(title)}</title>",
+             "<style>body{font-family:sans-serif;max-width:980px;margin:2em auto}table{border-collapse:collapse}"
+             "td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}img{max-width:100%}</style></head><body>",
+             f"<h1>{esc(title)}</h1>",
+             f"<p id='summary'>Model <code>{esc(spec.source)}</code> (effects: {esc(', '.join(spec.effects) or 'none')}) "
+             f"against {cmp['trials']} trials: RMSE <b id='rmse'>{cmp['rmse']:.4f}</b> N·m.</p>",
+             "<h2>Error per channel</h2><table id='channels'><tr><th>channel</th><th>RMSE [N·m]</th><th>NRMSE</th></tr>"]
+    for k, v in cmp["rmse_per_channel"].items():
+        parts.append(f"<tr><td>{k}</td><td>{v:.4f}</td><td>{cmp['nrmse_per_channel'][k]:.3f}</td></tr>")
+    parts.append("</table><h2>Where the model fails</h2><ul id='segments'>")
+    parts += [f"<li>{esc(s['text'])}</li>" for s in cmp["worst_segments"]]
+    parts.append("</ul>")
+    if diag:
+        parts.append(f"<h2>Diagnosis</h2><p id='verdict'><b>{esc(diag['verdict'])}</b>: {esc(diag['explanation'])}</p>")
+        parts.append(f"<img id='ranking' alt='effect ranking' src='data:image/png;base64,{_png(_ranking(diag['ranking']))}'>")
+    parts.append(f"<h2>Measured vs model</h2><img id='overlay' alt='overlays' src='data:image/png;base64,{_png(_overlay(t, real, sim))}'>")
+    parts.append(f"<h2>Residual</h2><img id='heatmap' alt='residual heat-map' "
+                 f"src='data:image/png;base64,{_png(_heatmap(t, real - sim))}'>")
+    if revs:
+        parts.append(f"<h2>Model revisions</h2><img id='revisions' alt='error per revision' "
+                     f"src='data:image/png;base64,{_png(_revisions(revs))}'>")
+    parts.append("</body></html>")
+    return "\n".join(parts)
