@@ -83,7 +83,8 @@ def main():
               f"({d['ranking'][0]['rmse_after'] / d['noise_floor']:.2f}x floor), verdict {d['verdict']}")
     if rows:
         print(f"\nhidden effect ranked first (or tied first): {first}/{len(rows)} = {first / len(rows):.0%} (target >= 90 %)")
-    write_json("hidden_effects", {"single": rows, "pairs": pairs})
+    # a partial run (--only) must not overwrite the record of the full suite
+    write_json("hidden_effects" if not args.only else "hidden_effects_partial", {"single": rows, "pairs": pairs})
 
 
 if __name__ == "__main__":
