@@ -53,6 +53,15 @@ def _log_revision(spec, data: Path, m, command: str, extra: dict | None = None, 
         typer.echo(f"warning: could not log to MLflow ({exc})", err=True)
 
 
+def _spec_and_data(model: str, data: Path):
+    """The spec and the measurements, refused together when they are for different tasks."""
+    spec = _load_spec(model)
+    m = _load_data(data, task=spec.task)
+    if m.task != spec.task:
+        _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
+    return spec, m
+
+
 def _emit(obj: dict, as_json: bool, text: str) -> None:
     typer.echo(json.dumps(obj, indent=2) if as_json else text)
 
@@ -112,10 +121,7 @@ def identify(data: Path = typer.Option(..., help="measurements file"),
     from realgap.gap.identify import IdentifyConfig
     from realgap.gap.identify import identify as run_identify
 
-    spec = _load_spec(model)
-    m = _load_data(data, task=spec.task)
-    if m.task != spec.task:
-        _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
+    spec, m = _spec_and_data(model, data)
     if not spec.free:
         if out:
             spec.save(out)
@@ -143,10 +149,7 @@ def compare(data: Path = typer.Option(..., help="measurements file"),
     """Current model vs measurements: torque RMSE per joint and overall."""
     from realgap.gap.compare import compare as run_compare
 
-    spec = _load_spec(model)
-    m = _load_data(data, task=spec.task)
-    if m.task != spec.task:
-        _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
+    spec, m = _spec_and_data(model, data)
     r = run_compare(spec, m)
     _log_revision(spec, data, m, "compare", rmse=r["rmse"])
     text = f"RMSE {r['rmse']:.4f} N·m over {r['trials']} trials\n" + "\n".join(
@@ -166,10 +169,7 @@ def diagnose(data: Path = typer.Option(..., help="measurements file"),
     """Which catalogued effect is missing: ranked by the share of the squared error it removes."""
     from realgap.gap.diagnose import diagnose as run_diagnose
 
-    spec = _load_spec(model)
-    m = _load_data(data, task=spec.task)
-    if m.task != spec.task:
-        _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
+    spec, m = _spec_and_data(model, data)
     d = run_diagnose(spec, m, top=top)
     _log_revision(spec, data, m, "diagnose", rmse=d["rmse"])
     lines = [f"verdict: {d['verdict']}: {d['explanation']}",
@@ -193,10 +193,7 @@ def report(data: Path = typer.Option(..., help="measurements file"),
     from realgap.gap.report import render
     from realgap.io import atomic_write_text
 
-    spec = _load_spec(model)
-    m = _load_data(data, task=spec.task)
-    if m.task != spec.task:
-        _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
+    spec, m = _spec_and_data(model, data)
     cmp = run_compare(spec, m)
     diag = run_diagnose(spec, m) if with_diagnosis else None
     revs = tracking.revisions(spec.source) if tracking.enabled() else []
