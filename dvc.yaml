@@ -50,6 +50,7 @@ stages:
     deps:
       - stages/droid_evaluate.py
       - src/realgap/droid
+      - src/realgap/gap
       - data/droid/measurements
       - models/droid
       - reports/droid/identify.json
@@ -59,6 +60,7 @@ stages:
     outs:
       - reports/droid/figures
       - reports/droid/table_5_1.md
+      - reports/droid/report.html
       - reports/droid/torque_before_after.csv:
           cache: true
     metrics:

@@ -43,7 +43,8 @@ def test_pipeline_tiny_profile(tiny, monkeypatch):
             assert abs(init[n] - truth[n]) < abs(spec0.mean()[k] - truth[n]), n
     # two springs: a stiffer hinge than none
     assert ev["stiffness_by_variant"]["door_2spring"] > ev["stiffness_by_variant"]["door"] + 0.5
-    for f in ("identify.json", "evaluate.json", "table_5_1.md", "torque_before_after.csv",
+    assert "id='verdict'" in (d["reports"] / "report.html").read_text()
+    for f in ("identify.json", "evaluate.json", "table_5_1.md", "torque_before_after.csv", "report.html",
               "figures/fig5_5a_torque.png", "figures/fig5_5c_cost.png", "figures/fig5_4_poses.png"):
         assert (d["reports"] / f).stat().st_size > 0, f
     # one MLflow run per stage execution, tagged with its stage

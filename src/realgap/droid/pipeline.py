@@ -15,9 +15,12 @@ import pandas as pd
 from realgap import tracking
 from realgap.droid import figures
 from realgap.droid.tables import table_5_1
+from realgap.gap.compare import compare
 from realgap.gap.cost import rmse_to_trials
+from realgap.gap.diagnose import diagnose
 from realgap.gap.identify import IdentifyConfig, identify
 from realgap.gap.reality import Noise, Reality, reality_spec
+from realgap.gap.report import render
 from realgap.gap.sensitivity import identifiability, noise_floor
 from realgap.gap.spec import ModelSpec
 from realgap.io import atomic_write_json, atomic_write_text
@@ -181,6 +184,13 @@ def stage_evaluate(p: dict, meas_dir: Path, models_dir: Path, reports_dir: Path)
         ):
             run.log_figure(fig, fname)
             figures.close(fig)
+        # the gap-loop page for this run: the identified model of the main dataset vs its measurements
+        m0 = read_measurements(meas_dir / f"{variants[0]}.parquet")
+        phi0 = phis[variants[0]]
+        revs = [{"rmse": out["datasets"][variants[0]]["rmse_init"]}, {"rmse": out["datasets"][variants[0]]["rmse_opt"]}]
+        page = render(phi0, m0, compare(phi0, m0), diagnose(phi0, m0), revs, f"droid: {variants[0]}, identified model")
+        atomic_write_text(reports_dir / "report.html", page)
+        run.log_artifact(reports_dir / "report.html")
         md = table_5_1(init, {v: phis[v] for v in variants}, truth[variants[0]])
         atomic_write_text(reports_dir / "table_5_1.md", md)
         run.log_artifact(reports_dir / "table_5_1.md")
