@@ -74,7 +74,7 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
         rep.close()
     elem_effect = [e.effect for e in aug.free]
     own = [i for i, e in enumerate(elem_effect) if e in spec.effects]
-    base_red, base_fit = _lsq_reduction(r, J[:, own])
+    _, base_fit = _lsq_reduction(r, J[:, own])
     gone = mse - cur["rmse_after"] ** 2  # removed by re-identification alone
     ranking, fits = [cur], {}
     # a linear fit also fits noise: no prediction goes below the noise floor
@@ -192,7 +192,9 @@ def _describe(resid: np.ndarray, m) -> str:
     tests = {
         "tied to the sign of velocity": corr(r, np.sign(dq[:, j])),
         "proportional to velocity": corr(r, dq[:, j]),
-        "periodic in position": max(abs(corr(r, np.sin(k * q[:, j]))) + 0 * corr(r, np.cos(k * q[:, j])) for k in (2, 4, 8)),
+        # any phase: the combined correlation with sin and cos of a harmonic of the joint angle
+        "periodic in position": max(np.hypot(corr(r, np.sin(k * q[:, j])), corr(r, np.cos(k * q[:, j])))
+                                    for k in (2, 4, 8, 16, 32)),
     }
     name, c = max(tests.items(), key=lambda kv: abs(kv[1]))
     return f"residual largest on tau{j + 1}, most {name} (correlation {c:+.2f})"
