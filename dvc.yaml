@@ -66,6 +66,55 @@ stages:
     metrics:
       - reports/droid/evaluate.json:
           cache: true
+  droid-train:
+    cmd: python stages/droid_train.py
+    deps:
+      - stages/droid_train.py
+      - src/realgap/droid/env.py
+      - src/realgap/droid/policy.py
+      - src/realgap/droid/transfer.py
+      - src/realgap/sim
+      - src/realgap/effects
+      - src/realgap/gap/spec.py
+      - models/droid
+    params:
+      - droid.seed
+      - droid.model
+      - droid.measure.noise
+      - droid.policy
+    outs:
+      - models/droid_policies
+      - reports/droid/learning_curves.csv:
+          cache: true
+      - reports/droid/train/learning_curves.png
+    metrics:
+      - reports/droid/train.json:
+          cache: true
+  droid-transfer:
+    cmd: python stages/droid_transfer.py
+    deps:
+      - stages/droid_transfer.py
+      - src/realgap/droid/env.py
+      - src/realgap/droid/policy.py
+      - src/realgap/droid/transfer.py
+      - src/realgap/droid/tables.py
+      - src/realgap/gap/reality.py
+      - models/droid
+      - models/droid_policies
+    params:
+      - droid.seed
+      - droid.measure.noise
+      - droid.policy
+    outs:
+      - reports/droid/table_5_2.md
+      - reports/droid/transfer/fig5_6_angles.png
+      - reports/droid/real_angles.csv:
+          cache: true
+    metrics:
+      - reports/droid/transfer.json:
+          cache: true
+      - reports/droid/generalisation.json:
+          cache: true
 
 plots:
   - reports/droid/torque_before_after.csv:
@@ -78,3 +127,8 @@ plots:
       title: "Fig. 5.5c: mean cost per CMA-ES iteration"
   - reports/droid/figures/fig5_5b_mu_sigma.png
   - reports/droid/figures/fig5_4_poses.png
+  - reports/droid/learning_curves.csv:
+      x: timesteps
+      y: success_rate
+      title: "PPO learning curves: training success rate"
+  - reports/droid/transfer/fig5_6_angles.png

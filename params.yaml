@@ -23,6 +23,21 @@ droid:
     floor_factor: 1.1
     penalty: 10.0            # c of Eq. 5.1
     nthread: 2
+  # Phase 3 (Tab. 5.2, Fig. 5.6, §5.3.4): PPO policies trained on Phi_init, mu_opt and Phi*.
+  policy:
+    workers: 2               # trainings in parallel (one process and one torch thread each)
+    eval_runs: 30            # per policy, in sim and in reality
+    reality: door            # the reality variant the policies are tested on
+    knob_shifts: [-0.05, -0.10, -0.15]   # m along the door's lever arm (§5.3.4), one Phi* policy each
+    knob_offset_noise: 0.002 # m, camera noise on the gripper-knob offset (other groups: measure.noise)
+    env: {substeps: 20, max_steps: 150, action_scale: 0.02, start_noise: 0.005}
+    ppo:
+      total_timesteps: 150000
+      n_envs: 4
+      n_steps: 256
+      batch_size: 64
+      n_epochs: 10
+      learning_rate: 0.001   # thesis: Adam, step size 1e-3; actor and critic 2x64 tanh
   # Model spec identified by the droid pipeline: the plain door model plus the rest of Tab. 5.1.
   # Free elements carry mean/std (Phi_init = Tab. 5.1 mu_init, Sigma_init as standard deviations).
   model:

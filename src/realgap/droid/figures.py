@@ -1,4 +1,4 @@
-"""Figures of the droid pipeline (thesis Fig. 5.4 and 5.5) as PNG files."""
+"""Figures of the droid pipeline (thesis Fig. 5.4, 5.5, 5.6 and learning curves) as PNG files."""
 
 from __future__ import annotations
 
@@ -82,6 +82,41 @@ def pose_distributions(names, mu_a, sd_a, mu_b, sd_b, path):
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     return fig
+
+
+def _save(fig, path):
+    if path is not None:
+        from pathlib import Path
+
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, dpi=110)
+    return fig
+
+
+def learning_curves(curves, path):
+    """PPO learning curves: success rate and return of recent training episodes per policy."""
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.2))
+    for name, g in curves.groupby("policy", sort=False):
+        axes[0].plot(g.timesteps, g.success_rate, label=name)
+        axes[1].plot(g.timesteps, g.return_mean, label=name)
+    axes[0].set(xlabel="timesteps", ylabel="success rate (door > 30°)", ylim=(-0.02, 1.02))
+    axes[1].set(xlabel="timesteps", ylabel="episode return")
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def angle_histograms(angles: dict[str, np.ndarray], path):
+    """Fig. 5.6: histogram of the maximal door angle over the reality runs, one panel per method."""
+    fig, axes = plt.subplots(1, len(angles), figsize=(3.4 * len(angles), 3), squeeze=False, sharey=True)
+    bins = np.arange(0, 105, 7.5)
+    for ax, (name, a) in zip(axes[0], angles.items()):
+        ax.hist(a, bins=bins, weights=np.full(len(a), 100.0 / max(len(a), 1)), color="tab:red", alpha=0.8)
+        ax.axvline(30, color="k", ls="--", lw=1)
+        ax.set(title=name, xlabel="max door angle [°]")
+    axes[0][0].set_ylabel("runs [%]")
+    fig.tight_layout()
+    return _save(fig, path)
 
 
 def close(fig):

@@ -58,8 +58,8 @@ def _minjerk(s: np.ndarray) -> np.ndarray:
 class _IK:
     """Damped least squares on the grip site's pose with a posture task in the null space."""
 
-    def __init__(self, posture):
-        self.m = load_model("door")
+    def __init__(self, posture, model: mujoco.MjModel | None = None):
+        self.m = load_model("door") if model is None else model
         self.d = mujoco.MjData(self.m)
         self.site = self.m.site("grip").id
         self.hinge = self.m.joint("door_hinge").qposadr[0]
@@ -103,6 +103,16 @@ class _IK:
             dq = Jpinv @ err + (np.eye(N_ARM) - Jpinv @ J) @ (gain * (self.posture - q))
             q = np.clip(q + dq, self.lo, self.hi)
         return q, float(np.linalg.norm(err))
+
+
+def grasp_pose(model: mujoco.MjModel, start_pose: str = "a", pitch_deg: float = DemoConfig.approach_pitch_deg):
+    """Arm joint angles with the open hand around the knob of `model`'s closed door (IK)."""
+    ik = _IK(START_POSES[start_pose], model)
+    q, err = ik.solve(np.asarray(START_POSES[start_pose], float), *ik.target(0.0, 0.0, np.deg2rad(pitch_deg)),
+                      iters=3000)
+    if err > 1e-3:
+        raise RuntimeError(f"no grasp pose reaches the knob from start pose {start_pose!r} (pose error {err:.4f})")
+    return q
 
 
 def make_demo(cfg: DemoConfig = DemoConfig()) -> Command:

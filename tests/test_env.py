@@ -1,0 +1,148 @@
+"""The door-opening Gymnasium environment, its domain randomisation, and PPO end to end."""
+
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import yaml
+from stable_baselines3.common.vec_env import DummyVecEnv
+
+from realgap.droid.env import ENV_ID, DoorOpenEnv, DomainRandomization, make_env
+from realgap.gap.reality import reality_spec
+from realgap.gap.spec import ModelSpec
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(scope="module")
+def droid_params():
+    return yaml.safe_load((ROOT / "params.yaml").read_text())["droid"]
+
+
+@pytest.fixture(scope="module")
+def init_spec(droid_params):
+    return ModelSpec.from_dict(droid_params["model"], source="params.yaml:droid.model")
+
+
+def test_registered_env_steps_with_thesis_spaces(init_spec):
+    env = gym.make(ENV_ID, spec=init_spec)
+    obs, info = env.reset(seed=3)
+    assert obs.shape == (24,) and env.action_space.shape == (9,)
+    rng = np.random.default_rng(0)
+    for _ in range(25):
+        obs, r, term, trunc, info = env.step(rng.uniform(-1, 1, 9).astype(np.float32))
+        assert np.isfinite(obs).all() and np.isfinite(r)
+        assert all(np.isfinite(v) for v in info["reward_terms"].values())
+        assert set(info["reward_terms"]) >= {"door", "ori", "slip"}
+        if term or trunc:
+            obs, info = env.reset()
+    env.close()
+
+
+def test_closing_and_pulling_opens_the_door():
+    """A hand-made policy (close the fingers, then move joint targets along the demonstrated pull)
+    opens the door: the task is reachable with the action scale and episode length chosen."""
+    from realgap.sim.demo import DemoConfig, make_demo
+
+    demo = make_demo(DemoConfig())
+    env = DoorOpenEnv(reality_spec("door"), {"start_noise": 0.0, "max_steps": 200})
+    env.reset(seed=0)
+    # the demonstration's pull phase, resampled at the control rate
+    t0 = DemoConfig.hold + DemoConfig.approach + DemoConfig.close
+    ts = t0 + np.arange(0, DemoConfig.pull, 0.02)
+    path = np.stack([np.interp(ts, demo.t, demo.q_cmd[:, j]) for j in range(7)], 1)
+    info = {}
+    for k in range(180):
+        a = np.zeros(9)
+        a[7:] = max(-1.0, 0.75 - 0.2 * k)  # close the fingers over 10 steps
+        if k >= 10:  # after the fingers closed, follow the path
+            goal = path[min(k - 10, len(path) - 1)]
+            a[:7] = np.clip((goal - env.target) / env.cfg.action_scale, -1, 1)
+        *_, info = env.step(a)
+    assert info["max_angle_deg"] > 30.0 and not info["lost_knob"]
+
+
+def test_randomisation_changes_each_environment_physics(init_spec):
+    venv = DummyVecEnv([lambda: make_env(init_spec) for _ in range(3)])
+    venv.seed(11)
+    venv.reset()
+    x = np.array(venv.env_method("get_parameters"))
+    assert x.shape == (3, len(init_spec.free_names))
+    assert np.linalg.norm(x[0] - x[1]) > 0 and np.linalg.norm(x[1] - x[2]) > 0  # per-environment streams
+    k = init_spec.free_names.index("hinge_damping.damping")
+    damping = venv.env_method("physics_value", "dof_damping", "door_hinge")
+    np.testing.assert_allclose(damping, x[:, k])  # the sampled value is in the simulated model
+    lo, hi = init_spec.bounds()
+    assert np.all((x >= lo) & (x <= hi))
+    venv.reset()
+    assert not np.allclose(np.array(venv.env_method("get_parameters")), x)  # new draw at every reset
+    # the setter goes through env_method: a narrow distribution far from Phi_init
+    narrow = init_spec.with_distribution(init_spec.mean() * 0.5, np.diag((1e-6 * init_spec.mean()) ** 2))
+    venv.env_method("set_spec", narrow)
+    venv.reset()
+    np.testing.assert_allclose(np.array(venv.env_method("get_parameters")), np.tile(init_spec.mean() * 0.5, (3, 1)),
+                               rtol=1e-4)
+    venv.close()
+
+
+def test_same_seed_same_draws(init_spec):
+    a, b = DomainRandomization(DoorOpenEnv(init_spec)), DomainRandomization(DoorOpenEnv(init_spec))
+    a.reset(seed=5)
+    b.reset(seed=5)
+    np.testing.assert_array_equal(a.unwrapped.get_parameters(), b.unwrapped.get_parameters())
+
+
+def test_wrapper_refuses_a_spec_with_other_parameters(init_spec):
+    env = DomainRandomization(DoorOpenEnv(init_spec))
+    with pytest.raises(ValueError, match="free parameters"):
+        env.set_spec(ModelSpec.from_dict({"task": "door", "effects": {"hinge_damping": {"damping": {"mean": 1, "std": 1}}}},
+                                         source="other.yaml"))
+
+
+def test_environment_refuses_other_tasks_and_bad_config(init_spec):
+    with pytest.raises(ValueError, match="task 'arm'"):
+        DoorOpenEnv(ModelSpec.from_dict({"task": "arm", "effects": {}}, source="arm.yaml"))
+    with pytest.raises(ValueError, match="unknown field 'substep'"):
+        DoorOpenEnv(init_spec, {"substep": 10})
+    with pytest.raises(ValueError, match="512"):
+        DoorOpenEnv(init_spec, {"max_steps": 1000})
+
+
+def test_ppo_learns_to_open_the_door(tmp_path, init_spec):
+    """A short PPO run on the fixed mu_init model: the door opens further late in training than early."""
+    from realgap.droid.policy import TrainJob, train
+
+    job = TrainJob("mu_init", init_spec.with_fixed(init_spec.mean()).to_dict(), {}, {"total_timesteps": 20480},
+                   seed=0, out=str(tmp_path / "p.zip"))
+    res = train(job)
+    curve = res["curve"]
+    assert (tmp_path / "p.zip").exists() and len(curve) >= 10
+    early = np.mean([c["angle_mean"] for c in curve[:3]])
+    late = curve[-1]["angle_mean"]
+    assert late > early + 5.0, (early, late)
+
+
+def test_tiny_train_and_transfer_stages(tmp_path, droid_params):
+    """droid-train and droid-transfer end to end on a tiny budget: every output, with the documented keys."""
+    from realgap.droid.transfer import stage_train, stage_transfer
+
+    p = json.loads(json.dumps(droid_params))
+    p["policy"].update(eval_runs=2, knob_shifts=[-0.05], workers=2)
+    p["policy"]["ppo"].update(total_timesteps=1024, n_envs=2)
+    models = tmp_path / "models"
+    models.mkdir()
+    init = ModelSpec.from_dict(p["model"], source="params")
+    phi = init.with_distribution(init.mean(), np.diag((0.1 * init.std()) ** 2))  # a stand-in Phi*
+    phi.save(models / "phi_door.yaml")
+    train_metrics = stage_train(p, models, tmp_path / "pol", tmp_path / "rep", progress=False)
+    assert set(train_metrics) == {"DR", "DROID_noDR", "DROID_DR", "DROID_DR_knob-5cm"}
+    out = stage_transfer(p, models, tmp_path / "pol", tmp_path / "rep")
+    t = json.loads((tmp_path / "rep" / "transfer.json").read_text())
+    assert set(t) == {"DR", "DROID_noDR", "DROID_DR"}
+    for m in t.values():
+        assert {"sim_success", "real_success", "sim_angle_mean", "real_angle_mean", "real_steps_mean"} <= set(m)
+        assert 0.0 <= m["real_success"] <= 1.0 and m["runs"] == 2
+    assert "DROID_DR_knob-5cm" in out["generalisation"]
+    for f in ("table_5_2.md", "transfer/fig5_6_angles.png", "train/learning_curves.png", "learning_curves.csv"):
+        assert (tmp_path / "rep" / f).stat().st_size > 0
