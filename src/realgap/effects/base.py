@@ -25,14 +25,20 @@ class Param:
     # gradient-based fit must not chase them.
     smooth: bool = True
     spread: float = 0.0  # prior std given when `effects add` frees the parameter (0: added fixed)
+    # (task, values) where a task's scene ships another value: the nominal leaves the scene as shipped
+    task_nominal: tuple[tuple[str, tuple[float, ...]], ...] = ()
 
     def __post_init__(self):
-        if len(self.nominal) != self.size:
-            raise ValueError(f"param {self.name}: nominal has {len(self.nominal)} values, size is {self.size}")
+        for task, values in (("<all>", self.nominal), *self.task_nominal):
+            if len(values) != self.size:
+                raise ValueError(f"param {self.name}: nominal for {task} has {len(values)} values, size is {self.size}")
         if self.labels and len(self.labels) != self.size:
             raise ValueError(f"param {self.name}: {len(self.labels)} labels for size {self.size}")
         if not self.lower < self.upper:
             raise ValueError(f"param {self.name}: lower bound {self.lower} must be below upper {self.upper}")
+
+    def nominal_for(self, task: str | None) -> tuple[float, ...]:
+        return dict(self.task_nominal).get(task, self.nominal)
 
     def element_names(self, effect: str) -> list[str]:
         """Flat names of the scalar elements, e.g. `joint_damping.damping[joint3]`."""

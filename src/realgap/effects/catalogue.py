@@ -13,6 +13,17 @@ LINKS = tuple(f"link{i}" for i in range(1, 8))
 LINK_MASSES = (4.970684, 0.646926, 3.228604, 3.587895, 1.225946, 1.666555, 0.735522)
 FINGERS = ("left", "right")
 ARM = ("door", "arm")
+# The arm scene ships without joint damping and armature (the door scene has the thesis's values).
+_ARM_ZERO = (("arm", (0.0,) * 7),)
+# Effects the inverse-dynamics mode of task `arm` cannot see, so they are door-only:
+# - joint_stribeck: its smooth curve is the transient of MuJoCo's soft friction constraint (a time
+#   constant), which exists only in forward simulation; inverse dynamics models Coulomb friction
+#   explicitly (joint_friction), and the time constant would have no effect there.
+# - sensor_delay: q, dq and tau shift together, and inverse dynamics of the shifted motion is the
+#   shifted torque: without the command as a time reference a delay is unobservable.
+# - backlash: it offsets only the reported q, which inverse dynamics takes as its input; seeing it
+#   would need the inverse of the sensor transform.
+_DOOR_ONLY_HERE = ("door",)
 
 
 def _set_body_mass(model: mujoco.MjModel, body: str, mass: float) -> None:
@@ -126,7 +137,8 @@ CATALOGUE: dict[str, Effect] = {
                (Param("stiffness", "N·m/rad", (0.01,), 0.0, 50.0, spread=0.5),
                 Param("rest_angle", "rad", (0.0,), -0.5, 1.75, spread=0.0)), _DOOR, apply=_hinge_spring),
         Effect("joint_damping", "viscous torque -d*dq at each robot joint",
-               (Param("damping", "N·m·s/rad", (100.0,) * 5 + (10.0, 0.4), 0.0, 500.0, 7, ARM_JOINTS, spread=2.0),),
+               (Param("damping", "N·m·s/rad", (100.0,) * 5 + (10.0, 0.4), 0.0, 500.0, 7, ARM_JOINTS, spread=2.0,
+                      task_nominal=_ARM_ZERO),),
                ARM, apply=_joint_damping),
         Effect("joint_friction", "Coulomb friction: a constant torque opposing each joint's motion",
                (Param("frictionloss", "N·m", (0.0,) * 7, 0.0, 20.0, 7, ARM_JOINTS, spread=0.5),),
@@ -134,10 +146,11 @@ CATALOGUE: dict[str, Effect] = {
         Effect("joint_stribeck", "smooth friction rising over a velocity scale to its Coulomb level",
                (Param("frictionloss", "N·m", (0.0,) * 7, 0.0, 20.0, 7, ARM_JOINTS, spread=0.5),
                 Param("timeconst", "s", (0.02,) * 7, 0.002, 1.0, 7, ARM_JOINTS, spread=0.01)),
-               ARM, apply=_joint_stribeck,
-               notes="MuJoCo's soft friction constraint (solref time constant) as the smooth curve"),
+               _DOOR_ONLY_HERE, apply=_joint_stribeck,
+               notes="MuJoCo's soft friction constraint (solref time constant) as the smooth curve; "
+                     "not for task arm (inverse dynamics has no constraint transient)"),
         Effect("joint_armature", "rotor inertia reflected through the gearbox at each joint",
-               (Param("armature", "kg·m²", (0.1,) * 7, 0.0, 5.0, 7, ARM_JOINTS, spread=0.05),),
+               (Param("armature", "kg·m²", (0.1,) * 7, 0.0, 5.0, 7, ARM_JOINTS, spread=0.05, task_nominal=_ARM_ZERO),),
                ARM, apply=_per_joint("dof_armature", "armature")),
         Effect("link_mass", "mass of each arm link; its inertia scales with it",
                (Param("mass", "kg", LINK_MASSES, 0.05, 20.0, 7, LINKS, spread=0.2),), ARM, apply=_link_mass),
@@ -148,9 +161,11 @@ CATALOGUE: dict[str, Effect] = {
         Effect("sensor_gain", "scale error of each joint torque sensor",
                (Param("gain", "1", (1.0,) * 7, 0.5, 2.0, 7, ARM_JOINTS, spread=0.02),), ARM, transform=_sensor_gain),
         Effect("sensor_delay", "the robot reports q, dq and tau this many seconds late",
-               (Param("delay", "s", (0.0,), 0.0, 0.1, spread=0.002),), ARM, transform=_sensor_delay),
+               (Param("delay", "s", (0.0,), 0.0, 0.1, spread=0.002),), _DOOR_ONLY_HERE, transform=_sensor_delay,
+               notes="not for task arm: a delay of q, dq and tau together is invisible to inverse dynamics"),
         Effect("backlash", "gearbox play: motor-side encoders lead the link by half the play",
-               (Param("play", "rad", (0.0,) * 7, 0.0, 0.05, 7, ARM_JOINTS, spread=0.002),), ARM, transform=_backlash),
+               (Param("play", "rad", (0.0,) * 7, 0.0, 0.05, 7, ARM_JOINTS, spread=0.002),), _DOOR_ONLY_HERE,
+               transform=_backlash, notes="not for task arm: it changes only q, the input of inverse dynamics"),
         Effect("finger_friction", "sliding and torsional friction of the finger pads on the knob",
                (Param("sliding", "1", (0.5, 0.5), 0.0, 5.0, 2, FINGERS, smooth=False, spread=0.25),
                 Param("torsional", "m", (0.5, 0.5), 0.0, 5.0, 2, FINGERS, smooth=False, spread=0.25)),

@@ -12,7 +12,7 @@ YAML form (one file, or a section of params.yaml)::
       names: [knob_mass.mass, hinge_spring.stiffness]
       matrix: [[0.01, 0.0], [0.0, 2.5e-05]]
 
-A parameter left out of an effect keeps its catalogue nominal, fixed.
+A parameter left out of an effect keeps its catalogue nominal (for the spec's task), fixed.
 """
 
 from __future__ import annotations
@@ -171,7 +171,7 @@ class ModelSpec:
             eff = CATALOGUE[ename]
             params = params or {}
             for p in eff.params:
-                entry = params.get(p.name, {"value": list(p.nominal)})
+                entry = params.get(p.name, {"value": list(p.nominal_for(self.task))})
                 free = "mean" in entry
                 mean = _as_vector(entry["mean" if free else "value"], p.size)
                 std = _as_vector(entry["std"], p.size) if free else np.zeros(p.size)
@@ -334,7 +334,8 @@ def add_effect(spec: ModelSpec, name: str) -> ModelSpec:
                         f"effect is for task(s) {', '.join(eff.tasks)}, not {spec.task!r}")
     entry = {}
     for p in eff.params:
-        val = list(p.nominal) if p.size > 1 else p.nominal[0]
+        nominal = p.nominal_for(spec.task)
+        val = list(nominal) if p.size > 1 else nominal[0]
         entry[p.name] = {"mean": val, "std": p.spread} if p.spread > 0 else {"value": val}
     effects = {**copy.deepcopy(spec.effects), name: entry}
     return ModelSpec(spec.task, effects, source=spec.source)

@@ -91,9 +91,11 @@ class Replayer:
     def _initial_state(self) -> np.ndarray:
         m, d = self.base, mujoco.MjData(self.base)
         d.qpos[:N_ARM] = self.command.q0
-        d.qpos[m.joint("finger_left").qposadr[0]] = self.command.gripper_cmd[0]
-        d.qpos[m.joint("finger_right").qposadr[0]] = self.command.gripper_cmd[0]
-        d.qpos[m.joint("door_hinge").qposadr[0]] = self.command.door0
+        # the door scene's gripper and door; the arm scene has neither
+        for name, value in (("finger_left", self.command.gripper_cmd[0]), ("finger_right", self.command.gripper_cmd[0]),
+                            ("door_hinge", self.command.door0)):
+            if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name) >= 0:
+                d.qpos[m.joint(name).qposadr[0]] = value
         mujoco.mj_forward(m, d)
         state = np.empty(mujoco.mj_stateSize(m, self._spec_state))
         mujoco.mj_getState(m, d, state, self._spec_state)
@@ -101,13 +103,7 @@ class Replayer:
 
     def models(self, X: np.ndarray) -> list[mujoco.MjModel]:
         """One MjModel per row of X (free elements of the spec)."""
-        out = []
-        for x in np.atleast_2d(X):
-            m = copy.copy(self.base)
-            self.spec.apply(m, x)
-            mujoco.mj_setConst(m, self._scratch)  # derived constants (inverse weights) after mass changes
-            out.append(m)
-        return out
+        return spec_models(self.base, self.spec, X, self._scratch)
 
     def simulate(self, X: np.ndarray) -> dict[str, np.ndarray]:
         """Signals per group, shape (B, T, channels), sampled at the command's times."""
@@ -120,9 +116,9 @@ class Replayer:
                            state=state, sensordata=sens)
         self.steps += len(models) * self.nstep
         sig = {g: np.concatenate([sens[:, :, self._slices[n]] for n in names], axis=-1)
-               for g, names in GROUPS.items()}
+               for g, names in GROUPS.items() if all(n in self._slices for n in names)}
         if X is not None and self.spec.sensor_effects():
-            sig = self._sensor_effects(sig, X)
+            sig = apply_sensor_effects(self.spec, sig, X, self.dt)
         if self._resample:
             sig = {g: _interp_time(self.t, v, self.command.t) for g, v in sig.items()}
         return sig
@@ -134,19 +130,32 @@ class Replayer:
                                 np.empty((batch, self.nstep, self.base.nsensordata)))
         return self._out[batch]
 
-    def _sensor_effects(self, sig, X):
-        out = {g: v.copy() for g, v in sig.items()}
-        for b, x in enumerate(X):
-            vals = self.spec.values(x)
-            one = {g: v[b] for g, v in out.items()}
-            for eff in self.spec.sensor_effects():
-                one = eff.transform(one, vals[eff.name], self.dt)
-            for g in out:
-                out[g][b] = one[g]
-        return out
-
     def close(self):
         self._pool.close()
+
+
+def spec_models(base: mujoco.MjModel, spec: ModelSpec, X: np.ndarray, scratch: mujoco.MjData) -> list[mujoco.MjModel]:
+    """One copy of `base` per row of X with the spec's physics written in (free elements from the row)."""
+    out = []
+    for x in np.atleast_2d(X):
+        m = copy.copy(base)
+        spec.apply(m, x)
+        mujoco.mj_setConst(m, scratch)  # derived constants (inverse weights) after mass changes
+        out.append(m)
+    return out
+
+
+def apply_sensor_effects(spec: ModelSpec, sig: dict[str, np.ndarray], X: np.ndarray, dt: float) -> dict[str, np.ndarray]:
+    """Signals (B, T, C) per group as the sensors of each row of X would report them."""
+    out = {g: np.array(v) for g, v in sig.items()}  # a copy, also of read-only broadcast views
+    for b, x in enumerate(X):
+        vals = spec.values(x)
+        one = {g: v[b] for g, v in out.items()}
+        for eff in spec.sensor_effects():
+            one = eff.transform(one, vals[eff.name], dt)
+        for g in out:
+            out[g][b] = one[g]
+    return out
 
 
 def _interp_time(t_src: np.ndarray, v: np.ndarray, t_dst: np.ndarray) -> np.ndarray:

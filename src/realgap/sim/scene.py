@@ -8,7 +8,7 @@ from importlib import resources
 
 import mujoco
 
-SCENE_FILES = {"door": "panda_door.xml", "arm": "panda_door.xml"}
+SCENE_FILES = {"door": "panda_door.xml", "arm": "panda_arm.xml"}
 ARM_JOINTS = tuple(f"joint{i}" for i in range(1, 8))
 N_ARM = len(ARM_JOINTS)
 
