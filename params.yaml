@@ -26,13 +26,14 @@ droid:
   # Phase 3 (Tab. 5.2, Fig. 5.6, §5.3.4): PPO policies trained on Phi_init, mu_opt and Phi*.
   policy:
     workers: 2               # trainings in parallel (one process and one torch thread each)
-    eval_runs: 30            # per policy, in sim and in reality
+    seeds: 3                 # trainings per method (same seeds for every method); runs are spread over them
+    eval_runs: 30            # per method, in sim and in reality
     reality: door            # the reality variant the policies are tested on
     knob_shifts: [-0.05, -0.10, -0.15]   # m along the door's lever arm (§5.3.4), one Phi* policy each
     knob_offset_noise: 0.002 # m, camera noise on the gripper-knob offset (other groups: measure.noise)
     env: {substeps: 20, max_steps: 150, action_scale: 0.02, start_noise: 0.005}
     ppo:
-      total_timesteps: 150000
+      total_timesteps: 120000
       n_envs: 4
       n_steps: 256
       batch_size: 64

@@ -1,5 +1,9 @@
 """Prefect flow over the droid stage functions (the same ones `dvc repro` runs).
 
+demo -> measure -> identify -> evaluate, then the policies: one training task per policy
+(Tab. 5.2's three and one per generalisation knob position), `policy.workers` at a time,
+each in its own process, then the sim/reality evaluation.
+
 Run once, offline (Prefect starts a temporary local API, ~15 s; outputs under the project):
     .venv/bin/python flows/droid.py
 Serve on a schedule (nightly at 02:00; needs `prefect server start` and PREFECT_API_URL):
@@ -14,8 +18,10 @@ from pathlib import Path
 
 import yaml
 from prefect import flow, task
+from prefect.task_runners import ThreadPoolTaskRunner
 
-from realgap.droid import pipeline
+from realgap.droid import pipeline, transfer
+from realgap.droid.policy import TrainJob, train_many
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -52,12 +58,31 @@ def evaluate(p: dict, root: str, meas_dir: str, models_dir: str) -> dict:
     return pipeline.stage_evaluate(p, Path(meas_dir), Path(models_dir), _dir(root, "reports", "droid"))
 
 
-@flow(name="droid")
+@task
+def train_policy(job: TrainJob) -> dict:
+    return train_many([job], isolate=True)[0]
+
+
+@task
+def record_and_transfer(p: dict, root: str, models_dir: str, results: list[dict]) -> dict:
+    reports = _dir(root, "reports", "droid")
+    transfer.record_training(p, results, reports)
+    return transfer.stage_transfer(p, Path(models_dir), _dir(root, "models", "droid_policies"), reports)
+
+
+@flow(name="droid", task_runner=ThreadPoolTaskRunner())
 def droid_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = str(ROOT)) -> dict:
-    """demo -> measure -> identify -> evaluate, writing under `out_root` (default: the project)."""
+    """The whole droid pipeline, writing under `out_root` (default: the project)."""
     p = yaml.safe_load(Path(params_file).read_text())["droid"]
     meas = measure(p, out_root, demo(p, out_root))
-    return evaluate(p, out_root, meas, identify(p, out_root, meas))
+    models = identify(p, out_root, meas)
+    ident = evaluate(p, out_root, meas, models)
+    jobs = transfer.jobs(p, Path(models), _dir(out_root, "models", "droid_policies"))
+    w = max(1, p["policy"]["workers"])
+    results = []
+    for k in range(0, len(jobs), w):  # policy.workers trainings at a time, in parallel
+        results += [f.result() for f in [train_policy.submit(j) for j in jobs[k:k + w]]]
+    return {"identification": ident, **record_and_transfer(p, out_root, models, results)}
 
 
 if __name__ == "__main__":

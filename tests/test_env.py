@@ -128,7 +128,7 @@ def test_tiny_train_and_transfer_stages(tmp_path, droid_params):
     from realgap.droid.transfer import stage_train, stage_transfer
 
     p = json.loads(json.dumps(droid_params))
-    p["policy"].update(eval_runs=2, knob_shifts=[-0.05], workers=2)
+    p["policy"].update(eval_runs=2, knob_shifts=[-0.05], workers=2, seeds=1)
     p["policy"]["ppo"].update(total_timesteps=1024, n_envs=2)
     models = tmp_path / "models"
     models.mkdir()
@@ -136,7 +136,7 @@ def test_tiny_train_and_transfer_stages(tmp_path, droid_params):
     phi = init.with_distribution(init.mean(), np.diag((0.1 * init.std()) ** 2))  # a stand-in Phi*
     phi.save(models / "phi_door.yaml")
     train_metrics = stage_train(p, models, tmp_path / "pol", tmp_path / "rep", progress=False)
-    assert set(train_metrics) == {"DR", "DROID_noDR", "DROID_DR", "DROID_DR_knob-5cm"}
+    assert set(train_metrics) == {"DR_seed0", "DROID_noDR_seed0", "DROID_DR_seed0", "DROID_DR_knob-5cm_seed0"}
     out = stage_transfer(p, models, tmp_path / "pol", tmp_path / "rep")
     t = json.loads((tmp_path / "rep" / "transfer.json").read_text())
     assert set(t) == {"DR", "DROID_noDR", "DROID_DR"}

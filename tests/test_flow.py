@@ -15,6 +15,8 @@ def test_droid_flow_offline(tmp_path, droid_params, monkeypatch):
     p = copy.deepcopy(droid_params)
     p["measure"].update(n_trials=2, variants=["door"])
     p["identify"].update(popsize=8, elite=3, max_iter=2, warm_iters=2, min_iter=1)
+    p["policy"].update(eval_runs=1, knob_shifts=[-0.05], workers=2, seeds=1)
+    p["policy"]["ppo"].update(total_timesteps=512, n_envs=2)
     params = tmp_path / "params.yaml"
     params.write_text(yaml.safe_dump({"droid": p}))
     spec = importlib.util.spec_from_file_location("droid_flow", project_root() / "flows" / "droid.py")
@@ -24,7 +26,9 @@ def test_droid_flow_offline(tmp_path, droid_params, monkeypatch):
 
     with prefect_test_harness(server_startup_timeout=120):  # a temporary local API, stopped here
         out = mod.droid_flow(params_file=str(params), out_root=str(tmp_path))
-    assert set(out["datasets"]) == {"door", "door_poseb"}
+    assert set(out["identification"]["datasets"]) == {"door", "door_poseb"}
+    assert set(out["transfer"]) == {"DR", "DROID_noDR", "DROID_DR"} and set(out["generalisation"]) == {"DROID_DR_knob-5cm"}
+    assert (tmp_path / "models/droid_policies/DROID_DR_seed0.zip").exists()
     ident = json.loads((tmp_path / "reports/droid/identify.json").read_text())
     assert ident["cost_final"] < ident["cost_init"]
     assert (tmp_path / "models/droid/phi_door.yaml").exists()

@@ -127,11 +127,15 @@ def train(job: TrainJob, progress: bool = False) -> dict:
     return result
 
 
-def train_many(jobs: list[TrainJob], workers: int = 1, progress: bool = False) -> list[dict]:
-    """Train jobs in `workers` processes (each PPO is single-threaded)."""
-    if workers <= 1 or len(jobs) <= 1:
+def train_many(jobs: list[TrainJob], workers: int = 1, progress: bool = False, isolate: bool = False) -> list[dict]:
+    """Train jobs in `workers` processes (each PPO is single-threaded).
+
+    `isolate` runs even a single job in its own process, so callers in threads (Prefect tasks)
+    train in parallel instead of sharing one interpreter lock.
+    """
+    if not isolate and (workers <= 1 or len(jobs) <= 1):
         return [train(j, progress=progress) for j in jobs]
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+    with ProcessPoolExecutor(max_workers=max(1, workers), mp_context=get_context("spawn")) as pool:
         return list(pool.map(train, jobs))
 
 
@@ -153,13 +157,18 @@ class Rollouts:
                 "lost_rate": float(self.lost.mean()), "n": int(len(ok))}
 
 
-def evaluate(policy_path: str | Path, env: DoorOpenEnv | object, n_runs: int = 30, seed: int = 0) -> Rollouts:
-    """Run the deterministic policy `n_runs` times in `env` (reset with seeds seed..seed+n-1)."""
+def evaluate(policies: str | Path | list, env: DoorOpenEnv | object, n_runs: int = 30, seed: int = 0) -> Rollouts:
+    """Run deterministic policies `n_runs` times in `env` (reset with seeds seed..seed+n-1).
+
+    With several policies (training seeds of one method), run k uses policy k mod their number.
+    """
     from stable_baselines3 import PPO
 
-    model = PPO.load(str(policy_path), device="cpu")
+    paths = [policies] if isinstance(policies, (str, Path)) else list(policies)
+    models = [PPO.load(str(p), device="cpu") for p in paths]
     angle, steps, success, lost = [], [], [], []
     for k in range(n_runs):
+        model = models[k % len(models)]
         obs, info = env.reset(seed=seed + k)
         done = False
         while not done:

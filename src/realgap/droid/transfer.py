@@ -33,8 +33,15 @@ def method_specs(p: dict, models_dir: Path) -> dict[str, ModelSpec]:
     return {"DR": init, "DROID_noDR": phi.with_fixed(phi.mean()), "DROID_DR": phi}
 
 
-def _shift_name(shift: float) -> str:
-    return f"DROID_DR_knob{shift * 100:+.0f}cm"
+def groups(p: dict, models_dir: Path) -> list[tuple[str, ModelSpec, float]]:
+    """(name, spec trained on, knob shift): Tab. 5.2's three, then one Phi* group per knob position."""
+    specs = method_specs(p, models_dir)
+    out = [(m, specs[m], 0.0) for m in METHODS]
+    return out + [(f"DROID_DR_knob{d * 100:+.0f}cm", specs["DROID_DR"], float(d)) for d in p["policy"]["knob_shifts"]]
+
+
+def policy_paths(p: dict, policy_dir: Path, group: str) -> list[Path]:
+    return [Path(policy_dir) / f"{group}_seed{s}.zip" for s in range(p["policy"]["seeds"])]
 
 
 def env_config(p: dict, knob_shift: float = 0.0) -> dict:
@@ -45,25 +52,25 @@ def env_config(p: dict, knob_shift: float = 0.0) -> dict:
 
 
 def jobs(p: dict, models_dir: Path, out_dir: Path) -> list[TrainJob]:
-    """The three Tab. 5.2 policies, then one Phi* policy per generalisation knob position."""
-    specs = method_specs(p, models_dir)
-    pp, seed = p["policy"], p["seed"]
-    out = [TrainJob(m, specs[m].to_dict(), env_config(p), pp["ppo"], seed + 10 * k, str(Path(out_dir) / f"{m}.zip"))
-           for k, m in enumerate(METHODS)]
-    for k, shift in enumerate(pp["knob_shifts"]):
-        name = _shift_name(shift)
-        out.append(TrainJob(name, specs["DROID_DR"].to_dict(), env_config(p, shift), pp["ppo"], seed + 100 + k,
-                            str(Path(out_dir) / f"{name}.zip")))
-    return out
+    """`policy.seeds` trainings per group; every group uses the same seeds (only the spec differs)."""
+    pp = p["policy"]
+    return [TrainJob(path.stem, spec.to_dict(), env_config(p, shift), pp["ppo"], p["seed"] + s, str(path))
+            for name, spec, shift in groups(p, models_dir)
+            for s, path in enumerate(policy_paths(p, out_dir, name))]
 
 
-def stage_train(p: dict, models_dir: Path, out_dir: Path, reports_dir: Path, progress: bool = True,
-                only: list[str] | None = None) -> dict:
-    """Train every policy (in `policy.workers` processes); learning curves to CSV and MLflow."""
-    todo = [j for j in jobs(p, models_dir, out_dir) if only is None or j.name in only]
+def stage_train(p: dict, models_dir: Path, out_dir: Path, reports_dir: Path, progress: bool = True) -> dict:
+    """Train every policy (in `policy.workers` processes), then record them."""
     Path(out_dir).mkdir(parents=True, exist_ok=True)
+    results = train_many(jobs(p, models_dir, out_dir), workers=p["policy"]["workers"], progress=progress)
+    return record_training(p, results, reports_dir)
+
+
+def record_training(p: dict, results: list[dict], reports_dir: Path) -> dict:
+    """Learning curves to CSV, a figure and MLflow (one nested run per policy); train.json metrics."""
+    reports_dir = Path(reports_dir)
+    reports_dir.mkdir(parents=True, exist_ok=True)
     with tracking.stage_run(PIPELINE, "droid-train", {"policy": p["policy"]}) as parent:
-        results = train_many(todo, workers=p["policy"]["workers"], progress=progress)
         rows = []
         for r in results:
             with tracking.stage_run(PIPELINE, "droid-train", {"policy": r["name"], "seed": r["seed"]},
@@ -73,16 +80,15 @@ def stage_train(p: dict, models_dir: Path, out_dir: Path, reports_dir: Path, pro
                 run.log_metrics({"train_s": r["train_s"]})
             rows += [{"policy": r["name"], **c} for c in r["curve"]]
         curves = pd.DataFrame(rows)
-        Path(reports_dir).mkdir(parents=True, exist_ok=True)
-        curves.to_csv(Path(reports_dir) / "learning_curves.csv", index=False)
-        fig = figures.learning_curves(curves, Path(reports_dir) / "train" / "learning_curves.png")
+        curves.to_csv(reports_dir / "learning_curves.csv", index=False)
+        fig = figures.learning_curves(curves, reports_dir / "train" / "learning_curves.png")
         parent.log_figure(fig, "learning_curves.png")
         figures.close(fig)
         metrics = {r["name"]: {"train_s": r["train_s"], "timesteps": r["timesteps"],
                                "final_success_rate": r["curve"][-1]["success_rate"] if r["curve"] else 0.0}
                    for r in results}
         parent.log_metrics({f"{k}.train_s": v["train_s"] for k, v in metrics.items()})
-        atomic_write_json(Path(reports_dir) / "train.json", metrics)
+        atomic_write_json(reports_dir / "train.json", metrics)
     return metrics
 
 
@@ -97,8 +103,9 @@ def stage_transfer(p: dict, models_dir: Path, policy_dir: Path, reports_dir: Pat
     out, angles = {}, {}
     with tracking.stage_run(PIPELINE, "droid-transfer", {"policy": pp}) as run:
         for m in METHODS:
-            sim = evaluate(policy_dir / f"{m}.zip", make_env(specs[m], env_config(p)), n, seed=seed + 1000)
-            real = evaluate(policy_dir / f"{m}.zip", _real_env(p), n, seed=seed + 2000)
+            pols = policy_paths(p, policy_dir, m)
+            sim = evaluate(pols, make_env(specs[m], env_config(p)), n, seed=seed + 1000)
+            real = evaluate(pols, _real_env(p), n, seed=seed + 2000)
             s, r = sim.summary(), real.summary()
             out[m] = {"sim_success": s["success"], "real_success": r["success"],
                       "sim_angle_mean": s["angle_mean"], "sim_angle_std": s["angle_std"],
@@ -106,13 +113,12 @@ def stage_transfer(p: dict, models_dir: Path, policy_dir: Path, reports_dir: Pat
                       "sim_steps_mean": s["steps_mean"], "sim_steps_std": s["steps_std"],
                       "real_steps_mean": r["steps_mean"], "real_steps_std": r["steps_std"],
                       "sim_deg_per_step": s["deg_per_step"], "real_deg_per_step": r["deg_per_step"],
-                      "success_gap": s["success"] - r["success"], "runs": n}
+                      "success_gap": s["success"] - r["success"], "runs": n, "policies": len(pols)}
             angles[m] = real.max_angle
             run.log_metrics({f"{m}.{k}": v for k, v in out[m].items()})
         gen = {}
-        for k, shift in enumerate(pp["knob_shifts"]):
-            name = _shift_name(shift)
-            r = evaluate(policy_dir / f"{name}.zip", _real_env(p, shift), n, seed=seed + 3000 + 100 * k).summary()
+        for k, (name, _, shift) in enumerate(groups(p, models_dir)[len(METHODS):]):
+            r = evaluate(policy_paths(p, policy_dir, name), _real_env(p, shift), n, seed=seed + 3000 + 100 * k).summary()
             gen[name] = {"knob_shift_m": float(shift), "real_success": r["success"],
                          "real_angle_mean": r["angle_mean"], "real_angle_std": r["angle_std"], "runs": n}
             run.log_metrics({f"{name}.real_success": r["success"]})
