@@ -1,7 +1,8 @@
 """Current model vs measurements: where the model fails.
 
-Replays the measured command in the model and reports the torque error per channel, the
-residual over time, the worst segments in words, and how the residual correlates with state.
+Runs the model in the task's comparison mode (replay of the measured command, or inverse
+dynamics of a free-motion log) and reports the torque error per channel, the residual over time,
+the worst segments in words, and how the residual correlates with state.
 """
 
 from __future__ import annotations
@@ -9,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from realgap.gap.spec import ModelSpec
-from realgap.sim.replay import Command, Replayer
+from realgap.sim.modes import comparison_mode
 
 
 def _corr(a: np.ndarray, b: np.ndarray) -> float:
@@ -45,20 +46,22 @@ def worst_segments(t, resid, door, window: float = 0.5, n: int = 3) -> list[dict
 
 def compare(spec: ModelSpec, measurements, nthread: int | None = None) -> dict:
     """Error of the spec's mean model against every trial, and where it lies."""
-    rep = Replayer(spec, Command.from_measurements(measurements), nthread=nthread)
+    mode = comparison_mode(measurements)
+    rep = mode.simulator(spec, nthread=nthread)
     try:
         sim = rep.simulate(spec.mean()[None])["tau"][0]
     finally:
         rep.close()
-    real = measurements.array("tau")
+    obs = mode.observed
+    real = obs.tau
     err = real - sim[None]
     per = np.sqrt((err**2).mean(axis=(0, 1)))
     scale = real.std(axis=(0, 1))
-    t = measurements.time()
+    t = obs.t
     resid = err.mean(axis=0)  # (T, 7): the systematic part; noise averages out over trials
-    q, dq = measurements.array("q").mean(axis=0), measurements.array("dq").mean(axis=0)
+    q, dq = obs.q.mean(axis=0), obs.dq.mean(axis=0)
     ddq = np.gradient(dq, t, axis=0)
-    door = measurements.array("door_angle").mean(axis=0)[:, 0] if "door_angle" in measurements.data else None
+    door = obs.door_angle.mean(axis=0) if obs.door_angle is not None else None
     state = {"position": q, "velocity": dq, "sign of velocity": np.sign(dq), "acceleration": ddq,
              "load (model torque)": sim}
     corr = {f"tau{j + 1}": {k: _corr(resid[:, j], v[:, j]) for k, v in state.items()} for j in range(7)}
@@ -72,6 +75,7 @@ def compare(spec: ModelSpec, measurements, nthread: int | None = None) -> dict:
         "worst_segments": worst_segments(t, resid, door),
         "residual_correlation": corr,
         "unit": "N·m",
+        "mode": mode.name,
         "trials": int(real.shape[0]),
         "samples": int(real.shape[1]),
     }

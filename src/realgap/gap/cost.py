@@ -32,5 +32,5 @@ def lost_grasp(knob_offset: np.ndarray, phase: np.ndarray, distance: float) -> n
 def droid_cost(sig: dict[str, np.ndarray], tau_real: np.ndarray, phase: np.ndarray,
                penalty: float = 10.0, lost_distance: float = 0.03) -> tuple[np.ndarray, np.ndarray]:
     """J(phi) per simulation: mean RMSE [N·m] to the real trials + `penalty` if the grasp was lost."""
-    lost = lost_grasp(sig["knob_offset"], phase, lost_distance)
+    lost = lost_grasp(sig["knob_offset"], phase, lost_distance) if phase.any() else np.zeros(len(sig["tau"]), bool)
     return rmse_to_trials(sig["tau"], tau_real).mean(axis=1) + penalty * lost, lost

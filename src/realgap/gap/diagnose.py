@@ -18,7 +18,7 @@ from realgap.effects import CATALOGUE
 from realgap.gap.leastsq import map_fit
 from realgap.gap.sensitivity import jacobian, noise_floor
 from realgap.gap.spec import ModelSpec, add_effect
-from realgap.sim.replay import Command, Replayer
+from realgap.sim.modes import comparison_mode
 
 NOISE_OK = 1.1  # RMSE within this factor of the noise floor: nothing left to add
 EXPLAINED_OK = 1.3  # after adding the leading effect, RMSE within this factor: explained
@@ -49,12 +49,15 @@ def _lsq_reduction(r: np.ndarray, A: np.ndarray) -> tuple[float, np.ndarray]:
 
 
 def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = None) -> dict:
-    cmd = Command.from_measurements(measurements)
-    tau = measurements.array("tau")
+    mode = comparison_mode(measurements)
+    tau = mode.observed.tau
     N, T, C = tau.shape
+    if N < 2:
+        raise ValueError(f"diagnose needs at least 2 trials: the noise floor is the spread between repeated "
+                         f"trials, and the measurements have {N}")
     floor = noise_floor(tau)
     names = candidates(spec)
-    rep0 = Replayer(spec, cmd, nthread=nthread)
+    rep0 = mode.simulator(spec, nthread=nthread)
     try:
         sim0 = rep0.simulate(spec.mean()[None])["tau"][0]
     finally:
@@ -62,10 +65,11 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
     mse = float(((tau - sim0[None]) ** 2).mean())  # per-trial squared error of the model as given
     rmse = float(np.sqrt(mse))
     # Re-identify the spec's own parameters first: candidates are screened against what is left.
-    cur = {"effect": "current_parameters", **_refit(spec, "current_parameters", cmd, tau, floor, mse, nthread)}
-    refitted = spec.with_distribution(cur.pop("x"), np.diag(spec.std() ** 2)) if spec.free else spec
+    cur = {"effect": "current_parameters", **_refit(spec, "current_parameters", mode, tau, floor, mse, nthread)}
+    x_cur = cur.pop("x")
+    refitted = spec.with_distribution(x_cur, np.diag(spec.std() ** 2)) if spec.free else spec
     aug = _augmented(refitted, names)
-    rep = Replayer(aug, cmd, nthread=nthread)
+    rep = mode.simulator(aug, nthread=nthread)
     try:
         x0 = aug.mean()
         r = (tau.mean(axis=0) - rep.simulate(x0[None])["tau"][0]).reshape(-1)
@@ -86,7 +90,7 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
                         "fitted": {}, "uncertainty": {}, "method": "linear"})
     ranking.sort(key=lambda e: -e["predicted_reduction"])
     for entry in [e for e in ranking if e["effect"] != "current_parameters"][:top]:
-        fit = _refit(add_effect(refitted, entry["effect"]), entry["effect"], cmd, tau, floor, mse, nthread)
+        fit = _refit(add_effect(refitted, entry["effect"]), entry["effect"], mode, tau, floor, mse, nthread)
         fit.pop("x")
         entry.update(fit)
     # effects known to be confusable with the leader are refitted too, so a tie can be seen
@@ -95,7 +99,7 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
     if lead is not None:
         for e in ranking:
             if e["method"] == "linear" and frozenset({lead["effect"], e["effect"]}) in HINTS:
-                fit = _refit(add_effect(refitted, e["effect"]), e["effect"], cmd, tau, floor, mse, nthread)
+                fit = _refit(add_effect(refitted, e["effect"]), e["effect"], mode, tau, floor, mse, nthread)
                 fit.pop("x")
                 e.update(fit)
     for e in ranking:
@@ -107,16 +111,17 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
         ranking.remove(cur)
         ranking.insert(0, cur)
     _mark_ties(ranking, fits, floor)
-    verdict, words = _verdict(rmse, floor, ranking, r.reshape(T, C), measurements)
-    return {"ranking": ranking, "verdict": verdict, "rmse": rmse, "noise_floor": floor, "explanation": words}
+    verdict, words = _verdict(rmse, floor, ranking, r.reshape(T, C), mode.observed)
+    return {"ranking": ranking, "verdict": verdict, "rmse": rmse, "noise_floor": floor, "explanation": words,
+            "mode": mode.name}
 
 
-def _refit(s: ModelSpec, effect: str, cmd, tau, floor, mse, nthread) -> dict:
+def _refit(s: ModelSpec, effect: str, mode, tau, floor, mse, nthread) -> dict:
     """Regularised Gauss-Newton of spec `s` on the mean trial: error after, fitted values, sigmas."""
     if not s.free:
         return {"x": np.zeros(0), "predicted_reduction": 0.0, "method": "refit", "rmse_after": float(np.sqrt(mse)),
                 "fitted": {}, "uncertainty": {}}
-    rr = Replayer(s, cmd, nthread=nthread)
+    rr = mode.simulator(s, nthread=nthread)
     try:
         x, cov, _ = map_fit(rr, tau.mean(axis=0), floor, iters=5)
         after = float(((tau - rr.simulate(x[None])["tau"][0][None]) ** 2).mean())
@@ -163,7 +168,7 @@ def _mark_ties(ranking: list[dict], fits: dict[str, np.ndarray], floor: float) -
                                for t in a["ties"]]
 
 
-def _verdict(rmse, floor, ranking, resid, m) -> tuple[str, str]:
+def _verdict(rmse, floor, ranking, resid, obs) -> tuple[str, str]:
     if rmse <= NOISE_OK * floor:
         return "noise", (f"RMSE {rmse:.4f} N·m is within {NOISE_OK}x the noise floor {floor:.4f} N·m: "
                          "nothing left for an effect to explain")
@@ -175,12 +180,12 @@ def _verdict(rmse, floor, ranking, resid, m) -> tuple[str, str]:
                              f"(noise floor {floor:.4f})")
     if best["effect"] == "current_parameters" and after <= EXPLAINED_OK * floor:
         return "explained", "re-identifying the current parameters explains the error; no effect is missing"
-    return "unexplained", _describe(resid, m) + f"; best candidate {best['effect']} leaves RMSE {after:.4f} N·m"
+    return "unexplained", _describe(resid, obs) + f"; best candidate {best['effect']} leaves RMSE {after:.4f} N·m"
 
 
-def _describe(resid: np.ndarray, m) -> str:
+def _describe(resid: np.ndarray, obs) -> str:
     """What the leftover residual looks like, in words."""
-    q, dq = m.array("q").mean(axis=0), m.array("dq").mean(axis=0)
+    q, dq = obs.q.mean(axis=0), obs.dq.mean(axis=0)
     j = int(np.argmax((resid**2).mean(axis=0)))
     r = resid[:, j] - resid[:, j].mean()
 

@@ -18,7 +18,7 @@ from realgap.gap.cost import droid_cost, grasp_phase
 from realgap.gap.leastsq import map_fit
 from realgap.gap.sensitivity import noise_floor
 from realgap.gap.spec import ModelSpec
-from realgap.sim.replay import Command, Replayer
+from realgap.sim.modes import comparison_mode
 
 
 @dataclass(frozen=True)
@@ -88,12 +88,14 @@ class IdentifyResult:
 class DroidObjective:
     """J(phi) for batches of physical parameter vectors against N measured trials."""
 
-    def __init__(self, spec: ModelSpec, measurements, cfg: IdentifyConfig, command: Command | None = None):
+    def __init__(self, spec: ModelSpec, measurements, cfg: IdentifyConfig):
         self.spec, self.cfg = spec, cfg
-        self.command = command or Command.from_measurements(measurements)
-        self.replayer = Replayer(spec, self.command, nthread=cfg.nthread)
-        self.tau_real = measurements.array("tau")
-        self.phase = grasp_phase(self.command.gripper_cmd) if spec.task == "door" else np.zeros(len(self.command.t), bool)
+        mode = comparison_mode(measurements)  # replay (door) or inverse dynamics (arm)
+        self.replayer = mode.simulator(spec, nthread=cfg.nthread)
+        self.tau_real = mode.observed.tau
+        # only the door task grasps: elsewhere there is no grasp to lose
+        self.phase = (grasp_phase(mode.command.gripper_cmd) if spec.task == "door"
+                      else np.zeros(self.tau_real.shape[1], bool))
 
     @property
     def steps(self) -> int:

@@ -10,12 +10,12 @@ from __future__ import annotations
 import numpy as np
 
 from realgap.gap.sensitivity import jacobian
-from realgap.sim.replay import Replayer
+from realgap.sim.modes import Simulator
 
 LAMBDAS = (1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0)
 
 
-def map_fit(replayer: Replayer, target: np.ndarray, sigma_noise: float, iters: int = 6,
+def map_fit(replayer: Simulator, target: np.ndarray, sigma_noise: float, iters: int = 6,
             group: str = "tau", prior_scale: float = 10.0) -> tuple[np.ndarray, np.ndarray, list[float]]:
     """MAP estimate of the free elements, its Laplace covariance, and the objective per iteration.
 
@@ -58,7 +58,7 @@ def map_fit(replayer: Replayer, target: np.ndarray, sigma_noise: float, iters: i
     return x, np.linalg.inv(H), history
 
 
-def smooth_elements(replayer: Replayer, x: np.ndarray, sd: np.ndarray, group: str = "tau",
+def smooth_elements(replayer: Simulator, x: np.ndarray, sd: np.ndarray, group: str = "tau",
                     tol: float = 0.3) -> np.ndarray:
     """Elements whose central differences at steps 0.5 and 0.25 sigma agree within `tol`."""
     J1 = jacobian(replayer, x, 0.5 * sd, group)

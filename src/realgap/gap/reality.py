@@ -14,7 +14,9 @@ import pandas as pd
 
 from realgap.gap.spec import ModelSpec
 from realgap.measurements import Measurements
+from realgap.sim.excitation import settled_start
 from realgap.sim.replay import Command, Replayer
+from realgap.sim.scene import load_model
 
 # Hidden values: thesis Tab. 5.1, "door without spring", mu_opt.
 _NO_SPRING = {
@@ -32,18 +34,25 @@ SPRING_STIFFNESS = 1.0  # N·m/rad added by each door-closer spring (thesis Fig.
 PLAIN_EFFECTS = ("door_mass", "knob_mass", "hinge_damping", "joint_damping")
 
 
+VARIANTS = {"door": "door", "door_1spring": "door", "door_2spring": "door", "plain": "door", "arm": "arm"}
+
+
 def reality_spec(variant: str = "door") -> ModelSpec:
     """Hidden model of a reality variant.
 
     `door`, `door_1spring`, `door_2spring`: every Tab. 5.1 parameter hidden (Fig. 5.2d variants).
     `plain`: only the plain model's parameters hidden, every other effect off: the base to which
     `measure --effect` adds hidden effects for the gap loop.
+    `arm` (task arm): the arm with its published inertial parameters; hidden effects come from
+    `measure --effect`.
     """
     springs = {"door": 0, "door_1spring": 1, "door_2spring": 2}
     if variant == "plain":
         return ModelSpec("door", {k: dict(_NO_SPRING[k]) for k in PLAIN_EFFECTS}, source="reality:plain")
+    if variant == "arm":
+        return ModelSpec("arm", {}, source="reality:arm")
     if variant not in springs:
-        raise ValueError(f"unknown reality variant {variant!r}; expected one of plain, {', '.join(springs)}")
+        raise ValueError(f"unknown reality variant {variant!r}; expected one of {', '.join(VARIANTS)}")
     effects = {k: {p: dict(v) for p, v in params.items()} for k, params in _NO_SPRING.items()}
     effects["hinge_spring"]["stiffness"] = {"value": 0.002 + SPRING_STIFFNESS * springs[variant]}
     return ModelSpec("door", effects, source=f"reality:{variant}")
@@ -73,11 +82,21 @@ class Reality:
         return {e.name: e.mean for e in self.spec.elements()}
 
     def measure(self, command: Command, n_trials: int = 10, nthread: int | None = None) -> Measurements:
-        """Replay `command` n_trials times in the hidden model; return noisy measurements."""
+        """Replay `command` n_trials times in the hidden model; return noisy measurements.
+
+        Task door: the demonstration with the gripper and the door. Task arm: an excitation
+        (`realgap.sim.excitation`) in free space, started at rest where the controller holds the
+        hidden arm against gravity; only q, dq, tau and the command are recorded.
+        """
         rng = np.random.default_rng(self.seed)
         # The hidden spec's parameters are all fixed; free them to jitter them per trial.
         hidden = _freed(self.spec, self.trial_jitter)
         X = hidden.sample(rng, n_trials) if self.trial_jitter > 0 else np.repeat(hidden.mean()[None], n_trials, 0)
+        door = hidden.task == "door"
+        if not door:
+            model = load_model(hidden.task)
+            hidden.apply(model)
+            command = settled_start(model, command)
         rep = Replayer(hidden, command, nthread=nthread)
         try:
             sig = rep.simulate(X)
@@ -94,11 +113,12 @@ class Reality:
                 cols[f"{group}{j + 1}"] = noisy[:, :, j].reshape(-1)
         for j in range(command.q_cmd.shape[1]):
             cols[f"q_cmd{j + 1}"] = np.tile(command.q_cmd[:, j], n_trials)
-        cols["gripper_cmd"] = np.tile(command.gripper_cmd, n_trials)
-        door = sig["door_angle"][:, :, 0] + rng.normal(0.0, noise["door_angle"], (n_trials, T))
-        cols["door_angle"] = door.reshape(-1)
+        if door:
+            cols["gripper_cmd"] = np.tile(command.gripper_cmd, n_trials)
+            angle = sig["door_angle"][:, :, 0] + rng.normal(0.0, noise["door_angle"], (n_trials, T))
+            cols["door_angle"] = angle.reshape(-1)
         rate = 1.0 / float(np.median(np.diff(command.t)))
-        return Measurements(data=pd.DataFrame(cols), task="door", robot="panda", source="sim-reality",
+        return Measurements(data=pd.DataFrame(cols), task=hidden.task, robot="panda", source="sim-reality",
                             sample_rate=rate, info={"trials": n_trials})
 
 

@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from realgap.sim.replay import Command, Replayer  # noqa: E402
+from realgap.sim.modes import comparison_mode  # noqa: E402
 
 
 def _png(fig) -> str:
@@ -66,13 +66,14 @@ def _revisions(revs):
 
 def render(spec, measurements, cmp: dict, diag: dict | None, revs: list[dict], title: str) -> str:
     """The report page as an HTML string."""
-    rep = Replayer(spec, Command.from_measurements(measurements))
+    mode = comparison_mode(measurements)
+    rep = mode.simulator(spec)
     try:
         sim = rep.simulate(spec.mean()[None])["tau"][0]
     finally:
         rep.close()
-    t = measurements.time()
-    real = measurements.array("tau").mean(axis=0)
+    t = mode.observed.t
+    real = mode.observed.tau.mean(axis=0)
     esc = html.escape
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>{esc(title)}</title>",
              "<style>body{font-family:sans-serif;max-width:980px;margin:2em auto}table{border-collapse:collapse}"

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from realgap.gap.spec import ModelSpec
-from realgap.sim.replay import Replayer
+from realgap.sim.modes import Simulator
 
 
 def noise_floor(tau_real: np.ndarray) -> float:
@@ -26,7 +26,7 @@ def noise_floor(tau_real: np.ndarray) -> float:
     return float(np.sqrt((dev**2).sum() / ((N - 1) * dev[0].size)))
 
 
-def jacobian(replayer: Replayer, x: np.ndarray, step: np.ndarray, group: str = "tau") -> np.ndarray:
+def jacobian(replayer: Simulator, x: np.ndarray, step: np.ndarray, group: str = "tau") -> np.ndarray:
     """d signal / d x, shape (T*C, p), by central differences with per-element `step`."""
     p = len(x)
     lo, hi = replayer.spec.bounds()
@@ -41,7 +41,7 @@ def jacobian(replayer: Replayer, x: np.ndarray, step: np.ndarray, group: str = "
     return D.reshape(p, -1).T
 
 
-def identifiability(spec: ModelSpec, replayer: Replayer, x: np.ndarray, sigma_noise: float,
+def identifiability(spec: ModelSpec, replayer: Simulator, x: np.ndarray, sigma_noise: float,
                     shrink: float = 0.25, prior_scale: float = 10.0) -> dict:
     """Per free element: torque sensitivity, prior and posterior std, and whether it is identified."""
     sd0 = spec.std()
