@@ -54,11 +54,19 @@ def _log_revision(spec, data: Path, m, command: str, extra: dict | None = None, 
 
 
 def _spec_and_data(model: str, data: Path):
-    """The spec and the measurements, refused together when they are for different tasks."""
+    """The spec and the measurements, refused together when they are for different tasks or the
+    measurements do not suit the task's comparison mode (e.g. arm trials that are different motions)."""
+    from realgap.measurements import MeasurementError
+    from realgap.sim.modes import comparison_mode
+
     spec = _load_spec(model)
     m = _load_data(data, task=spec.task)
     if m.task != spec.task:
         _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
+    try:
+        comparison_mode(m, where=str(data))
+    except MeasurementError as exc:
+        _fail(str(exc))
     return spec, m
 
 
@@ -81,32 +89,57 @@ def demo(out: Path = typer.Option(..., help="Parquet file for the command (t, q_
     typer.echo(f"wrote {out}: {len(cmd.t)} samples, {cmd.t[-1]:.2f} s")
 
 
+def _reality_command(task: str, demo_file: Optional[Path], start_pose: str):
+    """What the stand-in robot executes: the door demonstration, or the arm's excitation trajectory."""
+    from realgap.sim.demo import DemoConfig, load_command, make_demo
+
+    if task == "door":
+        return load_command(demo_file) if demo_file else make_demo(DemoConfig(start_pose=start_pose))
+    if demo_file:
+        raise ValueError("--demo is a door demonstration; task arm executes the built-in excitation trajectory")
+    from realgap.sim.excitation import make_excitation
+    from realgap.sim.scene import load_model
+
+    return make_excitation(load_model("arm"))
+
+
 @app.command()
 def measure(out: Path = typer.Option(..., help="measurements file to write (.parquet or .csv)"),
-            variant: str = typer.Option("door", help="reality: door, door_1spring, door_2spring"),
+            task: str = typer.Option("door", help="door (replayed demonstration) or arm (free-motion excitation)"),
+            variant: Optional[str] = typer.Option(None, help="reality: door, door_1spring, door_2spring, plain "
+                                                  "(task door; default door), arm (task arm; the default there)"),
             demo_file: Optional[Path] = typer.Option(None, "--demo", help="command file; default: scripted demo"),
             start_pose: str = typer.Option("a", help="start pose of the scripted demo when --demo is not given"),
-            trials: int = typer.Option(10, min=1, help="N repetitions of the demonstration"),
+            trials: int = typer.Option(10, min=1, help="N repetitions of the demonstration or excitation"),
             noise_tau: float = typer.Option(0.05, min=0.0, help="torque sensor noise std [N·m]"),
             effect: list[str] = typer.Option([], "--effect", help="hidden effect NAME=VALUE or NAME.PARAM=VALUE (repeatable)"),
             seed: int = typer.Option(0),
             as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
-    """Replay the demonstration in the reality stand-in (hidden parameters, hidden effects, noise)."""
-    from realgap.gap.reality import Noise, Reality, reality_spec
-    from realgap.gap.spec import SpecError, with_values
+    """Run the demonstration (door) or an excitation trajectory (arm) in the reality stand-in
+    (hidden parameters, hidden effects, noise)."""
+    from realgap.gap.reality import VARIANTS, Noise, Reality, reality_spec
+    from realgap.gap.spec import TASKS, SpecError, with_values
     from realgap.measurements import write_measurements
-    from realgap.sim.demo import DemoConfig, load_command, make_demo
 
+    if task not in TASKS:
+        _fail(f"--task {task!r}: expected one of {', '.join(TASKS)}")
+    variant = variant or task
+    if VARIANTS.get(variant, task) != task:
+        _fail(f"--variant {variant!r} is a reality of task {VARIANTS[variant]!r}, not {task!r}")
     try:
         spec = with_values(reality_spec(variant), effect)
-        cmd = load_command(demo_file) if demo_file else make_demo(DemoConfig(start_pose=start_pose))
+        cmd = _reality_command(task, demo_file, start_pose)
     except (ValueError, KeyError, SpecError) as exc:
         _fail(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc))
     m = Reality(spec, Noise(tau=noise_tau), seed=seed).measure(cmd, n_trials=trials)
     write_measurements(m, out)
-    angle = float(m.array("door_angle")[:, -1, 0].mean() * 57.29578)
-    _emit({"out": str(out), "variant": variant, "trials": trials, "samples": len(cmd.t), "door_angle_deg": angle},
-          as_json, f"wrote {out}: {trials} trials x {len(cmd.t)} samples, door opened to {angle:.1f} deg")
+    summary = {"out": str(out), "task": task, "variant": variant, "trials": trials, "samples": len(cmd.t)}
+    text = f"wrote {out}: {trials} trials x {len(cmd.t)} samples"
+    if task == "door":
+        angle = float(m.array("door_angle")[:, -1, 0].mean() * 57.29578)
+        summary["door_angle_deg"] = angle
+        text += f", door opened to {angle:.1f} deg"
+    _emit(summary, as_json, text)
 
 
 @app.command()
@@ -146,13 +179,14 @@ def identify(data: Path = typer.Option(..., help="measurements file"),
 def compare(data: Path = typer.Option(..., help="measurements file"),
             model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
             as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
-    """Current model vs measurements: torque RMSE per joint and overall."""
+    """Current model vs measurements: torque RMSE per joint and overall (task door: replay of the
+    command; task arm: inverse dynamics of the measured motion)."""
     from realgap.gap.compare import compare as run_compare
 
     spec, m = _spec_and_data(model, data)
     r = run_compare(spec, m)
     _log_revision(spec, data, m, "compare", rmse=r["rmse"])
-    text = f"RMSE {r['rmse']:.4f} N·m over {r['trials']} trials\n" + "\n".join(
+    text = f"RMSE {r['rmse']:.4f} N·m over {r['trials']} trials ({r['mode'].replace('_', ' ')})\n" + "\n".join(
         f"  {k}: {v:.4f} N·m (NRMSE {r['nrmse_per_channel'][k]:.3f})" for k, v in r["rmse_per_channel"].items())
     text += "\nworst segments:\n" + "\n".join(f"  {s['text']}" for s in r["worst_segments"])
     j = max(r["rmse_per_channel"], key=r["rmse_per_channel"].get)
@@ -170,7 +204,10 @@ def diagnose(data: Path = typer.Option(..., help="measurements file"),
     from realgap.gap.diagnose import diagnose as run_diagnose
 
     spec, m = _spec_and_data(model, data)
-    d = run_diagnose(spec, m, top=top)
+    try:
+        d = run_diagnose(spec, m, top=top)
+    except ValueError as exc:
+        _fail(f"{data}: {exc}")
     _log_revision(spec, data, m, "diagnose", rmse=d["rmse"])
     lines = [f"verdict: {d['verdict']}: {d['explanation']}",
              f"RMSE {d['rmse']:.4f} N·m, noise floor {d['noise_floor']:.4f} N·m", "ranking (share of squared error removed):"]
@@ -251,7 +288,7 @@ def effects_list(task: Optional[str] = typer.Option(None, help="only effects for
 
     rows = [{"name": e.name, "kind": e.kind, "physics": e.physics, "tasks": list(e.tasks),
              "enters": "MjModel fields (physics)" if e.kind == "physics" else "recorded signals (sensor)",
-             "params": [{"name": p.name, "unit": p.unit, "nominal": list(p.nominal), "bounds": [p.lower, p.upper],
+             "params": [{"name": p.name, "unit": p.unit, "nominal": list(p.nominal_for(task)), "bounds": [p.lower, p.upper],
                          "size": p.size} for p in e.params]}
             for e in CATALOGUE.values() if task is None or task in e.tasks]
     if as_json:

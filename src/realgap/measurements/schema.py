@@ -42,6 +42,7 @@ TASKS: dict[str, dict[str, list[str]]] = {
     "door": {"required": [*_ARM, *_joints("q_cmd"), "gripper_cmd"], "optional": ["door_angle"]},
     "arm": {"required": _ARM, "optional": _joints("q_cmd")},  # free motion, no contact
 }
+TASK_WORDS = {"door": "opening a door: the arm in contact, replayed", "arm": "free motion of the arm without contact"}
 
 # Words seen in hand-made logs, mapped onto schema names so 'torque1' is caught as 'tau1'.
 _SYNONYMS = {"torque": "tau", "effort": "tau", "time": "t", "pos": "q", "position": "q",
@@ -146,9 +147,18 @@ def validate(m: Measurements, path="<memory>") -> Measurements:
         if hit is not None:
             raise err(f"found {col!r}, did you mean {hit!r}?", f"{hit!r}", col)
     spec = TASKS[m.task]
+    own = set(spec["required"]) | set(spec["optional"])
+    for col in df.columns:  # e.g. door_angle in a free-motion log: the wrong task, not an extra
+        other = [k for k, v in TASKS.items() if col not in own and col in v["required"] + v["optional"]]
+        if other:
+            raise err(f"column of task {other[0]!r} ({TASK_WORDS[other[0]]}) in measurements for task "
+                      f"{m.task!r} ({TASK_WORDS[m.task]})",
+                      f"only the columns of task {m.task!r}, or the file given as task {other[0]!r}", col)
     for col in spec["required"]:
         if col not in df:
-            raise err(f"missing required column for task {m.task!r}", f"column {col!r}", col)
+            fits = [k for k, v in TASKS.items() if k != m.task and set(v["required"]) <= set(df.columns)]
+            hint = f" (the columns fit task {fits[0]!r}: {TASK_WORDS[fits[0]]})" if fits else ""
+            raise err(f"missing required column for task {m.task!r}{hint}", f"column {col!r}", col)
     known = [c for c in df.columns if c in UNITS]
 
     units = {c: UNIT_ALIASES.get(u, u) for c, u in m.units.items()}
