@@ -1,0 +1,145 @@
+"""Task `arm`: free-motion logs compared by inverse dynamics; the gap loop names hidden effects."""
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from realgap.cli import app
+from realgap.gap.compare import compare
+from realgap.gap.diagnose import diagnose
+from realgap.gap.identify import IdentifyConfig, identify
+from realgap.gap.reality import Noise, Reality, reality_spec
+from realgap.gap.spec import add_effect, plain_spec, with_values
+from realgap.measurements import MeasurementError, Measurements, read_measurements, validate, write_measurements
+from realgap.sim.excitation import make_excitation
+from realgap.sim.modes import comparison_mode
+from realgap.sim.scene import load_model
+
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def excitation():
+    return make_excitation(load_model("arm"))
+
+
+def _measure(excitation, effects=(), noise=Noise(), trials=5, seed=3):
+    return Reality(with_values(reality_spec("arm"), list(effects)), noise=noise, seed=seed).measure(
+        excitation, n_trials=trials)
+
+
+def test_inverse_dynamics_reproduces_the_forward_simulated_torque(excitation):
+    m = _measure(excitation, noise=Noise(tau=0.0, q=0.0, dq=0.0), trials=2)
+    assert m.task == "arm" and "door_angle" not in m.data and "gripper_cmd" not in m.data
+    mode = comparison_mode(m)
+    spec = plain_spec("arm")
+    sim = mode.simulator(spec).simulate(spec.mean()[None])["tau"][0]
+    real = mode.observed.tau
+    scale = float(real.std())
+    err = float(np.sqrt(((real - sim[None]) ** 2).mean()))
+    assert scale > 1.0  # the excitation loads the joints
+    assert err < 0.01 * scale, f"inverse-dynamics torque off by {err:.4f} N·m (torque scale {scale:.2f} N·m)"
+
+
+def test_no_hidden_effect_is_noise(excitation):
+    d = diagnose(plain_spec("arm"), _measure(excitation))
+    assert d["mode"] == "inverse_dynamics"
+    assert d["verdict"] == "noise", d["explanation"]
+
+
+def test_hidden_payload_ranks_first_and_identifying_it_reaches_the_noise_floor(excitation):
+    m = _measure(excitation, ["payload=0.5"])
+    d = diagnose(plain_spec("arm"), m)
+    assert d["ranking"][0]["effect"] == "payload" and d["verdict"] == "explained", d["explanation"]
+    res = identify(add_effect(plain_spec("arm"), "payload"), m, IdentifyConfig(max_iter=5), progress=False)
+    after = compare(res.spec, m)["rmse"]
+    assert after <= 0.2 * d["rmse"] and after <= 1.1 * d["noise_floor"]
+    assert res.mu[0] == pytest.approx(0.5, rel=0.05)
+
+
+@pytest.mark.parametrize("hidden, effect", [("joint_friction=0.5", "joint_friction"),
+                                            ("sensor_bias=0.3", "sensor_bias")])
+def test_other_hidden_effects_rank_first(excitation, hidden, effect):
+    d = diagnose(plain_spec("arm"), _measure(excitation, [hidden]))
+    assert d["ranking"][0]["effect"] == effect
+
+
+def test_trials_of_different_motions_are_refused(excitation):
+    m = _measure(excitation, trials=3)
+    m.data.loc[m.data["trial"] == 1, "q2"] += 0.2 * np.sin(3.0 * m.data.loc[m.data["trial"] == 1, "t"])
+    with pytest.raises(MeasurementError, match="repeat one excitation trajectory"):
+        comparison_mode(m)
+
+
+def _door_columns(m: Measurements) -> Measurements:
+    df = m.data.copy()
+    for j in range(1, 8):
+        df[f"q_cmd{j}"] = df[f"q{j}"]
+    df["gripper_cmd"] = 0.04
+    df["door_angle"] = 0.0
+    return Measurements(df, task="door", sample_rate=m.sample_rate)
+
+
+def test_contact_task_columns_are_refused_for_task_arm_and_vice_versa(excitation, tmp_path):
+    arm = _measure(excitation, trials=2)
+    door = _door_columns(arm)
+    with pytest.raises(MeasurementError, match="column 'gripper_cmd'.*task 'door'.*task 'arm'"):
+        validate(Measurements(door.data, task="arm"))
+    arm_only = Measurements(arm.data.drop(columns=[f"q_cmd{j}" for j in range(1, 8)]), task="door")
+    with pytest.raises(MeasurementError, match="missing required column for task 'door'.*fit task 'arm'"):
+        validate(arm_only)
+    # through the command line: a door file (no task in it) against an arm model, and a tagged door
+    # file against an arm model
+    spec = tmp_path / "M.yaml"
+    assert runner.invoke(app, ["spec", "--task", "arm", "--out", str(spec)]).exit_code == 0
+    untagged = tmp_path / "door.csv"
+    door.data.to_csv(untagged, index=False)
+    r = runner.invoke(app, ["compare", "--model", str(spec), "--data", str(untagged)])
+    assert r.exit_code == 2 and "door.csv: column 'gripper_cmd'" in r.output and "free motion" in r.output
+    tagged = tmp_path / "door.parquet"
+    write_measurements(door, tagged)
+    r = runner.invoke(app, ["diagnose", "--model", str(spec), "--data", str(tagged)])
+    assert r.exit_code == 2 and "door.parquet" in r.output and "'door'" in r.output
+
+
+def test_cli_gap_loop_on_an_arm_log(tmp_path):
+    data, spec, out = tmp_path / "arm.parquet", tmp_path / "M.yaml", tmp_path / "M2.yaml"
+    r = runner.invoke(app, ["measure", "--task", "arm", "--out", str(data), "--trials", "3",
+                            "--effect", "payload=0.5", "--json"])
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.output)["task"] == "arm" and read_measurements(data).task == "arm"
+    assert runner.invoke(app, ["spec", "--task", "arm", "--out", str(spec)]).exit_code == 0
+    r = runner.invoke(app, ["compare", "--model", str(spec), "--data", str(data), "--json"])
+    assert r.exit_code == 0, r.output
+    cmp = json.loads(r.output)
+    assert cmp["mode"] == "inverse_dynamics" and set(cmp["rmse_per_channel"]) == {f"tau{i}" for i in range(1, 8)}
+    assert {"rmse", "nrmse_per_channel", "worst_segments", "residual_correlation", "trials", "samples"} <= set(cmp)
+    r = runner.invoke(app, ["diagnose", "--model", str(spec), "--data", str(data), "--json"])
+    assert r.exit_code == 0, r.output
+    diag = json.loads(r.output)
+    assert diag["ranking"][0]["effect"] == "payload"
+    assert runner.invoke(app, ["effects", "add", "payload", "--model", str(spec)]).exit_code == 0
+    r = runner.invoke(app, ["identify", "--model", str(spec), "--data", str(data), "--max-iter", "3",
+                            "--out", str(out), "--json"])
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.output)["cost_final"] < 0.2 * cmp["rmse"]
+    r = runner.invoke(app, ["compare", "--model", str(out), "--data", str(data), "--json"])
+    assert json.loads(r.output)["rmse"] < 0.2 * cmp["rmse"]
+
+
+def test_arm_compare_json_has_the_door_shape(excitation, demo_a):
+    from realgap.gap.reality import Reality as DoorReality
+
+    door = DoorReality(with_values(reality_spec("plain"), []), seed=0).measure(demo_a, n_trials=2)
+    arm = _measure(excitation, trials=2)
+
+    def shape(obj, depth=2):  # keys and types two levels down (the door adds a 'door angle' correlation)
+        if isinstance(obj, dict):
+            return {k: shape(v, depth - 1) for k, v in obj.items()} if depth > 0 else "dict"
+        return [shape(obj[0], depth)] if isinstance(obj, list) and obj else type(obj).__name__
+
+    a, b = compare(plain_spec("arm"), arm), compare(plain_spec("door"), door)
+    assert shape(a) == shape(b)
+    assert a["mode"] == "inverse_dynamics" and b["mode"] == "replay"
