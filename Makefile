@@ -32,6 +32,7 @@ test: $(STAMP) browser
 bench: $(STAMP)
 	$(BIN)/python benchmarks/identify_throughput.py
 	$(BIN)/python benchmarks/sysid_peer.py
+	$(BIN)/python benchmarks/train_throughput.py
 
 ui: $(STAMP)
 	$(BIN)/mlflow ui --backend-store-uri sqlite:///$(CURDIR)/mlflow.db

@@ -77,6 +77,7 @@ stages:
       - src/realgap/effects
       - src/realgap/gap/spec.py
       - models/droid
+      - reports/droid/evaluate.json
     params:
       - droid.seed
       - droid.model
@@ -100,6 +101,7 @@ stages:
       - src/realgap/droid/tables.py
       - src/realgap/gap/reality.py
       - models/droid
+      - reports/droid/evaluate.json
       - models/droid_policies
     params:
       - droid.seed

@@ -77,7 +77,7 @@ def droid_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = str
     meas = measure(p, out_root, demo(p, out_root))
     models = identify(p, out_root, meas)
     ident = evaluate(p, out_root, meas, models)
-    jobs = transfer.jobs(p, Path(models), _dir(out_root, "models", "droid_policies"))
+    jobs = transfer.jobs(p, Path(models), _dir(out_root, "reports", "droid"), _dir(out_root, "models", "droid_policies"))
     w = max(1, p["policy"]["workers"])
     results = []
     for k in range(0, len(jobs), w):  # policy.workers trainings at a time, in parallel

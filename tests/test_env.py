@@ -135,14 +135,30 @@ def test_tiny_train_and_transfer_stages(tmp_path, droid_params):
     init = ModelSpec.from_dict(p["model"], source="params")
     phi = init.with_distribution(init.mean(), np.diag((0.1 * init.std()) ** 2))  # a stand-in Phi*
     phi.save(models / "phi_door.yaml")
+    (tmp_path / "rep").mkdir()
+    (tmp_path / "rep" / "evaluate.json").write_text(json.dumps(
+        {"datasets": {"door": {"identified": ["hinge_damping.damping", "hinge_friction.frictionloss"]}}}))
     train_metrics = stage_train(p, models, tmp_path / "pol", tmp_path / "rep", progress=False)
-    assert set(train_metrics) == {"DR_seed0", "DROID_noDR_seed0", "DROID_DR_seed0", "DROID_DR_knob-5cm_seed0"}
+    assert set(train_metrics) == {"DR_seed0", "DROID_noDR_seed0", "DROID_DR_seed0", "DROID_DR_cma_seed0",
+                                  "DROID_DR_knob-5cm_seed0"}
     out = stage_transfer(p, models, tmp_path / "pol", tmp_path / "rep")
     t = json.loads((tmp_path / "rep" / "transfer.json").read_text())
-    assert set(t) == {"DR", "DROID_noDR", "DROID_DR"}
+    assert set(t) == {"DR", "DROID_noDR", "DROID_DR", "DROID_DR_cma"}
     for m in t.values():
         assert {"sim_success", "real_success", "sim_angle_mean", "real_angle_mean", "real_steps_mean"} <= set(m)
         assert 0.0 <= m["real_success"] <= 1.0 and m["runs"] == 2
     assert "DROID_DR_knob-5cm" in out["generalisation"]
     for f in ("table_5_2.md", "transfer/fig5_6_angles.png", "train/learning_curves.png", "learning_curves.csv"):
         assert (tmp_path / "rep" / f).stat().st_size > 0
+
+
+def test_droid_dr_keeps_the_prior_where_the_torques_identify_nothing(init_spec):
+    from realgap.droid.transfer import prior_where_unidentified
+
+    names = init_spec.free_names
+    phi = init_spec.with_distribution(init_spec.mean() * 1.1, np.diag((0.01 * init_spec.std()) ** 2))
+    ident = ["hinge_damping.damping", "joint_damping.damping[joint1]"]
+    out = prior_where_unidentified(phi, init_spec, ident)
+    for k, n in enumerate(names):
+        src = phi if n in ident else init_spec
+        assert out.mean()[k] == pytest.approx(src.mean()[k]) and out.std()[k] == pytest.approx(src.std()[k]), n

@@ -27,7 +27,7 @@ def test_droid_flow_offline(tmp_path, droid_params, monkeypatch):
     with prefect_test_harness(server_startup_timeout=120):  # a temporary local API, stopped here
         out = mod.droid_flow(params_file=str(params), out_root=str(tmp_path))
     assert set(out["identification"]["datasets"]) == {"door", "door_poseb"}
-    assert set(out["transfer"]) == {"DR", "DROID_noDR", "DROID_DR"} and set(out["generalisation"]) == {"DROID_DR_knob-5cm"}
+    assert set(out["transfer"]) == {"DR", "DROID_noDR", "DROID_DR", "DROID_DR_cma"} and set(out["generalisation"]) == {"DROID_DR_knob-5cm"}
     assert (tmp_path / "models/droid_policies/DROID_DR_seed0.zip").exists()
     ident = json.loads((tmp_path / "reports/droid/identify.json").read_text())
     assert ident["cost_final"] < ident["cost_init"]

@@ -10,7 +10,10 @@ three policies differ only in the model spec they are trained on:
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
+
+import numpy as np
 
 import pandas as pd
 
@@ -24,18 +27,38 @@ from realgap.gap.spec import ModelSpec
 from realgap.io import atomic_write_json, atomic_write_text
 
 PIPELINE = "droid"
-METHODS = ("DR", "DROID_noDR", "DROID_DR")
+METHODS = ("DR", "DROID_noDR", "DROID_DR", "DROID_DR_cma")
 
 
-def method_specs(p: dict, models_dir: Path) -> dict[str, ModelSpec]:
+def prior_where_unidentified(phi: ModelSpec, prior: ModelSpec, identified: list[str]) -> ModelSpec:
+    """Phi* on the identified parameters (their block of Sigma_opt), the prior's N(mu, sigma) elsewhere."""
+    if phi.free_names != prior.free_names:
+        raise ValueError(f"{phi.source}: free parameters differ from {prior.source}'s")
+    keep = np.array([n in identified for n in phi.free_names])
+    mean = np.where(keep, phi.mean(), prior.mean())
+    cov = np.diag(prior.std() ** 2)
+    cov[np.ix_(keep, keep)] = phi.cov()[np.ix_(keep, keep)]
+    return phi.with_distribution(mean, cov)
+
+
+def method_specs(p: dict, models_dir: Path, reports_dir: Path) -> dict[str, ModelSpec]:
+    """The spec each method trains on; reads Phi* and the identified parameters of the main dataset."""
     init = ModelSpec.from_dict(p["model"], source="params.yaml:droid.model")
-    phi = ModelSpec.load(Path(models_dir) / f"phi_{p['measure']['variants'][0]}.yaml")
-    return {"DR": init, "DROID_noDR": phi.with_fixed(phi.mean()), "DROID_DR": phi}
+    main = p["measure"]["variants"][0]
+    phi = ModelSpec.load(Path(models_dir) / f"phi_{main}.yaml")
+    evaluation = Path(reports_dir) / "evaluate.json"
+    try:
+        identified = json.loads(evaluation.read_text())["datasets"][main]["identified"]
+    except (OSError, KeyError, ValueError) as exc:
+        raise ValueError(f"{evaluation}: field 'datasets.{main}.identified' unreadable ({exc}); "
+                         "run droid-evaluate first") from None
+    return {"DR": init, "DROID_noDR": phi.with_fixed(phi.mean()),
+            "DROID_DR": prior_where_unidentified(phi, init, identified), "DROID_DR_cma": phi}
 
 
-def groups(p: dict, models_dir: Path) -> list[tuple[str, ModelSpec, float]]:
-    """(name, spec trained on, knob shift): Tab. 5.2's three, then one Phi* group per knob position."""
-    specs = method_specs(p, models_dir)
+def groups(p: dict, models_dir: Path, reports_dir: Path) -> list[tuple[str, ModelSpec, float]]:
+    """(name, spec trained on, knob shift): the methods, then one DROID_DR group per knob position."""
+    specs = method_specs(p, models_dir, reports_dir)
     out = [(m, specs[m], 0.0) for m in METHODS]
     return out + [(f"DROID_DR_knob{d * 100:+.0f}cm", specs["DROID_DR"], float(d)) for d in p["policy"]["knob_shifts"]]
 
@@ -51,18 +74,18 @@ def env_config(p: dict, knob_shift: float = 0.0) -> dict:
     return {**pp["env"], "obs_noise": noise, "knob_shift": float(knob_shift)}
 
 
-def jobs(p: dict, models_dir: Path, out_dir: Path) -> list[TrainJob]:
+def jobs(p: dict, models_dir: Path, reports_dir: Path, out_dir: Path) -> list[TrainJob]:
     """`policy.seeds` trainings per group; every group uses the same seeds (only the spec differs)."""
     pp = p["policy"]
     return [TrainJob(path.stem, spec.to_dict(), env_config(p, shift), pp["ppo"], p["seed"] + s, str(path))
-            for name, spec, shift in groups(p, models_dir)
+            for name, spec, shift in groups(p, models_dir, reports_dir)
             for s, path in enumerate(policy_paths(p, out_dir, name))]
 
 
 def stage_train(p: dict, models_dir: Path, out_dir: Path, reports_dir: Path, progress: bool = True) -> dict:
     """Train every policy (in `policy.workers` processes), then record them."""
     Path(out_dir).mkdir(parents=True, exist_ok=True)
-    results = train_many(jobs(p, models_dir, out_dir), workers=p["policy"]["workers"], progress=progress)
+    results = train_many(jobs(p, models_dir, reports_dir, out_dir), workers=p["policy"]["workers"], progress=progress)
     return record_training(p, results, reports_dir)
 
 
@@ -99,7 +122,7 @@ def _real_env(p: dict, knob_shift: float = 0.0) -> DoorOpenEnv:
 def stage_transfer(p: dict, models_dir: Path, policy_dir: Path, reports_dir: Path) -> dict:
     """Tab. 5.2, Fig. 5.6 and the generalisation table: every policy in its sim and in reality."""
     pp, policy_dir, reports_dir = p["policy"], Path(policy_dir), Path(reports_dir)
-    specs, n, seed = method_specs(p, models_dir), pp["eval_runs"], p["seed"]
+    specs, n, seed = method_specs(p, models_dir, reports_dir), pp["eval_runs"], p["seed"]
     out, angles = {}, {}
     with tracking.stage_run(PIPELINE, "droid-transfer", {"policy": pp}) as run:
         for m in METHODS:
@@ -117,7 +140,7 @@ def stage_transfer(p: dict, models_dir: Path, policy_dir: Path, reports_dir: Pat
             angles[m] = real.max_angle
             run.log_metrics({f"{m}.{k}": v for k, v in out[m].items()})
         gen = {}
-        for k, (name, _, shift) in enumerate(groups(p, models_dir)[len(METHODS):]):
+        for k, (name, _, shift) in enumerate(groups(p, models_dir, reports_dir)[len(METHODS):]):
             r = evaluate(policy_paths(p, policy_dir, name), _real_env(p, shift), n, seed=seed + 3000 + 100 * k).summary()
             gen[name] = {"knob_shift_m": float(shift), "real_success": r["success"],
                          "real_angle_mean": r["angle_mean"], "real_angle_std": r["angle_std"], "runs": n}
