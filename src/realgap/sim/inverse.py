@@ -41,6 +41,7 @@ class FilterConfig:
     trim: float = 0.1  # s dropped at each end of every trial
     friction_velocity: float = 0.002  # rad/s: Coulomb friction is frictionloss * tanh(dq / this)
     repeat_tol: float = 0.05  # a trial may deviate from the trials' mean motion by this share of its swing
+    stiction_velocity: float = 0.05  # rad/s: samples where a joint moves slower are left out (see below)
 
     def __post_init__(self):
         for name in ("cutoff", "rate", "friction_velocity", "repeat_tol"):
@@ -89,6 +90,11 @@ def arm_motion(m, cfg: FilterConfig = FilterConfig(), where: str = "<measurement
     # the same low-pass or their sum would show a spike.
     coulomb = signal.sosfiltfilt(sos, np.tanh(dq / cfg.friction_velocity), axis=1)
     q_f, dq_f, ddq_f, coulomb, tau = (a[:, keep] for a in (q_f, dq_f, ddq_f, coulomb, tau))
+    # Near a velocity reversal a joint with Coulomb friction sticks: friction then holds whatever
+    # the controller leaves over, a torque no function of (q, dq, ddq) gives. Friction
+    # identification leaves those samples out; so does this comparison.
+    moving = np.all(np.abs(dq_f.mean(0)) >= cfg.stiction_velocity, axis=1)
+    keep, (q_f, dq_f, ddq_f, coulomb, tau) = keep[moving], (a[:, moving] for a in (q_f, dq_f, ddq_f, coulomb, tau))
     _check_repeats(q_f, cfg.repeat_tol, where)
     return ArmMotion(t=m.time()[keep], q=q_f.mean(0), dq=dq_f.mean(0), ddq=ddq_f.mean(0), coulomb=coulomb.mean(0),
                      tau=tau, q_trials=q_f, dq_trials=dq_f, cfg=cfg)
