@@ -113,7 +113,7 @@ def stage_identify(p: dict, meas_dir: Path, models_dir: Path, reports_dir: Path,
                        cost_reduction=main["cost_reduction"], parameters=spec.free_names,
                        units={e.name: e.unit for e in spec.free})
         parent.log_metrics({"cost_init": metrics["cost_init"], "cost_final": metrics["cost_final"]})
-        pd.DataFrame(trace_rows).to_csv(reports_dir / "identify_trace.csv", index=False)
+        atomic_write_text(reports_dir / "identify_trace.csv", pd.DataFrame(trace_rows).to_csv(index=False))
         atomic_write_json(reports_dir / "identify.json", metrics)
     return metrics
 

@@ -103,7 +103,7 @@ def record_training(p: dict, results: list[dict], reports_dir: Path) -> dict:
                 run.log_metrics({"train_s": r["train_s"]})
             rows += [{"policy": r["name"], **c} for c in r["curve"]]
         curves = pd.DataFrame(rows)
-        curves.to_csv(reports_dir / "learning_curves.csv", index=False)
+        atomic_write_text(reports_dir / "learning_curves.csv", curves.to_csv(index=False))
         fig = figures.learning_curves(curves, reports_dir / "train" / "learning_curves.png")
         parent.log_figure(fig, "learning_curves.png")
         figures.close(fig)
@@ -148,7 +148,7 @@ def stage_transfer(p: dict, models_dir: Path, policy_dir: Path, reports_dir: Pat
         fig = figures.angle_histograms(angles, reports_dir / "transfer" / "fig5_6_angles.png")
         run.log_figure(fig, "fig5_6_angles.png")
         figures.close(fig)
-        pd.DataFrame({m: a for m, a in angles.items()}).to_csv(reports_dir / "real_angles.csv", index_label="run")
+        atomic_write_text(reports_dir / "real_angles.csv", pd.DataFrame(angles).to_csv(index_label="run"))
         atomic_write_text(reports_dir / "table_5_2.md", table_5_2(out, gen, env_config(p)))
         atomic_write_json(reports_dir / "transfer.json", out)
         atomic_write_json(reports_dir / "generalisation.json", gen)
