@@ -73,6 +73,7 @@ stages:
       - src/realgap/droid/env.py
       - src/realgap/droid/policy.py
       - src/realgap/droid/transfer.py
+      - src/realgap/droid/figures.py
       - src/realgap/sim
       - src/realgap/effects
       - src/realgap/gap/spec.py
@@ -99,6 +100,8 @@ stages:
       - src/realgap/droid/policy.py
       - src/realgap/droid/transfer.py
       - src/realgap/droid/tables.py
+      - src/realgap/droid/figures.py
+      - src/realgap/sim
       - src/realgap/gap/reality.py
       - models/droid
       - reports/droid/evaluate.json
