@@ -56,9 +56,8 @@ def method_specs(p: dict, models_dir: Path, reports_dir: Path) -> dict[str, Mode
             "DROID_DR": prior_where_unidentified(phi, init, identified), "DROID_DR_cma": phi}
 
 
-def groups(p: dict, models_dir: Path, reports_dir: Path) -> list[tuple[str, ModelSpec, float]]:
+def groups(p: dict, specs: dict[str, ModelSpec]) -> list[tuple[str, ModelSpec, float]]:
     """(name, spec trained on, knob shift): the methods, then one DROID_DR group per knob position."""
-    specs = method_specs(p, models_dir, reports_dir)
     out = [(m, specs[m], 0.0) for m in METHODS]
     return out + [(f"DROID_DR_knob{d * 100:+.0f}cm", specs["DROID_DR"], float(d)) for d in p["policy"]["knob_shifts"]]
 
@@ -78,7 +77,7 @@ def jobs(p: dict, models_dir: Path, reports_dir: Path, out_dir: Path) -> list[Tr
     """`policy.seeds` trainings per group; every group uses the same seeds (only the spec differs)."""
     pp = p["policy"]
     return [TrainJob(path.stem, spec.to_dict(), env_config(p, shift), pp["ppo"], p["seed"] + s, str(path))
-            for name, spec, shift in groups(p, models_dir, reports_dir)
+            for name, spec, shift in groups(p, method_specs(p, models_dir, reports_dir))
             for s, path in enumerate(policy_paths(p, out_dir, name))]
 
 
@@ -140,7 +139,7 @@ def stage_transfer(p: dict, models_dir: Path, policy_dir: Path, reports_dir: Pat
             angles[m] = real.max_angle
             run.log_metrics({f"{m}.{k}": v for k, v in out[m].items()})
         gen = {}
-        for k, (name, _, shift) in enumerate(groups(p, models_dir, reports_dir)[len(METHODS):]):
+        for k, (name, _, shift) in enumerate(groups(p, specs)[len(METHODS):]):
             r = evaluate(policy_paths(p, policy_dir, name), _real_env(p, shift), n, seed=seed + 3000 + 100 * k).summary()
             gen[name] = {"knob_shift_m": float(shift), "real_success": r["success"],
                          "real_angle_mean": r["angle_mean"], "real_angle_std": r["angle_std"], "runs": n}
