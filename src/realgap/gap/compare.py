@@ -47,11 +47,7 @@ def worst_segments(t, resid, door, window: float = 0.5, n: int = 3) -> list[dict
 def compare(spec: ModelSpec, measurements, nthread: int | None = None) -> dict:
     """Error of the spec's mean model against every trial, and where it lies."""
     mode = comparison_mode(measurements)
-    rep = mode.simulator(spec, nthread=nthread)
-    try:
-        sim = rep.simulate(spec.mean()[None])["tau"][0]
-    finally:
-        rep.close()
+    sim = mode.mean_torque(spec, nthread=nthread)
     obs = mode.observed
     real = obs.tau
     err = real - sim[None]

@@ -57,11 +57,7 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
                          f"trials, and the measurements have {N}")
     floor = noise_floor(tau)
     names = candidates(spec)
-    rep0 = mode.simulator(spec, nthread=nthread)
-    try:
-        sim0 = rep0.simulate(spec.mean()[None])["tau"][0]
-    finally:
-        rep0.close()
+    sim0 = mode.mean_torque(spec, nthread=nthread)
     mse = float(((tau - sim0[None]) ** 2).mean())  # per-trial squared error of the model as given
     rmse = float(np.sqrt(mse))
     # Re-identify the spec's own parameters first: candidates are screened against what is left.

@@ -67,11 +67,7 @@ def _revisions(revs):
 def render(spec, measurements, cmp: dict, diag: dict | None, revs: list[dict], title: str) -> str:
     """The report page as an HTML string."""
     mode = comparison_mode(measurements)
-    rep = mode.simulator(spec)
-    try:
-        sim = rep.simulate(spec.mean()[None])["tau"][0]
-    finally:
-        rep.close()
+    sim = mode.mean_torque(spec)
     t = mode.observed.t
     real = mode.observed.tau.mean(axis=0)
     esc = html.escape

@@ -52,6 +52,14 @@ class _Mode:
             raise ValueError(f"{spec.source}: the model spec is for task {spec.task!r} but the measurements are "
                              f"for task {self.task!r} ({self.name} mode)")
 
+    def mean_torque(self, spec: ModelSpec, nthread: int | None = None) -> np.ndarray:
+        """Torque (T, 7) of the spec's mean model, on the observed time grid."""
+        sim = self.simulator(spec, nthread=nthread)
+        try:
+            return sim.simulate(spec.mean()[None])["tau"][0]
+        finally:
+            sim.close()
+
 
 class ReplayMode(_Mode):
     name, task = "replay", "door"
