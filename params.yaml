@@ -31,6 +31,7 @@ droid:
     reality: door            # the reality variant the policies are tested on
     knob_shifts: [-0.05, -0.10, -0.15]   # m along the door's lever arm (§5.3.4), one Phi* policy each
     knob_offset_noise: 0.002 # m, camera noise on the gripper-knob offset (other groups: measure.noise)
+    unidentified_widen: 3.0  # DROID_DR: sigma_init x this for parameters the torques do not identify
     env: {substeps: 20, max_steps: 150, action_scale: 0.02, start_noise: 0.005}
     ppo:
       total_timesteps: 120000

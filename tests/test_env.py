@@ -158,7 +158,10 @@ def test_droid_dr_keeps_the_prior_where_the_torques_identify_nothing(init_spec):
     names = init_spec.free_names
     phi = init_spec.with_distribution(init_spec.mean() * 1.1, np.diag((0.01 * init_spec.std()) ** 2))
     ident = ["hinge_damping.damping", "joint_damping.damping[joint1]"]
-    out = prior_where_unidentified(phi, init_spec, ident)
+    out = prior_where_unidentified(phi, init_spec, ident, widen=3.0)
     for k, n in enumerate(names):
-        src = phi if n in ident else init_spec
-        assert out.mean()[k] == pytest.approx(src.mean()[k]) and out.std()[k] == pytest.approx(src.std()[k]), n
+        src, scale = (phi, 1.0) if n in ident else (init_spec, 3.0)
+        assert out.mean()[k] == pytest.approx(src.mean()[k]), n
+        assert out.std()[k] == pytest.approx(scale * src.std()[k]), n
+    with pytest.raises(ValueError, match="unidentified_widen"):
+        prior_where_unidentified(phi, init_spec, ident, widen=0.0)

@@ -27,7 +27,7 @@ def table_5_1(init: ModelSpec, identified: dict[str, ModelSpec], truth: dict[str
 
 
 _LABELS = {"DR": "DR (mu_init, Sigma_init)", "DROID_noDR": "DROID w/o DR (mu_opt)",
-           "DROID_DR": "DROID w/ DR (Phi*, prior where unidentified)",
+           "DROID_DR": "DROID w/ DR (Phi*, widened prior where unidentified)",
            "DROID_DR_cma": "DROID w/ DR (mu_opt, Sigma_opt as CMA-ES left them)"}
 
 

@@ -4,7 +4,9 @@ Thesis §5.3.3 (Tab. 5.2, Fig. 5.6) and §5.3.4 (generalisation to other knob po
 three policies differ only in the model spec they are trained on:
   DR          Phi_init = N(mu_init, Sigma_init) of params.yaml (Tab. 5.1 columns 2-3)
   DROID_noDR  the identified mean mu_opt, fixed
-  DROID_DR    the identified distribution Phi* = N(mu_opt, Sigma_opt)
+  DROID_DR    Phi* = N(mu_opt, Sigma_opt) on the parameters the torques identify, Phi_init with its
+              sigma widened by `policy.unidentified_widen` on the rest (see prior_where_unidentified)
+  DROID_DR_cma  the identified distribution Phi* exactly as CMA-ES left it (the thesis's choice)
 'Reality' is the stand-in door with hidden parameters and sensor noise on every observation.
 """
 
@@ -30,13 +32,21 @@ PIPELINE = "droid"
 METHODS = ("DR", "DROID_noDR", "DROID_DR", "DROID_DR_cma")
 
 
-def prior_where_unidentified(phi: ModelSpec, prior: ModelSpec, identified: list[str]) -> ModelSpec:
-    """Phi* on the identified parameters (their block of Sigma_opt), the prior's N(mu, sigma) elsewhere."""
+def prior_where_unidentified(phi: ModelSpec, prior: ModelSpec, identified: list[str],
+                             widen: float = 1.0) -> ModelSpec:
+    """Phi* on the identified parameters (their block of Sigma_opt), N(mu_init, (widen*sigma_init)^2) elsewhere.
+
+    Sigma_init is where the search starts ("small values", thesis §5.3.2), not a statement of how
+    far off the initial guess may be; for a parameter the data never constrained, `widen` > 1 keeps
+    the randomisation from pretending to know more than the guess.
+    """
     if phi.free_names != prior.free_names:
         raise ValueError(f"{phi.source}: free parameters differ from {prior.source}'s")
+    if not widen > 0:
+        raise ValueError(f"params.yaml: field 'droid.policy.unidentified_widen': expected a number > 0, got {widen}")
     keep = np.array([n in identified for n in phi.free_names])
     mean = np.where(keep, phi.mean(), prior.mean())
-    cov = np.diag(prior.std() ** 2)
+    cov = np.diag((widen * prior.std()) ** 2)
     cov[np.ix_(keep, keep)] = phi.cov()[np.ix_(keep, keep)]
     return phi.with_distribution(mean, cov)
 
@@ -53,7 +63,8 @@ def method_specs(p: dict, models_dir: Path, reports_dir: Path) -> dict[str, Mode
         raise ValueError(f"{evaluation}: field 'datasets.{main}.identified' unreadable ({exc}); "
                          "run droid-evaluate first") from None
     return {"DR": init, "DROID_noDR": phi.with_fixed(phi.mean()),
-            "DROID_DR": prior_where_unidentified(phi, init, identified), "DROID_DR_cma": phi}
+            "DROID_DR": prior_where_unidentified(phi, init, identified, p["policy"].get("unidentified_widen", 1.0)),
+            "DROID_DR_cma": phi}
 
 
 def groups(p: dict, specs: dict[str, ModelSpec]) -> list[tuple[str, ModelSpec, float]]:
