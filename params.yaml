@@ -34,7 +34,7 @@ droid:
     unidentified_widen: 3.0  # DROID_DR: sigma_init x this for parameters the torques do not identify
     env: {substeps: 20, max_steps: 150, action_scale: 0.02, start_noise: 0.005}
     ppo:
-      total_timesteps: 120000
+      total_timesteps: 200000
       n_envs: 4
       n_steps: 256
       batch_size: 64
