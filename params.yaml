@@ -20,6 +20,7 @@ droid:
     sigma0: 1.0
     min_iter: 5
     warm_start: true
+    warm_starts: [0.0, 2.0]  # least-squares starts: stick-slip parameters at mu_init + k sigma_init
     floor_factor: 1.1
     penalty: 10.0            # c of Eq. 5.1
     nthread: 2

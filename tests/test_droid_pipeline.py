@@ -62,3 +62,33 @@ def test_unknown_identify_setting_is_refused(droid_params):
     p["identify"]["popsze"] = 3
     with pytest.raises(ValueError, match="field 'droid.identify.popsze': unknown"):
         pipeline.identify_config(p)
+
+
+def test_least_squares_keeps_the_cheapest_of_its_starts(demo_a, droid_params):
+    """Several least-squares starts (stick-slip parameters shifted): the fit that wins has the lowest Eq. 5.1 cost."""
+    from realgap.gap.identify import DroidObjective, IdentifyConfig, _least_squares
+    from realgap.gap.reality import Reality, reality_spec
+    from realgap.gap.sensitivity import noise_floor
+    from realgap.gap.spec import ModelSpec
+
+    spec = ModelSpec.from_dict(droid_params["model"])
+    m = Reality(reality_spec("door"), seed=5).measure(demo_a, n_trials=2)
+    cfg = IdentifyConfig(warm_iters=2, warm_starts=[0.0, 2.0], nthread=2)
+    obj = DroidObjective(spec, m, cfg)
+    try:
+        floor = noise_floor(obj.tau_real)
+        single = [_least_squares(obj, floor, IdentifyConfig(warm_iters=2, warm_starts=[k]))[0] for k in cfg.warm_starts]
+        x, _, start = _least_squares(obj, floor, cfg)
+        J = obj(np.array([x, *single]))[0]
+    finally:
+        obj.close()
+    assert start in cfg.warm_starts
+    assert J[0] == pytest.approx(J[1:].min())
+    assert not np.allclose(single[0], single[1])  # the shifted start really is another fit
+
+
+def test_identify_config_refuses_an_empty_start_list():
+    from realgap.gap.identify import IdentifyConfig
+
+    with pytest.raises(ValueError, match="warm_starts"):
+        IdentifyConfig(warm_starts=[])

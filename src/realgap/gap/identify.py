@@ -15,7 +15,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from realgap.gap.cost import droid_cost, grasp_phase
-from realgap.gap.leastsq import map_fit
+from realgap.gap.leastsq import map_fit, trusted_elements
 from realgap.gap.sensitivity import noise_floor
 from realgap.gap.spec import ModelSpec
 from realgap.sim.modes import comparison_mode
@@ -33,6 +33,9 @@ class IdentifyConfig:
     max_resample: int = 50
     warm_start: bool = True  # start CMA-ES at the regularised least-squares (MAP) estimate
     warm_iters: int = 10
+    # least-squares fits start with the untrusted (stick-slip) elements at mu_init + k sigma_init for
+    # each k; the fit with the lowest cost wins (their cost surface has several narrow valleys)
+    warm_starts: tuple[float, ...] = (0.0, 2.0)
     sigma0: float = 1.0  # initial CMA-ES step, in units of the per-parameter scale
     min_iter: int = 5  # generations before the noise-floor test may stop the search
     floor_factor: float = 1.1  # converged once the population's mean cost is within this of the noise floor
@@ -44,6 +47,9 @@ class IdentifyConfig:
             raise ValueError(f"identify: need popsize >= 2 and 1 <= elite < popsize, got {self.popsize}, {self.elite}")
         if self.max_iter < 1:
             raise ValueError(f"identify.max_iter must be >= 1, got {self.max_iter}")
+        object.__setattr__(self, "warm_starts", tuple(float(k) for k in self.warm_starts))
+        if not self.warm_starts:
+            raise ValueError("identify.warm_starts must list at least one start (0 = mu_init)")
 
 
 @dataclass
@@ -129,7 +135,7 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
         # torques pin it down, so every direction moves the cost comparably.
         centre, scale, x_map = mu0.copy(), sd0.copy(), None
         if cfg.warm_start and np.isfinite(floor):
-            x_map, post, _ = map_fit(obj.replayer, obj.tau_real.mean(axis=0), floor, cfg.warm_iters)
+            x_map, post, start = _least_squares(obj, floor, cfg)
             centre, scale = x_map, np.minimum(sd0, 3.0 * np.sqrt(np.diag(post)))
         es = cma.CMAEvolutionStrategy(np.zeros(len(free)), cfg.sigma0, {
             "popsize": cfg.popsize, "CMA_mu": cfg.elite, "seed": cfg.seed + 1, "maxiter": cfg.max_iter,
@@ -177,7 +183,8 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
             # point instead when it reproduces the measurements better.
             J_pts = obj(np.array([mu, x_map]))[0]
             if J_pts[1] < J_pts[0]:
-                mu, reason = x_map, reason + "; mean: least-squares estimate (lower cost than the CMA-ES mean)"
+                mu = x_map
+                reason += f"; mean: least-squares estimate from start {start:g} (lower cost than the CMA-ES mean)"
         final_spec = spec.with_distribution(mu, cov)
         cost_final = float(obj(final_spec.sample(rng, cfg.popsize))[0].mean())
         wall = time.perf_counter() - t0
@@ -185,6 +192,18 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
                               cost_init, cost_final, trace, obj.steps, wall, reason)
     finally:
         obj.close()
+
+
+def _least_squares(obj: DroidObjective, floor: float, cfg: IdentifyConfig) -> tuple[np.ndarray, np.ndarray, float]:
+    """The least-squares fit from every start of `cfg.warm_starts`: (estimate, Laplace cov, start) of the cheapest."""
+    rep = obj.replayer
+    mu0, sd0 = rep.spec.mean(), rep.spec.std()
+    trusted = trusted_elements(rep)
+    fits = [map_fit(rep, obj.tau_real.mean(axis=0), floor, cfg.warm_iters, x0=mu0 + k * sd0 * ~trusted,
+                    trusted=trusted)[:2] for k in cfg.warm_starts]
+    J = obj(np.array([x for x, _ in fits]))[0]
+    best = int(np.argmin(J))
+    return fits[best][0], fits[best][1], cfg.warm_starts[best]
 
 
 def _phys_distribution(es: cma.CMAEvolutionStrategy, mu0: np.ndarray, sd0: np.ndarray):

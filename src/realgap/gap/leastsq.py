@@ -16,8 +16,12 @@ LAMBDAS = (1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0)
 
 
 def map_fit(replayer: Simulator, target: np.ndarray, sigma_noise: float, iters: int = 6,
-            group: str = "tau", prior_scale: float = 10.0) -> tuple[np.ndarray, np.ndarray, list[float]]:
+            group: str = "tau", prior_scale: float = 10.0, x0: np.ndarray | None = None,
+            trusted: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, list[float]]:
     """MAP estimate of the free elements, its Laplace covariance, and the objective per iteration.
+
+    The search starts at `x0` (default: the prior mean). `trusted` is `trusted_elements(...)`,
+    passed in when several fits share it.
 
     The prior is widened by `prior_scale` for elements whose simulated torques respond smoothly:
     it then only holds directions the data do not see, and does not pull a well-measured
@@ -28,15 +32,16 @@ def map_fit(replayer: Simulator, target: np.ndarray, sigma_noise: float, iters: 
     """
     spec = replayer.spec
     mu0, sd_init = spec.mean(), spec.std()
-    smooth = np.array([e.smooth for e in spec.free]) & smooth_elements(replayer, mu0, sd_init, group)
-    sd0 = sd_init * np.where(smooth, prior_scale, 1.0)
+    if trusted is None:
+        trusted = trusted_elements(replayer, group)
+    sd0 = sd_init * np.where(trusted, prior_scale, 1.0)
     lo, hi = spec.bounds()
     y = target.reshape(-1)
 
     def objective(sim_flat, x):
         return float(((sim_flat - y) ** 2).sum() / sigma_noise**2 + (((x - mu0) / sd0) ** 2).sum())
 
-    x = mu0.copy()
+    x = mu0.copy() if x0 is None else np.clip(np.asarray(x0, float), lo, hi)
     sim = replayer.simulate(x[None])[group][0].reshape(-1)
     f = objective(sim, x)
     history = [f]
@@ -56,6 +61,12 @@ def map_fit(replayer: Simulator, target: np.ndarray, sigma_noise: float, iters: 
         x, f, sim = cands[k], fs[k], sims[k]
         history.append(f)
     return x, np.linalg.inv(H), history
+
+
+def trusted_elements(replayer: Simulator, group: str = "tau") -> np.ndarray:
+    """Free elements whose Jacobian the fit trusts: smooth in the catalogue and in finite differences at mu_init."""
+    spec = replayer.spec
+    return np.array([e.smooth for e in spec.free]) & smooth_elements(replayer, spec.mean(), spec.std(), group)
 
 
 def smooth_elements(replayer: Simulator, x: np.ndarray, sd: np.ndarray, group: str = "tau",
