@@ -66,6 +66,22 @@ stages:
     metrics:
       - reports/droid/evaluate.json:
           cache: true
+  # The policies read only these specs, so an identification change that leaves the main
+  # dataset's Phi* and identified parameters as they were retrains nothing.
+  droid-methods:
+    cmd: python stages/droid_methods.py
+    deps:
+      - stages/droid_methods.py
+      - src/realgap/droid/transfer.py
+      - src/realgap/gap/spec.py
+      - models/droid
+      - reports/droid/evaluate.json
+    params:
+      - droid.model
+      - droid.measure.variants
+      - droid.policy.unidentified_widen
+    outs:
+      - models/droid_methods
   droid-train:
     cmd: python stages/droid_train.py
     deps:
@@ -77,11 +93,9 @@ stages:
       - src/realgap/sim
       - src/realgap/effects
       - src/realgap/gap/spec.py
-      - models/droid
-      - reports/droid/evaluate.json
+      - models/droid_methods
     params:
       - droid.seed
-      - droid.model
       - droid.measure.noise
       - droid.policy
     outs:
@@ -103,8 +117,7 @@ stages:
       - src/realgap/droid/figures.py
       - src/realgap/sim
       - src/realgap/gap/reality.py
-      - models/droid
-      - reports/droid/evaluate.json
+      - models/droid_methods
       - models/droid_policies
     params:
       - droid.seed

@@ -1,6 +1,6 @@
 """Prefect flow over the droid stage functions (the same ones `dvc repro` runs).
 
-demo -> measure -> identify -> evaluate, then the policies: one training task per policy
+demo -> measure -> identify -> evaluate -> methods, then the policies: one training task per policy
 (Tab. 5.2's three and one per generalisation knob position), `policy.workers` at a time,
 each in its own process, then the sim/reality evaluation.
 
@@ -59,15 +59,22 @@ def evaluate(p: dict, root: str, meas_dir: str, models_dir: str) -> dict:
 
 
 @task
+def methods(p: dict, root: str, models_dir: str, evaluation: dict) -> str:
+    out = _dir(root, "models", "droid_methods")  # `evaluation`: only orders this after evaluate
+    transfer.stage_methods(p, Path(models_dir), _dir(root, "reports", "droid"), out)
+    return str(out)
+
+
+@task
 def train_policy(job: TrainJob) -> dict:
     return train_many([job], isolate=True)[0]
 
 
 @task
-def record_and_transfer(p: dict, root: str, models_dir: str, results: list[dict]) -> dict:
+def record_and_transfer(p: dict, root: str, methods_dir: str, results: list[dict]) -> dict:
     reports = _dir(root, "reports", "droid")
     transfer.record_training(p, results, reports)
-    return transfer.stage_transfer(p, Path(models_dir), _dir(root, "models", "droid_policies"), reports)
+    return transfer.stage_transfer(p, Path(methods_dir), _dir(root, "models", "droid_policies"), reports)
 
 
 @flow(name="droid", task_runner=ThreadPoolTaskRunner())
@@ -77,12 +84,13 @@ def droid_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = str
     meas = measure(p, out_root, demo(p, out_root))
     models = identify(p, out_root, meas)
     ident = evaluate(p, out_root, meas, models)
-    jobs = transfer.jobs(p, Path(models), _dir(out_root, "reports", "droid"), _dir(out_root, "models", "droid_policies"))
+    specs = methods(p, out_root, models, ident)
+    jobs = transfer.jobs(p, Path(specs), _dir(out_root, "models", "droid_policies"))
     w = max(1, p["policy"]["workers"])
     results = []
     for k in range(0, len(jobs), w):  # policy.workers trainings at a time, in parallel
         results += [f.result() for f in [train_policy.submit(j) for j in jobs[k:k + w]]]
-    return {"identification": ident, **record_and_transfer(p, out_root, models, results)}
+    return {"identification": ident, **record_and_transfer(p, out_root, specs, results)}
 
 
 if __name__ == "__main__":

@@ -1,8 +1,8 @@
-"""DVC stage droid-train: PPO policies on Phi_init, mu_opt, Phi* and the generalisation knob positions."""
+"""DVC stage droid-train: PPO policies on each method's spec (models/droid_methods) and the generalisation knob positions."""
 
 from _common import ROOT, folder, params
 
 from realgap.droid.transfer import stage_train
 
 if __name__ == "__main__":
-    stage_train(params("droid"), ROOT / "models/droid", folder("models", "droid_policies"), folder("reports", "droid"))
+    stage_train(params("droid"), ROOT / "models/droid_methods", folder("models", "droid_policies"), folder("reports", "droid"))

@@ -5,4 +5,4 @@ from _common import ROOT, folder, params
 from realgap.droid.transfer import stage_transfer
 
 if __name__ == "__main__":
-    stage_transfer(params("droid"), ROOT / "models/droid", ROOT / "models/droid_policies", folder("reports", "droid"))
+    stage_transfer(params("droid"), ROOT / "models/droid_methods", ROOT / "models/droid_policies", folder("reports", "droid"))

@@ -124,8 +124,8 @@ def test_ppo_learns_to_open_the_door(tmp_path, init_spec):
 
 
 def test_tiny_train_and_transfer_stages(tmp_path, droid_params):
-    """droid-train and droid-transfer end to end on a tiny budget: every output, with the documented keys."""
-    from realgap.droid.transfer import stage_train, stage_transfer
+    """droid-methods, -train and -transfer end to end on a tiny budget: every output, with the documented keys."""
+    from realgap.droid.transfer import stage_methods, stage_train, stage_transfer
 
     p = json.loads(json.dumps(droid_params))
     p["policy"].update(eval_runs=2, knob_shifts=[-0.05], workers=2, seeds=1)
@@ -138,10 +138,12 @@ def test_tiny_train_and_transfer_stages(tmp_path, droid_params):
     (tmp_path / "rep").mkdir()
     (tmp_path / "rep" / "evaluate.json").write_text(json.dumps(
         {"datasets": {"door": {"identified": ["hinge_damping.damping", "hinge_friction.frictionloss"]}}}))
-    train_metrics = stage_train(p, models, tmp_path / "pol", tmp_path / "rep", progress=False)
+    methods = tmp_path / "methods"
+    stage_methods(p, models, tmp_path / "rep", methods)
+    train_metrics = stage_train(p, methods, tmp_path / "pol", tmp_path / "rep", progress=False)
     assert set(train_metrics) == {"DR_seed0", "DROID_noDR_seed0", "DROID_DR_seed0", "DROID_DR_cma_seed0",
                                   "DROID_DR_knob-5cm_seed0"}
-    out = stage_transfer(p, models, tmp_path / "pol", tmp_path / "rep")
+    out = stage_transfer(p, methods, tmp_path / "pol", tmp_path / "rep")
     t = json.loads((tmp_path / "rep" / "transfer.json").read_text())
     assert set(t) == {"DR", "DROID_noDR", "DROID_DR", "DROID_DR_cma"}
     for m in t.values():
@@ -165,3 +167,34 @@ def test_droid_dr_keeps_the_prior_where_the_torques_identify_nothing(init_spec):
         assert out.std()[k] == pytest.approx(scale * src.std()[k]), n
     with pytest.raises(ValueError, match="unidentified_widen"):
         prior_where_unidentified(phi, init_spec, ident, widen=0.0)
+
+
+def test_method_specs_round_trip_exactly_and_unchanged_inputs_rewrite_identical_files(tmp_path, droid_params, init_spec):
+    """droid-train's cache key is models/droid_methods: it must not change unless Phi* or the identified set does."""
+    from realgap.droid.transfer import METHODS, load_methods, method_specs, stage_methods
+
+    models, rep = tmp_path / "models", tmp_path / "rep"
+    models.mkdir(), rep.mkdir()
+    rng = np.random.default_rng(1)
+    A = rng.normal(size=(len(init_spec.free), len(init_spec.free)))
+    cov = (A @ A.T + np.eye(len(A))) * 1e-4 * np.outer(init_spec.std(), init_spec.std())  # correlated, full
+    init_spec.with_distribution(init_spec.mean() * 1.07, cov).save(models / "phi_door.yaml")
+    evaluation = {"datasets": {"door": {"identified": ["hinge_damping.damping", "hinge_friction.frictionloss"]}}}
+    (rep / "evaluate.json").write_text(json.dumps(evaluation))
+
+    stage_methods(droid_params, models, rep, tmp_path / "a")
+    loaded, direct = load_methods(tmp_path / "a"), method_specs(droid_params, models, rep)
+    for m in METHODS:
+        np.testing.assert_array_equal(loaded[m].mean(), direct[m].mean(), err_msg=m)
+        np.testing.assert_array_equal(loaded[m].cov(), direct[m].cov(), err_msg=m)
+        assert loaded[m].to_dict() == direct[m].to_dict(), m  # what a TrainJob carries
+    # another dataset's result changes evaluate.json, not the main dataset's entry
+    evaluation["datasets"]["door_poseb"] = {"identified": ["hinge_damping.damping"]}
+    (rep / "evaluate.json").write_text(json.dumps(evaluation))
+    stage_methods(droid_params, models, rep, tmp_path / "b")
+    for m in METHODS:
+        assert (tmp_path / "a" / f"{m}.yaml").read_bytes() == (tmp_path / "b" / f"{m}.yaml").read_bytes(), m
+
+    (tmp_path / "b" / "DROID_DR.yaml").unlink()
+    with pytest.raises(ValueError, match=r"missing DROID_DR\.yaml.*run droid-methods first"):
+        load_methods(tmp_path / "b")

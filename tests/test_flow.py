@@ -31,4 +31,4 @@ def test_droid_flow_offline(tmp_path, droid_params, monkeypatch):
     assert (tmp_path / "models/droid_policies/DROID_DR_seed0.zip").exists()
     ident = json.loads((tmp_path / "reports/droid/identify.json").read_text())
     assert ident["cost_final"] < ident["cost_init"]
-    assert (tmp_path / "models/droid/phi_door.yaml").exists()
+    assert (tmp_path / "models/droid/phi_door.yaml").exists() and (tmp_path / "models/droid_methods/DROID_DR.yaml").exists()

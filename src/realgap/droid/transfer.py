@@ -67,6 +67,33 @@ def method_specs(p: dict, models_dir: Path, reports_dir: Path) -> dict[str, Mode
             "DROID_DR_cma": phi}
 
 
+def stage_methods(p: dict, models_dir: Path, reports_dir: Path, out_dir: Path) -> dict[str, str]:
+    """droid-methods: one spec file per method, the only thing droid-train and droid-transfer read.
+
+    Its own stage so that a change which leaves the main dataset's Phi* and identified parameters
+    as they were (e.g. a second demonstration) rewrites identical files and retrains nothing.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    specs = method_specs(p, models_dir, reports_dir)
+    with tracking.stage_run(PIPELINE, "droid-methods",
+                            {"unidentified_widen": p["policy"].get("unidentified_widen", 1.0)}) as run:
+        for m, spec in specs.items():
+            spec.save(out_dir / f"{m}.yaml")
+            run.log_artifact(out_dir / f"{m}.yaml")
+    return {m: str(out_dir / f"{m}.yaml") for m in specs}
+
+
+def load_methods(methods_dir: Path) -> dict[str, ModelSpec]:
+    """The specs stage_methods wrote, by method."""
+    methods_dir = Path(methods_dir)
+    missing = [f"{m}.yaml" for m in METHODS if not (methods_dir / f"{m}.yaml").exists()]
+    if missing:
+        raise ValueError(f"{methods_dir}: missing {', '.join(missing)}: expected one spec per method "
+                         f"({', '.join(METHODS)}); run droid-methods first")
+    return {m: ModelSpec.load(methods_dir / f"{m}.yaml") for m in METHODS}
+
+
 def groups(p: dict, specs: dict[str, ModelSpec]) -> list[tuple[str, ModelSpec, float]]:
     """(name, spec trained on, knob shift): the methods, then one DROID_DR group per knob position."""
     out = [(m, specs[m], 0.0) for m in METHODS]
@@ -84,18 +111,18 @@ def env_config(p: dict, knob_shift: float = 0.0) -> dict:
     return {**pp["env"], "obs_noise": noise, "knob_shift": float(knob_shift)}
 
 
-def jobs(p: dict, models_dir: Path, reports_dir: Path, out_dir: Path) -> list[TrainJob]:
+def jobs(p: dict, methods_dir: Path, out_dir: Path) -> list[TrainJob]:
     """`policy.seeds` trainings per group; every group uses the same seeds (only the spec differs)."""
     pp = p["policy"]
     return [TrainJob(path.stem, spec.to_dict(), env_config(p, shift), pp["ppo"], p["seed"] + s, str(path))
-            for name, spec, shift in groups(p, method_specs(p, models_dir, reports_dir))
+            for name, spec, shift in groups(p, load_methods(methods_dir))
             for s, path in enumerate(policy_paths(p, out_dir, name))]
 
 
-def stage_train(p: dict, models_dir: Path, out_dir: Path, reports_dir: Path, progress: bool = True) -> dict:
+def stage_train(p: dict, methods_dir: Path, out_dir: Path, reports_dir: Path, progress: bool = True) -> dict:
     """Train every policy (in `policy.workers` processes), then record them."""
     Path(out_dir).mkdir(parents=True, exist_ok=True)
-    results = train_many(jobs(p, models_dir, reports_dir, out_dir), workers=p["policy"]["workers"], progress=progress)
+    results = train_many(jobs(p, methods_dir, out_dir), workers=p["policy"]["workers"], progress=progress)
     return record_training(p, results, reports_dir)
 
 
@@ -129,10 +156,10 @@ def _real_env(p: dict, knob_shift: float = 0.0) -> DoorOpenEnv:
     return DoorOpenEnv(reality_spec(p["policy"]["reality"]), env_config(p, knob_shift))
 
 
-def stage_transfer(p: dict, models_dir: Path, policy_dir: Path, reports_dir: Path) -> dict:
+def stage_transfer(p: dict, methods_dir: Path, policy_dir: Path, reports_dir: Path) -> dict:
     """Tab. 5.2, Fig. 5.6 and the generalisation table: every policy in its sim and in reality."""
     pp, policy_dir, reports_dir = p["policy"], Path(policy_dir), Path(reports_dir)
-    specs, n, seed = method_specs(p, models_dir, reports_dir), pp["eval_runs"], p["seed"]
+    specs, n, seed = load_methods(methods_dir), pp["eval_runs"], p["seed"]
     out, angles = {}, {}
     with tracking.stage_run(PIPELINE, "droid-transfer", {"policy": pp}) as run:
         for m in METHODS:
