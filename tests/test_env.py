@@ -198,3 +198,29 @@ def test_method_specs_round_trip_exactly_and_unchanged_inputs_rewrite_identical_
     (tmp_path / "b" / "DROID_DR.yaml").unlink()
     with pytest.raises(ValueError, match=r"missing DROID_DR\.yaml.*run droid-methods first"):
         load_methods(tmp_path / "b")
+
+
+def test_observations_carry_the_specs_sensor_effects(init_spec):
+    """An identified sensor bias or delay is what the policy sees, as the replay of measurements applies it."""
+    from realgap.gap.spec import with_values
+
+    cfg = {"start_noise": 0.0}
+    rng = np.random.default_rng(0)
+    actions = rng.uniform(-1, 1, (12, 9)).astype(np.float32)
+
+    def run(spec):
+        env = DoorOpenEnv(spec, cfg)
+        obs = [env.reset(seed=0)[0]]
+        obs += [env.step(a)[0] for a in actions]
+        return np.array(obs, float)
+
+    plain = run(init_spec)
+    bias = np.linspace(-3.0, 3.0, 7)
+    biased = run(with_values(init_spec, ["sensor_bias.bias=" + ",".join(map(str, bias))]))
+    np.testing.assert_allclose(biased[:, :14], plain[:, :14], atol=1e-6)  # the physics is untouched
+    np.testing.assert_allclose((biased - plain)[:, 14:21] * 20.0, np.broadcast_to(bias, (13, 7)), atol=1e-4)
+
+    delayed = run(with_values(init_spec, ["sensor_delay=0.04"]))  # two control steps of 20 ms
+    np.testing.assert_allclose(delayed[2:, :21], plain[:-2, :21], atol=1e-6)
+    np.testing.assert_allclose(delayed[:2, :7], np.broadcast_to(plain[0, :7], (2, 7)), atol=1e-6)  # first sample held
+    np.testing.assert_allclose(delayed[:, 21:], plain[:, 21:], atol=1e-6)  # the camera's knob offset is not delayed

@@ -1,7 +1,8 @@
 """The door-opening task as a Gymnasium environment (thesis §5.2.3).
 
 Observation (24): 7 joint positions, 7 velocities, 7 torques, and the knob's position in the
-gripper frame. Action (9, in [-1, 1]): 7 joint position targets, given as increments of the
+gripper frame; the spec's sensor effects (bias, gain, delay, backlash) act on the joint
+signals as they do on a replayed trajectory. Action (9, in [-1, 1]): 7 joint position targets, given as increments of the
 previous target (at most `action_scale` rad per control step, so a zero action holds the arm),
 and 2 finger widths. Each control step runs `substeps` MuJoCo steps of 1 ms in one `mj_step`
 call. Episodes start with the open hand around the knob of the closed door (the demonstrated
@@ -26,6 +27,7 @@ import numpy as np
 
 from realgap.gap.spec import ModelSpec, plain_spec
 from realgap.sim.demo import grasp_pose
+from realgap.sim.replay import apply_sensor_effects
 from realgap.sim.scene import N_ARM, load_model, sensor_slices
 
 ENV_ID = "realgap/DoorOpen-v0"
@@ -81,6 +83,7 @@ class DoorEnvConfig:
         return asdict(self)
 
 
+_SENSED = ("q", "dq", "tau")  # what the robot's own sensors report: the groups sensor effects act on
 # Observation scale: keeps every input of the policy near unit range.
 _OBS_SCALE = np.concatenate([np.full(N_ARM, 1.0), np.full(N_ARM, 1.0), np.full(N_ARM, 1 / 20.0), np.full(3, 1 / 0.05)])
 
@@ -93,10 +96,8 @@ class DoorOpenEnv(gym.Env):
     def __init__(self, spec: ModelSpec, config: DoorEnvConfig | dict | None = None, x: np.ndarray | None = None):
         if spec.task != "door":
             raise ValueError(f"{spec.source}: task {spec.task!r}; the door environment needs a spec for task 'door'")
-        if spec.sensor_effects():
-            names = ", ".join(e.name for e in spec.sensor_effects())
-            raise ValueError(f"{spec.source}: sensor effects ({names}) are not modelled in the door environment")
         self.model_spec = spec
+        self._sensor_effects = bool(spec.sensor_effects())  # sensor bias, gain, delay, backlash
         self.cfg = config if isinstance(config, DoorEnvConfig) else DoorEnvConfig.from_dict(config)
         self.base = load_model("door")
         knob = self.base.body("knob").id
@@ -122,6 +123,7 @@ class DoorOpenEnv(gym.Env):
         d = mujoco.MjData(m)
         mujoco.mj_setConst(m, d)
         self.model, self.data, self.x = m, d, np.asarray(x, float).copy()
+        self._history: dict[str, list[np.ndarray]] = {g: [] for g in _SENSED}
 
     def get_parameters(self) -> np.ndarray:
         return self.x.copy()
@@ -142,6 +144,8 @@ class DoorOpenEnv(gym.Env):
             self._rng = np.random.default_rng(seed)
         m, d, ids = self.model, self.data, self._ids
         mujoco.mj_resetData(m, d)
+        for h in self._history.values():
+            h.clear()
         q0 = self.q_start + self._rng.uniform(-self.cfg.start_noise, self.cfg.start_noise, N_ARM)
         d.qpos[:N_ARM] = q0
         d.qpos[ids["fl"]] = d.qpos[ids["fr"]] = FINGER_MAX
@@ -183,10 +187,25 @@ class DoorOpenEnv(gym.Env):
         s, sl = self.data.sensordata, self._slices
         groups = {"q": s[sl["q1"].start:sl["q7"].stop], "dq": s[sl["dq1"].start:sl["dq7"].stop],
                   "tau": s[sl["tau1"].start:sl["tau7"].stop], "knob_offset": self._offset()}
+        if self._sensor_effects:
+            groups.update(self._as_sensed(groups))
         noise = self.cfg.obs_noise
         parts = [groups[g] + (self._rng.normal(0.0, noise[g], groups[g].shape) if noise.get(g) else 0.0)
                  for g in ("q", "dq", "tau", "knob_offset")]
         return (np.concatenate(parts) * _OBS_SCALE).astype(np.float32)
+
+    def _as_sensed(self, groups: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """The robot's q, dq, tau as the spec's sensor effects report them, at control-step resolution.
+
+        The catalogue's transforms act on whole signals (a delay needs the past), so they run on
+        this episode's history, as the replay of a measured trajectory applies them.
+        """
+        for g in _SENSED:
+            self._history[g].append(np.array(groups[g]))
+        sig = {g: np.array(h)[None] for g, h in self._history.items()}
+        dt = self.cfg.substeps * float(self.model.opt.timestep)
+        out = apply_sensor_effects(self.model_spec, sig, self.x[None], dt)
+        return {g: v[0, -1] for g, v in out.items()}
 
     def _reward_terms(self, angle: float) -> dict[str, float]:
         m, d, ids = self.model, self.data, self._ids
