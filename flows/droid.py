@@ -8,7 +8,9 @@ Run once, offline (Prefect starts a temporary local API, ~15 s; outputs under th
     .venv/bin/python flows/droid.py
 Serve on a schedule (nightly at 02:00; needs `prefect server start` and PREFECT_API_URL):
     .venv/bin/python flows/droid.py --serve --cron "0 2 * * *"
-Paths, not MjModel objects, pass between tasks.
+Paths, not MjModel objects, pass between tasks. Each task hands its stage function the same
+params view as `dvc repro` does (dvc.yaml's `params:` list of that stage), so the flow cannot read
+what the DVC stage does not declare.
 """
 
 from __future__ import annotations
@@ -20,10 +22,16 @@ import yaml
 from prefect import flow, task
 from prefect.task_runners import ThreadPoolTaskRunner
 
-from realgap.droid import pipeline, transfer
+from realgap import params as params_view
+from realgap.droid import figures, pipeline, transfer
 from realgap.droid.policy import TrainJob, train_many
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def _view(params: dict, stage: str):
+    """The droid section of `params` as `stage` declares it in the project's dvc.yaml."""
+    return params_view.view(params, params_view.declared_params(stage, ROOT / "dvc.yaml"), stage)["droid"]
 
 
 def _dir(root: str, *parts) -> Path:
@@ -35,33 +43,33 @@ def _dir(root: str, *parts) -> Path:
 @task
 def demo(p: dict, root: str) -> str:
     out = _dir(root, "data", "droid", "demo")
-    pipeline.stage_demo(p, out)
+    pipeline.stage_demo(_view(p, "droid-demo"), out)
     return str(out)
 
 
 @task
 def measure(p: dict, root: str, demo_dir: str) -> str:
     out = _dir(root, "data", "droid", "measurements")
-    pipeline.stage_measure(p, Path(demo_dir), out)
+    pipeline.stage_measure(_view(p, "droid-measure"), Path(demo_dir), out)
     return str(out)
 
 
 @task
 def identify(p: dict, root: str, meas_dir: str) -> str:
     out = _dir(root, "models", "droid")
-    pipeline.stage_identify(p, Path(meas_dir), out, _dir(root, "reports", "droid"), progress=False)
+    pipeline.stage_identify(_view(p, "droid-identify"), Path(meas_dir), out, _dir(root, "reports", "droid"), progress=False)
     return str(out)
 
 
 @task
 def evaluate(p: dict, root: str, meas_dir: str, models_dir: str) -> dict:
-    return pipeline.stage_evaluate(p, Path(meas_dir), Path(models_dir), _dir(root, "reports", "droid"))
+    return pipeline.stage_evaluate(_view(p, "droid-evaluate"), Path(meas_dir), Path(models_dir), _dir(root, "reports", "droid"))
 
 
 @task
 def methods(p: dict, root: str, models_dir: str, evaluation: dict) -> str:
     out = _dir(root, "models", "droid_methods")  # `evaluation`: only orders this after evaluate
-    transfer.stage_methods(p, Path(models_dir), _dir(root, "reports", "droid"), out)
+    transfer.stage_methods(_view(p, "droid-methods"), Path(models_dir), _dir(root, "reports", "droid"), out)
     return str(out)
 
 
@@ -73,20 +81,23 @@ def train_policy(job: TrainJob) -> dict:
 @task
 def record_and_transfer(p: dict, root: str, methods_dir: str, results: list[dict]) -> dict:
     reports = _dir(root, "reports", "droid")
-    transfer.record_training(p, results, reports)
-    return transfer.stage_transfer(p, Path(methods_dir), _dir(root, "models", "droid_policies"), reports)
+    transfer.record_training(_view(p, "droid-train"), results, reports)
+    out = transfer.stage_transfer(_view(p, "droid-transfer"), Path(methods_dir), _dir(root, "models", "droid_policies"), reports)
+    figures.learning_curves_file(reports / "learning_curves.csv", reports / "transfer" / "learning_curves.png")
+    return out
 
 
 @flow(name="droid", task_runner=ThreadPoolTaskRunner())
 def droid_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = str(ROOT)) -> dict:
     """The whole droid pipeline, writing under `out_root` (default: the project)."""
-    p = yaml.safe_load(Path(params_file).read_text())["droid"]
+    p = yaml.safe_load(Path(params_file).read_text())
     meas = measure(p, out_root, demo(p, out_root))
     models = identify(p, out_root, meas)
     ident = evaluate(p, out_root, meas, models)
     specs = methods(p, out_root, models, ident)
-    jobs = transfer.jobs(p, Path(specs), _dir(out_root, "models", "droid_policies"))
-    w = max(1, p["policy"]["workers"])
+    train_p = _view(p, "droid-train")
+    jobs = transfer.jobs(train_p, Path(specs), _dir(out_root, "models", "droid_policies"))
+    w = max(1, train_p["policy"]["workers"])
     results = []
     for k in range(0, len(jobs), w):  # policy.workers trainings at a time, in parallel
         results += [f.result() for f in [train_policy.submit(j) for j in jobs[k:k + w]]]

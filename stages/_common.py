@@ -1,16 +1,18 @@
-"""Shared by the DVC stage scripts: read params.yaml and make output folders."""
+"""Shared by the DVC stage scripts: the stage's declared params and output folders."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import yaml
+from realgap.params import ParamsView, stage_params
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def params(section: str) -> dict:
-    return yaml.safe_load((ROOT / "params.yaml").read_text())[section]
+def params(stage: str) -> ParamsView:
+    """The pipeline section of params.yaml as `stage` may read it: only what dvc.yaml declares
+    for it (the pipeline is the stage name's prefix: droid-train -> droid)."""
+    return stage_params(stage, ROOT)[stage.split("-")[0]]
 
 
 def folder(*parts: str) -> Path:

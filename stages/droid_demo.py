@@ -5,4 +5,4 @@ from _common import folder, params
 from realgap.droid.pipeline import stage_demo
 
 if __name__ == "__main__":
-    stage_demo(params("droid"), folder("data", "droid", "demo"))
+    stage_demo(params("droid-demo"), folder("data", "droid", "demo"))

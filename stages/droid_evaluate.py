@@ -5,5 +5,5 @@ from _common import ROOT, folder, params
 from realgap.droid.pipeline import stage_evaluate
 
 if __name__ == "__main__":
-    stage_evaluate(params("droid"), ROOT / "data/droid/measurements", ROOT / "models/droid",
+    stage_evaluate(params("droid-evaluate"), ROOT / "data/droid/measurements", ROOT / "models/droid",
                    folder("reports", "droid"))

@@ -5,5 +5,5 @@ from _common import ROOT, folder, params
 from realgap.droid.pipeline import stage_identify
 
 if __name__ == "__main__":
-    stage_identify(params("droid"), ROOT / "data/droid/measurements", folder("models", "droid"),
+    stage_identify(params("droid-identify"), ROOT / "data/droid/measurements", folder("models", "droid"),
                    folder("reports", "droid"))

@@ -5,4 +5,4 @@ from _common import ROOT, folder, params
 from realgap.droid.transfer import stage_methods
 
 if __name__ == "__main__":
-    stage_methods(params("droid"), ROOT / "models/droid", ROOT / "reports/droid", folder("models", "droid_methods"))
+    stage_methods(params("droid-methods"), ROOT / "models/droid", ROOT / "reports/droid", folder("models", "droid_methods"))

@@ -1,8 +1,12 @@
-"""DVC stage droid-transfer: every policy in sim and in reality (Tab. 5.2, Fig. 5.6, §5.3.4)."""
+"""DVC stage droid-transfer: every policy in sim and in reality (Tab. 5.2, Fig. 5.6, §5.3.4),
+and the learning-curve figure of droid-train's curves (drawn here, so a plot change retrains nothing)."""
 
 from _common import ROOT, folder, params
 
+from realgap.droid.figures import learning_curves_file
 from realgap.droid.transfer import stage_transfer
 
 if __name__ == "__main__":
-    stage_transfer(params("droid"), ROOT / "models/droid_methods", ROOT / "models/droid_policies", folder("reports", "droid"))
+    reports = folder("reports", "droid")
+    stage_transfer(params("droid-transfer"), ROOT / "models/droid_methods", ROOT / "models/droid_policies", reports)
+    learning_curves_file(reports / "learning_curves.csv", reports / "transfer" / "learning_curves.png")

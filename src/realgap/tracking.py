@@ -2,6 +2,10 @@
 
 The default store is a SQLite file at the project root, by absolute path (MLflow 3 refuses the
 old ./mlruns file store); MLFLOW_TRACKING_URI overrides it. REALGAP_MLFLOW=0 switches tracking off.
+
+A stage run also records the md5 of every input its dvc.yaml entry declares, hashed when the run
+starts the way DVC hashes them (so they match the stage's dvc.lock entry once DVC writes it, and
+say what the stage really read even if the lock is rewritten later).
 """
 
 from __future__ import annotations
@@ -11,6 +15,7 @@ import hashlib
 import json
 import os
 import subprocess
+from collections.abc import Mapping
 from pathlib import Path
 
 MARKERS = ("dvc.yaml", "params.yaml", "pyproject.toml")
@@ -40,14 +45,70 @@ def git_commit() -> str:
         return "unknown"
 
 
-def _lock_hash(stage: str) -> str:
-    lock = project_root() / "dvc.lock"
-    if not lock.exists():
-        return "none"
+def md5_path(path: str | Path) -> str:
+    """md5 of a file, or DVC's `<md5>.dir` of a directory (md5 of its sorted JSON listing of
+    relpath and md5 per file); "missing" when the path does not exist."""
+    path = Path(path)
+    if path.is_file():
+        return _md5_file(path)
+    if not path.is_dir():
+        return "missing"
+    entries = sorted(({"md5": _md5_file(f), "relpath": f.relative_to(path).as_posix()}
+                      for f in path.rglob("*") if f.is_file()), key=lambda e: e["relpath"])
+    return hashlib.md5(json.dumps(entries, sort_keys=True).encode()).hexdigest() + ".dir"
+
+
+def _md5_file(path: Path) -> str:
+    h = hashlib.md5()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _out_paths(stages: dict) -> list[str]:
+    out = []
+    for st in stages.values():
+        for entry in (st.get("outs") or []) + (st.get("metrics") or []) + (st.get("plots") or []):
+            out.append(next(iter(entry)) if isinstance(entry, dict) else entry)
+    return out
+
+
+def stage_inputs(stage: str, root: str | Path | None = None, data: bool | None = None) -> dict[str, str]:
+    """md5 of each dep path (`dep:<path>`) and declared param (`param:<key>`, md5 of its JSON) of
+    `stage` in dvc.yaml, as they are now; {} when dvc.yaml has no such stage.
+
+    Deps that are other stages' outputs are hashed only under DVC (`data`, default: DVC_STAGE is
+    set): a flow or test run writes its data elsewhere, so the project's files would mislead.
+    """
     import yaml
 
-    entry = (yaml.safe_load(lock.read_text()) or {}).get("stages", {}).get(stage)
-    return hashlib.md5(json.dumps(entry, sort_keys=True).encode()).hexdigest() if entry else "none"
+    from realgap.params import declared_params
+
+    root = Path(root or os.environ.get("DVC_ROOT") or project_root())
+    dvc_yaml = root / "dvc.yaml"
+    stages = (yaml.safe_load(dvc_yaml.read_text()) or {}).get("stages", {}) if dvc_yaml.exists() else {}
+    if stage not in stages:
+        return {}
+    if data is None:
+        data = bool(os.environ.get("DVC_STAGE"))
+    outs = _out_paths(stages)
+    params = yaml.safe_load((root / "params.yaml").read_text()) or {}
+    inputs = {}
+    for dep in stages[stage].get("deps") or []:
+        is_data = any(dep == o or dep.startswith(o.rstrip("/") + "/") for o in outs)
+        if data or not is_data:
+            inputs[f"dep:{dep}"] = md5_path(root / dep)
+    for key in declared_params(stage, dvc_yaml):
+        node = params
+        for part in key.split("."):
+            node = node.get(part) if isinstance(node, dict) else None
+        inputs[f"param:{key}"] = hashlib.md5(json.dumps(node, sort_keys=True).encode()).hexdigest()
+    return inputs
+
+
+def inputs_digest(inputs: dict[str, str]) -> str:
+    return hashlib.md5(json.dumps(inputs, sort_keys=True).encode()).hexdigest() if inputs else "none"
 
 
 class _NullRun:
@@ -97,7 +158,10 @@ def stage_run(pipeline: str, stage: str, params: dict | None = None, run_name: s
     mlflow.set_tracking_uri(tracking_uri())
     if not nested:
         mlflow.set_experiment(pipeline)
-    tags = {"pipeline": pipeline, "stage": stage, "git_commit": git_commit(), "dvc_lock_hash": _lock_hash(stage)}
+    tags = {"pipeline": pipeline, "stage": stage, "git_commit": git_commit()}
+    if not nested:  # hashed now, before the stage writes anything or DVC rewrites dvc.lock
+        inputs = stage_inputs(stage)
+        tags.update({"dvc_inputs_md5": inputs_digest(inputs), **{f"dvc.{k}": v for k, v in inputs.items()}})
     with mlflow.start_run(run_name=run_name or stage, nested=nested, tags=tags):
         run = _Run(mlflow)
         if params:
@@ -109,7 +173,7 @@ def _flatten(d: dict, prefix: str = "") -> dict:
     out = {}
     for k, v in d.items():
         key = f"{prefix}{k}"
-        if isinstance(v, dict):
+        if isinstance(v, Mapping):  # dicts and params views
             out.update(_flatten(v, key + "."))
         else:
             out[key] = v
@@ -120,20 +184,29 @@ GAP_EXPERIMENT = "gap-loop"
 
 
 def log_revision(spec, data: str, rmse: float, command: str, extra: dict | None = None) -> None:
-    """One MLflow run per model revision seen by compare/diagnose/identify: its effects and error."""
+    """One MLflow run per model revision seen by compare/diagnose/identify: its effects and error.
+
+    Written with the client API in one batch (run, tags, metrics, the spec): a command pays the
+    MLflow import and store start-up once and no per-metric round trips.
+    """
     if not enabled():
         return
-    import mlflow
+    from mlflow.entities import Metric, RunTag
+    from mlflow.tracking import MlflowClient
+    from mlflow.utils.time import get_current_time_millis
 
-    mlflow.set_tracking_uri(tracking_uri())
-    mlflow.set_experiment(GAP_EXPERIMENT)
+    client = MlflowClient(tracking_uri())
+    exp = client.get_experiment_by_name(GAP_EXPERIMENT)
+    exp_id = exp.experiment_id if exp is not None else client.create_experiment(GAP_EXPERIMENT)
     tags = {"pipeline": "gap", "stage": command, "git_commit": git_commit(), "model": spec.source,
             "data": str(data), "effects": ",".join(sorted(spec.effects))}
-    with mlflow.start_run(run_name=f"{command}:{spec.source}", tags=tags):
-        mlflow.log_metric("rmse", float(rmse))
-        for k, v in (extra or {}).items():
-            mlflow.log_metric(k, float(v))
-        mlflow.log_dict(spec.to_dict(), "model_spec.yaml")
+    run = client.create_run(exp_id, run_name=f"{command}:{spec.source}")
+    now = get_current_time_millis()
+    metrics = {"rmse": float(rmse), **{k: float(v) for k, v in (extra or {}).items()}}
+    client.log_batch(run.info.run_id, metrics=[Metric(k, v, now, 0) for k, v in metrics.items()],
+                     tags=[RunTag(k, str(v)) for k, v in tags.items()])
+    client.log_dict(run.info.run_id, spec.to_dict(), "model_spec.yaml")
+    client.set_terminated(run.info.run_id)
 
 
 def revisions(model: str | None = None) -> list[dict]:

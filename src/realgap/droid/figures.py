@@ -8,6 +8,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from realgap.io import atomic_path  # noqa: E402
+
 
 def torque_overlay(t, real, before, after, joint: int, path):
     """Fig. 5.5a: real torque of one joint vs simulation before and after identification."""
@@ -18,8 +20,7 @@ def torque_overlay(t, real, before, after, joint: int, path):
     ax.set(xlabel="t [s]", ylabel=f"tau{joint} [N·m]", title=f"Joint {joint} torque before/after identification")
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return fig
+    return _save(fig, path)
 
 
 def mu_sigma_trace(trace: list[dict], names: list[str], show: list[str], path, final=None, truth=None):
@@ -43,8 +44,7 @@ def mu_sigma_trace(trace: list[dict], names: list[str], show: list[str], path, f
         ax.set(title=name, xlabel="iteration")
     axes[0][0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return fig
+    return _save(fig, path)
 
 
 def cost_trace(traces: dict[str, list[dict]], path):
@@ -55,9 +55,7 @@ def cost_trace(traces: dict[str, list[dict]], path):
     ax.set(xlabel="iteration", ylabel="mean cost J [N·m]", yscale="log", title="CMA-ES cost")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    if path is not None:
-        fig.savefig(path, dpi=110)
-    return fig
+    return _save(fig, path)
 
 
 def pose_distributions(names, mu_a, sd_a, mu_b, sd_b, path):
@@ -80,16 +78,14 @@ def pose_distributions(names, mu_a, sd_a, mu_b, sd_b, path):
         ax.tick_params(labelsize=7)
     axes.flat[0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    return fig
+    return _save(fig, path, dpi=100)
 
 
-def _save(fig, path):
+def _save(fig, path, dpi: int = 110):
+    """Write the figure atomically (a failed run leaves the previous PNG); no file when path is None."""
     if path is not None:
-        from pathlib import Path
-
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=110)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=dpi)
     return fig
 
 
@@ -122,6 +118,14 @@ def angle_histograms(angles: dict[str, np.ndarray], path):
     axes[0][0].set_ylabel("runs [%]")
     fig.tight_layout()
     return _save(fig, path)
+
+
+def learning_curves_file(csv_path, path) -> None:
+    """The learning-curve figure from droid-train's learning_curves.csv (drawn outside training,
+    so changing this plot re-runs no training)."""
+    import pandas as pd
+
+    close(learning_curves(pd.read_csv(csv_path), path))
 
 
 def close(fig):

@@ -1,12 +1,14 @@
 """Stage functions of the droid pipeline: pure functions of a params section and paths.
 
 DVC stages (stages/droid_*.py) and the Prefect flow (flows/droid.py) both call these, so a
-scheduled run and `dvc repro` do the same work.
+scheduled run and `dvc repro` do the same work. Each gets the `droid` section as a
+realgap.params.ParamsView of what its dvc.yaml entry declares, so reading anything else raises.
 """
 
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass, fields
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +24,7 @@ from realgap.gap.identify import IdentifyConfig, identify
 from realgap.gap.reality import Noise, Reality, reality_spec
 from realgap.gap.report import render
 from realgap.gap.sensitivity import identifiability, noise_floor
-from realgap.gap.spec import ModelSpec
+from realgap.spec import ModelSpec
 from realgap.io import atomic_write_json, atomic_write_text
 from realgap.measurements import read_measurements, write_measurements
 from realgap.sim.demo import DemoConfig, load_command, make_demo, save_command
@@ -34,6 +36,37 @@ VALIDATION = "door_poseb"  # the 'door' reality measured with the second demonst
 
 def datasets(p: dict) -> list[str]:
     return [*p["measure"]["variants"], VALIDATION]
+
+
+@dataclass(frozen=True)
+class MeasureConfig:
+    """params.yaml `droid.measure`: how each hidden reality is measured."""
+
+    n_trials: int
+    variants: list
+    noise: dict
+    trial_jitter: float = 0.0
+
+    def __post_init__(self):
+        where = "params.yaml: field 'droid.measure"
+        if isinstance(self.n_trials, bool) or not isinstance(self.n_trials, int) or self.n_trials < 1:
+            raise ValueError(f"{where}.n_trials': expected an integer >= 1, got {self.n_trials!r}")
+        if not isinstance(self.variants, list) or not self.variants or not all(isinstance(v, str) for v in self.variants):
+            raise ValueError(f"{where}.variants': expected a non-empty list of reality variants, got {self.variants!r}")
+        if VALIDATION in self.variants:
+            raise ValueError(f"{where}.variants': '{VALIDATION}' is the validation dataset the stage adds itself")
+        if not isinstance(self.noise, dict):
+            raise ValueError(f"{where}.noise': expected a mapping of signal group to std, got {self.noise!r}")
+        if not self.trial_jitter >= 0:
+            raise ValueError(f"{where}.trial_jitter': expected a number >= 0, got {self.trial_jitter!r}")
+
+    @classmethod
+    def from_params(cls, d) -> "MeasureConfig":
+        known = [f.name for f in fields(cls)]
+        unknown = sorted(set(d) - set(known))
+        if unknown:
+            raise ValueError(f"params.yaml: field 'droid.measure.{unknown[0]}': unknown; expected one of {', '.join(known)}")
+        return cls(**{k: d[k] for k in d})
 
 
 def stage_demo(p: dict, out_dir: Path) -> dict[str, Path]:
@@ -53,13 +86,14 @@ def stage_demo(p: dict, out_dir: Path) -> dict[str, Path]:
 def stage_measure(p: dict, demo_dir: Path, out_dir: Path) -> dict[str, Path]:
     """Replay the demonstrations N times in each hidden reality; write measurements + hidden truth."""
     mp, dp = p["measure"], p["demo"]
+    cfg = MeasureConfig.from_params(mp)
     out_dir = Path(out_dir)
     truth, out = {}, {}
     with tracking.stage_run(PIPELINE, "droid-measure", mp) as run:
         for k, name in enumerate(datasets(p)):
             variant, pose = ("door", dp["validation_pose"]) if name == VALIDATION else (name, dp["start_pose"])
-            reality = Reality(reality_spec(variant), Noise(**mp["noise"]), mp["trial_jitter"], seed=p["seed"] + 100 + k)
-            m = reality.measure(load_command(Path(demo_dir) / f"demo_{pose}.parquet"), n_trials=mp["n_trials"])
+            reality = Reality(reality_spec(variant), Noise(**cfg.noise), cfg.trial_jitter, seed=p["seed"] + 100 + k)
+            m = reality.measure(load_command(Path(demo_dir) / f"demo_{pose}.parquet"), n_trials=cfg.n_trials)
             m.info.update({"variant": variant, "start_pose": pose})
             path = out_dir / f"{name}.parquet"
             write_measurements(m, path)
@@ -152,8 +186,8 @@ def stage_evaluate(p: dict, meas_dir: Path, models_dir: Path, reports_dir: Path)
             if name == p["measure"]["variants"][0]:
                 j = int(np.argmax(np.abs(sim[0] - tau[0]).mean(axis=0) - np.abs(sim[1] - tau[0]).mean(axis=0)))
                 tt = m.time()
-                pd.DataFrame({"t": tt, "real": tau[0, :, j], "before": sim[0, :, j], "after": sim[1, :, j]}
-                             ).to_csv(reports_dir / "torque_before_after.csv", index=False)
+                atomic_write_text(reports_dir / "torque_before_after.csv", pd.DataFrame(
+                    {"t": tt, "real": tau[0, :, j], "before": sim[0, :, j], "after": sim[1, :, j]}).to_csv(index=False))
                 fig = figures.torque_overlay(tt, tau[0, :, j], sim[0, :, j], sim[1, :, j], j + 1, fig_dir / "fig5_5a_torque.png")
                 run.log_figure(fig, "fig5_5a_torque.png")
                 figures.close(fig)

@@ -4,14 +4,17 @@ from __future__ import annotations
 
 import json
 import os
-import uuid
 from pathlib import Path
 
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .schema import TASKS, UNITS, MeasurementError, Measurements, validate
+from realgap.io import atomic_path
+
+from realgap import tasks
+
+from .schema import MeasurementError, Measurements, validate
 
 PARQUET_SUFFIXES = (".parquet", ".pq")
 CSV_SUFFIXES = (".csv",)
@@ -49,7 +52,7 @@ def read_measurements(path, task: str | None = None) -> Measurements:
     task = file_task or task
     if not task:
         raise MeasurementError(path, "no task in the file and no task= given",
-                               f"a task, one of {sorted(TASKS)}")
+                               f"a task, one of {', '.join(tasks.names())}")
     m = Measurements(data=data, task=task, units=units,
                      **{k: meta[k] for k in ("robot", "source", "sample_rate", "info") if k in meta})
     return validate(m, path)
@@ -138,20 +141,19 @@ def write_measurements(m: Measurements, path) -> None:
         raise MeasurementError(path, f"metadata 'info' is not JSON-serialisable ({e})",
                                "free-form JSON (dicts, lists, str, numbers, bool, None)")
 
-    # Temp file in the same directory so os.replace is an atomic rename on one filesystem.
-    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:12]}.tmp")
-    try:
+    # realgap.io.atomic_path: a temp file beside `path`, renamed over it only after a complete write.
+    with atomic_path(path) as tmp:
         if kind == "parquet":
             table = pa.Table.from_pandas(m.data, preserve_index=False)
             schema = pa.schema(
                 [f.with_metadata({_UNIT_KEY: units[f.name].encode()}) for f in table.schema],
                 metadata={**(table.schema.metadata or {}), _META_KEY: meta_json.encode()})
-            with open(tmp, "xb") as f:
+            with open(tmp, "wb") as f:
                 pq.write_table(table.cast(schema), f)
                 f.flush()
                 os.fsync(f.fileno())
         else:
-            with open(tmp, "x", encoding="utf-8", newline="") as f:
+            with open(tmp, "w", encoding="utf-8", newline="") as f:
                 for key in _CSV_KEYS:
                     f.write(f"# {key}: {meta[key]!r}\n" if key == "sample_rate"
                             else f"# {key}: {meta[key]}\n")
@@ -161,7 +163,3 @@ def write_measurements(m: Measurements, path) -> None:
                 m.data.to_csv(f, index=False, lineterminator="\n")
                 f.flush()
                 os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise

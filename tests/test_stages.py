@@ -1,0 +1,146 @@
+"""Every droid stage function, run the way its DVC stage runs it: with a params view of exactly
+the keys dvc.yaml declares for it (tiny budgets). A stage that reads an undeclared key fails here."""
+
+import copy
+import re
+
+import pytest
+import yaml
+
+from realgap import params as pv
+from realgap.tracking import project_root
+
+ROOT = project_root()
+DVC = ROOT / "dvc.yaml"
+STAGES = ("droid-demo", "droid-measure", "droid-identify", "droid-evaluate", "droid-methods",
+          "droid-train", "droid-transfer")
+
+
+def _stages() -> dict:
+    return yaml.safe_load(DVC.read_text())["stages"]
+
+
+def _tiny() -> dict:
+    full = yaml.safe_load((ROOT / "params.yaml").read_text())
+    p = copy.deepcopy(full)
+    d = p["droid"]
+    d["measure"].update(n_trials=2, variants=["door"])
+    d["identify"].update(popsize=8, elite=3, max_iter=2, min_iter=1, warm_iters=2)
+    d["policy"].update(eval_runs=1, knob_shifts=[-0.05], workers=1, seeds=1)
+    d["policy"]["ppo"].update(total_timesteps=256, n_envs=2, n_steps=64, batch_size=64, n_epochs=1)
+    return p
+
+
+def _view(params: dict, stage: str):
+    return pv.view(params, pv.declared_params(stage, DVC), stage)["droid"]
+
+
+def test_every_droid_stage_reads_only_what_it_declares(tmp_path, monkeypatch):
+    from realgap.droid import figures, pipeline, transfer
+
+    monkeypatch.setenv("REALGAP_MLFLOW", "1")  # tracking reads the params it logs through the view too
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{tmp_path / 'mlflow.db'}")
+    p = _tiny()
+    d = {k: tmp_path / k for k in ("demo", "meas", "models", "reports", "methods", "policies")}
+    for v in d.values():
+        v.mkdir()
+    pipeline.stage_demo(_view(p, "droid-demo"), d["demo"])
+    pipeline.stage_measure(_view(p, "droid-measure"), d["demo"], d["meas"])
+    pipeline.stage_identify(_view(p, "droid-identify"), d["meas"], d["models"], d["reports"], progress=False)
+    pipeline.stage_evaluate(_view(p, "droid-evaluate"), d["meas"], d["models"], d["reports"])
+    transfer.stage_methods(_view(p, "droid-methods"), d["models"], d["reports"], d["methods"])
+    transfer.stage_train(_view(p, "droid-train"), d["methods"], d["policies"], d["reports"], progress=False)
+    out = transfer.stage_transfer(_view(p, "droid-transfer"), d["methods"], d["policies"], d["reports"])
+    figures.learning_curves_file(d["reports"] / "learning_curves.csv", d["reports"] / "transfer" / "learning_curves.png")
+    assert set(out["generalisation"]) == {"DROID_DR_knob-5cm"}
+    for f in ("identify.json", "evaluate.json", "table_5_1.md", "torque_before_after.csv", "train.json",
+              "learning_curves.csv", "table_5_2.md", "transfer/fig5_6_angles.png", "transfer/learning_curves.png"):
+        assert (d["reports"] / f).stat().st_size > 0, f
+    assert not list(tmp_path.rglob("*.tmp*")), "an atomic write left its temporary file"
+
+    import mlflow
+
+    mlflow.set_tracking_uri(f"sqlite:///{tmp_path / 'mlflow.db'}")
+    runs = mlflow.search_runs(experiment_names=["droid"])
+    top = runs[runs["tags.mlflow.parentRunId"].isna()] if "tags.mlflow.parentRunId" in runs else runs
+    assert set(STAGES) <= set(top["tags.stage"])
+    # the inputs each run read, hashed at its start: code deps and declared params
+    demo = top[top["tags.stage"] == "droid-demo"].iloc[0]
+    assert demo["tags.dvc.param:droid.demo"] and demo["tags.dvc.dep:src/realgap/droid/pipeline.py"] != "missing"
+    assert demo["tags.dvc_inputs_md5"] != "none"
+
+
+def test_every_stage_script_builds_the_view_of_its_own_stage():
+    stages = _stages()
+    for name, st in stages.items():
+        script = ROOT / st["cmd"].split()[-1]
+        assert f'params("{name}")' in script.read_text(), f"{script}: expected params({name!r})"
+
+
+def test_declared_keys_exist_in_params_yaml():
+    params = yaml.safe_load((ROOT / "params.yaml").read_text())
+    for name in _stages():
+        pv.view(params, pv.declared_params(name, DVC), name)  # raises on a declared key that is not there
+
+
+def _params_of(stage):
+    return pv.declared_params(stage, DVC)
+
+
+def _reads(stage: str, key: str) -> bool:
+    return any(key == d or key.startswith(d + ".") for d in _params_of(stage))
+
+
+def test_what_re_runs_when_a_setting_changes():
+    """The issue's cases, read off dvc.yaml: evaluation settings and figures re-run no training;
+    the demonstration pose re-runs demo and measure (identify follows from their changed outputs)."""
+    stages = _stages()
+    assert [s for s in STAGES if _reads(s, "droid.policy.eval_runs")] == ["droid-transfer"]
+    assert [s for s in STAGES if _reads(s, "droid.policy.reality")] == ["droid-transfer"]
+    assert [s for s in STAGES if _reads(s, "droid.policy.workers")] == []
+    assert [s for s in STAGES if _reads(s, "droid.demo.start_pose")] == ["droid-demo", "droid-measure"]
+    assert [s for s in STAGES if _reads(s, "droid.measure.noise.door_angle")] == ["droid-measure"]
+    figure_stages = [s for s in STAGES if "src/realgap/droid/figures.py" in stages[s]["deps"]]
+    assert "droid-train" not in figure_stages and "droid-transfer" in figure_stages
+    train = stages["droid-train"]["deps"]
+    assert not any(re.search(r"(figures|tables)\.py$", dep) for dep in train)
+
+
+# ---------------------------------------------------------------- the view itself
+
+PARAMS = {"droid": {"seed": 0, "demo": {"start_pose": "a", "rate": 1000.0},
+                    "policy": {"eval_runs": 30, "workers": 2, "env": {"substeps": 20}}}}
+
+
+def test_view_gives_declared_keys_and_refuses_the_rest():
+    v = pv.view(PARAMS, ["droid.seed", "droid.policy.env"], "droid-train")["droid"]
+    assert v["seed"] == 0 and v["policy"]["env"] == {"substeps": 20}
+    assert v["policy"]["workers"] == 2  # execution-only: readable undeclared
+    with pytest.raises(KeyError, match=r"stage droid-train: reads params.yaml key 'droid.policy.eval_runs'.*declare it in dvc.yaml"):
+        v["policy"]["eval_runs"]
+    with pytest.raises(KeyError, match="'droid.demo'"):
+        v["demo"]
+    with pytest.raises(KeyError, match="eval_runs"):  # no silent default either
+        v["policy"].get("eval_runs", 30)
+    with pytest.raises(KeyError, match="eval_runs"):
+        "eval_runs" in v["policy"]
+    assert list(v["policy"]) == ["workers", "env"] and v.to_dict() == {"seed": 0, "policy": {"workers": 2, "env": {"substeps": 20}}}
+
+
+def test_view_values_are_copies():
+    v = pv.view(PARAMS, ["droid.demo"], "droid-demo")["droid"]
+    v["demo"]["start_pose"] = "b"
+    assert v["demo"]["start_pose"] == "a" and PARAMS["droid"]["demo"]["start_pose"] == "a"
+
+
+def test_declaring_a_missing_key_is_an_error():
+    with pytest.raises(KeyError, match="stage droid-demo declares 'droid.demo.pose'.*no such key"):
+        pv.view(PARAMS, ["droid.demo.pose"], "droid-demo")
+
+
+def test_declared_params_reads_both_forms(tmp_path):
+    f = tmp_path / "dvc.yaml"
+    f.write_text(yaml.safe_dump({"stages": {"s": {"cmd": "x", "params": ["a.b", {"params.yaml": ["c"]}]}}}))
+    assert pv.declared_params("s", f) == ["a.b", "c"]
+    with pytest.raises(KeyError, match="no stage 't'"):
+        pv.declared_params("t", f)
