@@ -1,4 +1,4 @@
-"""Shared set-up of the benchmarks: the Tab. 5.1 spec, the demonstration, the measurements."""
+"""Shared set-up of the benchmarks, read from params.yaml: the droid spec, the demonstration, the measurements."""
 
 from __future__ import annotations
 
@@ -10,43 +10,38 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from realgap.gap.reality import Reality
-from realgap.gap.spec import ModelSpec
+from realgap.gap.reality import Noise, Reality, reality_spec
+from realgap.spec import ModelSpec
 from realgap.sim.demo import DemoConfig, make_demo
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = Path(__file__).resolve().parent / "results"
 
-# Thesis Tab. 5.1, Phi_init: used only when the project's params.yaml does not exist (yet).
-TAB_5_1 = {
-    "task": "door",
-    "effects": {
-        "door_mass": {"mass": {"mean": 1.144, "std": 0.5}},
-        "knob_mass": {"mass": {"mean": 0.199, "std": 0.1}},
-        "hinge_friction": {"frictionloss": {"mean": 0.05, "std": 0.025}},
-        "hinge_spring": {"stiffness": {"mean": 0.01, "std": 0.005}, "rest_angle": {"value": 0.0}},
-        "hinge_damping": {"damping": {"mean": 2.0, "std": 1.0}},
-        "joint_damping": {"damping": {"mean": [100, 100, 100, 100, 100, 10, 0.4],
-                                      "std": [2, 2, 2, 2, 2, 1, 0.2]}},
-        "finger_friction": {"sliding": {"mean": [0.5, 0.5], "std": [0.25, 0.25]},
-                            "torsional": {"mean": [0.5, 0.5], "std": [0.25, 0.25]}},
-    },
-}
+PARAMS = ROOT / "params.yaml"
+
+
+def droid_params() -> dict:
+    """params.yaml's droid section: the benchmarks measure what the pipeline runs, not a copy of it."""
+    import yaml
+
+    if not PARAMS.exists():
+        raise SystemExit(f"{PARAMS}: missing; the benchmarks read the droid spec and demo from it")
+    return yaml.safe_load(PARAMS.read_text())["droid"]
 
 
 def load_spec() -> tuple[ModelSpec, str]:
-    """The droid.model spec of params.yaml if present, else Tab. 5.1 built in code."""
-    path = ROOT / "params.yaml"
-    if path.exists():
-        return ModelSpec.load(path, key="droid.model"), f"{path}:droid.model"
-    return ModelSpec.from_dict(TAB_5_1, source="Tab. 5.1 (in code)"), "Tab. 5.1 (built in code; no params.yaml)"
+    """The droid.model spec of params.yaml (thesis Tab. 5.1, Phi_init)."""
+    return ModelSpec.load(PARAMS, key="droid.model"), f"{PARAMS}:droid.model"
 
 
-def make_data(n_trials: int = 10, nthread: int = 2):
-    """The default demonstration and its measurements in the hidden reality."""
-    command = make_demo(DemoConfig())
-    reality = Reality()
-    return command, reality.measure(command, n_trials=n_trials, nthread=nthread), reality
+def make_data(n_trials: int | None = None, nthread: int = 2):
+    """The droid demonstration (droid.demo) and its measurements in the hidden 'door' reality with
+    droid.measure's noise; `n_trials` defaults to droid.measure.n_trials."""
+    p = droid_params()
+    d, mp = p["demo"], p["measure"]
+    command = make_demo(DemoConfig(start_pose=d["start_pose"], open_angle_deg=d["open_angle_deg"], rate=d["rate"]))
+    reality = Reality(reality_spec("door"), Noise(**mp["noise"]), mp["trial_jitter"])
+    return command, reality.measure(command, n_trials=n_trials or mp["n_trials"], nthread=nthread), reality
 
 
 def best_of(fn, repeats: int):
