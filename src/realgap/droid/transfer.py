@@ -25,15 +25,14 @@ from realgap.droid.env import DoorOpenEnv, make_env
 from realgap.droid.policy import TrainJob, evaluate, train_many
 from realgap.droid.tables import table_5_2
 from realgap.gap.reality import reality_spec
-from realgap.gap.spec import ModelSpec
+from realgap.spec import ModelSpec
 from realgap.io import atomic_write_json, atomic_write_text
 
 PIPELINE = "droid"
 METHODS = ("DR", "DROID_noDR", "DROID_DR", "DROID_DR_cma")
 
 
-def prior_where_unidentified(phi: ModelSpec, prior: ModelSpec, identified: list[str],
-                             widen: float = 1.0) -> ModelSpec:
+def prior_where_unidentified(phi: ModelSpec, prior: ModelSpec, identified: list[str], widen: float) -> ModelSpec:
     """Phi* on the identified parameters (their block of Sigma_opt), N(mu_init, (widen*sigma_init)^2) elsewhere.
 
     Sigma_init is where the search starts ("small values", thesis §5.3.2), not a statement of how
@@ -51,6 +50,15 @@ def prior_where_unidentified(phi: ModelSpec, prior: ModelSpec, identified: list[
     return phi.with_distribution(mean, cov)
 
 
+def unidentified_widen(p: dict) -> float:
+    """params.yaml droid.policy.unidentified_widen, required: a silent default would train another DROID_DR."""
+    try:
+        return float(p["policy"]["unidentified_widen"])
+    except KeyError:
+        raise ValueError("params.yaml: field 'droid.policy.unidentified_widen' missing: expected a number > 0 "
+                         "(sigma_init is multiplied by it where the torques identify nothing; the default is 3.0)") from None
+
+
 def method_specs(p: dict, models_dir: Path, reports_dir: Path) -> dict[str, ModelSpec]:
     """The spec each method trains on; reads Phi* and the identified parameters of the main dataset."""
     init = ModelSpec.from_dict(p["model"], source="params.yaml:droid.model")
@@ -63,7 +71,7 @@ def method_specs(p: dict, models_dir: Path, reports_dir: Path) -> dict[str, Mode
         raise ValueError(f"{evaluation}: field 'datasets.{main}.identified' unreadable ({exc}); "
                          "run droid-evaluate first") from None
     return {"DR": init, "DROID_noDR": phi.with_fixed(phi.mean()),
-            "DROID_DR": prior_where_unidentified(phi, init, identified, p["policy"].get("unidentified_widen", 1.0)),
+            "DROID_DR": prior_where_unidentified(phi, init, identified, unidentified_widen(p)),
             "DROID_DR_cma": phi}
 
 
@@ -77,7 +85,7 @@ def stage_methods(p: dict, models_dir: Path, reports_dir: Path, out_dir: Path) -
     out_dir.mkdir(parents=True, exist_ok=True)
     specs = method_specs(p, models_dir, reports_dir)
     with tracking.stage_run(PIPELINE, "droid-methods",
-                            {"unidentified_widen": p["policy"].get("unidentified_widen", 1.0)}) as run:
+                            {"unidentified_widen": unidentified_widen(p)}) as run:
         for m, spec in specs.items():
             spec.save(out_dir / f"{m}.yaml")
             run.log_artifact(out_dir / f"{m}.yaml")

@@ -1,0 +1,200 @@
+"""stable-baselines3 algorithm registry and one `train(config) -> (policy, learning curve)`.
+
+An algorithm is a config dataclass (validated, every field a plain value, so a config travels to a
+worker process as data) plus how it becomes SB3 constructor arguments. PPO is what the droid
+pipeline trains; DQN (discrete action spaces), TD3 and SAC are there for the coming pipelines.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from realgap.rl import envs
+from realgap.spec import ModelSpec
+
+
+def _from_dict(cls, d: dict | None, what: str):
+    d = dict(d or {})
+    unknown = set(d) - {f.name for f in fields(cls)}
+    if unknown:
+        raise ValueError(f"{what} config: unknown field {sorted(unknown)[0]!r}; expected any of "
+                         f"{', '.join(f.name for f in fields(cls))}")
+    return cls(**d)
+
+
+@dataclass(frozen=True)
+class PPOConfig:
+    """stable-baselines3 PPO settings; thesis: 2x64 tanh actor and critic, Adam, step size 1e-3."""
+
+    total_timesteps: int = 200_000
+    n_envs: int = 4
+    n_steps: int = 256  # per environment and update
+    batch_size: int = 64
+    n_epochs: int = 10
+    learning_rate: float = 1e-3
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    clip_range: float = 0.2
+    ent_coef: float = 0.0
+    log_std_init: float = -0.5
+    torch_threads: int = 1  # one per training process: the jobs themselves run in parallel
+
+    @classmethod
+    def from_dict(cls, d: dict | None) -> "PPOConfig":
+        return _from_dict(cls, d, "ppo")
+
+    def kwargs(self, torch) -> dict:
+        return dict(learning_rate=self.learning_rate, n_steps=self.n_steps, batch_size=self.batch_size,
+                    n_epochs=self.n_epochs, gamma=self.gamma, gae_lambda=self.gae_lambda, clip_range=self.clip_range,
+                    ent_coef=self.ent_coef,
+                    policy_kwargs=dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=torch.nn.Tanh,
+                                       log_std_init=self.log_std_init))
+
+
+@dataclass(frozen=True)
+class OffPolicyConfig:
+    """DQN, TD3 and SAC settings (replay buffer, soft target updates); 2x64 networks like PPO's."""
+
+    total_timesteps: int = 100_000
+    n_envs: int = 1
+    learning_rate: float = 1e-3
+    buffer_size: int = 100_000
+    learning_starts: int = 1000
+    batch_size: int = 256
+    gamma: float = 0.99
+    tau: float = 0.005  # DQN: 1.0 is a hard target update every target_update_interval
+    train_freq: int = 1
+    gradient_steps: int = 1
+    net_arch: tuple = (64, 64)
+    torch_threads: int = 1
+
+    @classmethod
+    def from_dict(cls, d: dict | None) -> "OffPolicyConfig":
+        return _from_dict(cls, d, "off-policy")
+
+    def __post_init__(self):
+        if self.learning_starts < 0 or self.batch_size < 1 or self.buffer_size < self.batch_size:
+            raise ValueError(f"off-policy config: need learning_starts >= 0 and buffer_size >= batch_size >= 1, "
+                             f"got {self.learning_starts}, {self.buffer_size}, {self.batch_size}")
+
+    def kwargs(self, torch) -> dict:
+        return dict(learning_rate=self.learning_rate, buffer_size=self.buffer_size, learning_starts=self.learning_starts,
+                    batch_size=self.batch_size, gamma=self.gamma, tau=self.tau, train_freq=self.train_freq,
+                    gradient_steps=self.gradient_steps, policy_kwargs=dict(net_arch=list(self.net_arch)))
+
+
+@dataclass(frozen=True)
+class Algorithm:
+    sb3_class: str  # the class in stable_baselines3
+    config: type
+    action_space: str  # "box" or "discrete": what the algorithm can act in
+
+    def cls(self):
+        import stable_baselines3
+
+        return getattr(stable_baselines3, self.sb3_class)
+
+
+ALGORITHMS: dict[str, Algorithm] = {
+    "ppo": Algorithm("PPO", PPOConfig, "any"),
+    "dqn": Algorithm("DQN", OffPolicyConfig, "discrete"),
+    "td3": Algorithm("TD3", OffPolicyConfig, "box"),
+    "sac": Algorithm("SAC", OffPolicyConfig, "box"),
+}
+
+
+def algorithm(name: str) -> Algorithm:
+    try:
+        return ALGORITHMS[name]
+    except KeyError:
+        raise KeyError(f"unknown algorithm {name!r}; expected one of {', '.join(ALGORITHMS)}") from None
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """One training: environment, physics (a spec as a dict, or the task's plain spec), algorithm, seed."""
+
+    env_id: str = envs.DOOR_ID
+    spec: dict | None = None  # ModelSpec.to_dict() of the distribution (or point) trained on
+    env: dict = field(default_factory=dict)  # the env's config fields (default: its default_config())
+    algorithm: str = "ppo"
+    hyper: dict = field(default_factory=dict)  # the algorithm's config fields
+    seed: int = 0
+    fast: bool = True  # the batched vector env when the environment has one (bitwise the same episodes)
+
+    def algo_config(self):
+        return algorithm(self.algorithm).config.from_dict(self.hyper)
+
+
+def _check_action_space(name: str, space) -> None:
+    import gymnasium as gym
+
+    want = algorithm(name).action_space
+    if (want == "discrete" and not isinstance(space, gym.spaces.Discrete)) or (
+            want == "box" and not isinstance(space, gym.spaces.Box)):
+        raise ValueError(f"algorithm {name!r} needs a {want} action space; the environment's is {space}")
+
+
+def train(config: TrainConfig, progress: Callable[[int], Any] | None = None, name: str = "policy"):
+    """Train one policy; return (SB3 model, learning curve).
+
+    The curve has one entry per rollout (for off-policy algorithms: per `train_freq` collection), over
+    the recent episodes: timesteps, return_mean, length_mean, success_rate, `<key>_mean` for each
+    numeric info key the env declares, wall_s. `progress(n)` is called with the number of steps taken at each step.
+    """
+    import torch
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    algo, cfg = algorithm(config.algorithm), config.algo_config()
+    torch.set_num_threads(cfg.torch_threads)
+    entry = envs.entry(config.env_id)
+    spec = None if config.spec is None else ModelSpec.from_dict(config.spec, source=f"policy {name}")
+    keys = ("success",) + tuple(getattr(entry.env_cls, "info_keys", ()))
+    venv = VecMonitor(envs.make_vec(config.env_id, spec, config.env or None, cfg.n_envs, fast=config.fast),
+                      info_keywords=keys)
+    _check_action_space(config.algorithm, venv.action_space)
+    venv.seed(config.seed)
+    curve: list[dict] = []
+
+    class Curve(BaseCallback):
+        def _on_step(self) -> bool:
+            if progress is not None:
+                progress(self.training_env.num_envs)
+            return True
+
+        def _on_rollout_end(self) -> None:
+            eps = list(self.model.ep_info_buffer)
+            if eps:
+                row = {"timesteps": int(self.num_timesteps), "return_mean": float(np.mean([e["r"] for e in eps])),
+                       "length_mean": float(np.mean([e["l"] for e in eps])),
+                       "success_rate": float(np.mean([e["success"] for e in eps]))}
+                row.update({f"{k}_mean": float(np.mean([e[k] for e in eps])) for k in keys[1:]
+                            if isinstance(eps[0][k], (int, float, np.number))})
+                curve.append({**row, "wall_s": time.perf_counter() - t0})
+
+    model = algo.cls()("MlpPolicy", venv, seed=config.seed, device="cpu", verbose=0, **cfg.kwargs(torch))
+    t0 = time.perf_counter()
+    model.learn(total_timesteps=cfg.total_timesteps, callback=Curve())
+    venv.close()
+    return model, curve
+
+
+def save(model, path: str | Path) -> Path:
+    """Write an SB3 zip atomically: a failed run never leaves a half-written policy in place."""
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(out.stem + ".partial.zip")
+    model.save(tmp)
+    os.replace(tmp, out)
+    return out
+
+
+def load(path: str | Path, algorithm_name: str = "ppo"):
+    return algorithm(algorithm_name).cls().load(str(path), device="cpu")
