@@ -61,6 +61,7 @@ def unidentified_widen(p: dict) -> float:
 
 def method_specs(p: dict, models_dir: Path, reports_dir: Path) -> dict[str, ModelSpec]:
     """The spec each method trains on; reads Phi* and the identified parameters of the main dataset."""
+    widen = unidentified_widen(p)  # before any file is read: a missing setting is the first thing to say
     init = ModelSpec.from_dict(p["model"], source="params.yaml:droid.model")
     main = p["measure"]["variants"][0]
     phi = ModelSpec.load(Path(models_dir) / f"phi_{main}.yaml")
@@ -71,7 +72,7 @@ def method_specs(p: dict, models_dir: Path, reports_dir: Path) -> dict[str, Mode
         raise ValueError(f"{evaluation}: field 'datasets.{main}.identified' unreadable ({exc}); "
                          "run droid-evaluate first") from None
     return {"DR": init, "DROID_noDR": phi.with_fixed(phi.mean()),
-            "DROID_DR": prior_where_unidentified(phi, init, identified, unidentified_widen(p)),
+            "DROID_DR": prior_where_unidentified(phi, init, identified, widen),
             "DROID_DR_cma": phi}
 
 
