@@ -119,6 +119,7 @@ stages:
       - src/realgap/droid/env.py
       - src/realgap/droid/policy.py
       - src/realgap/droid/transfer.py   # jobs, env_config, stage_train
+      - src/realgap/rl
       - src/realgap/sim
       - src/realgap/effects
       - src/realgap/spec.py
@@ -150,6 +151,7 @@ stages:
       - src/realgap/droid/transfer.py
       - src/realgap/droid/tables.py
       - src/realgap/droid/figures.py
+      - src/realgap/rl
       - src/realgap/sim
       - src/realgap/effects
       - src/realgap/spec.py

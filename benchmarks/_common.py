@@ -62,9 +62,10 @@ def environment() -> dict:
 
 
 def write_json(name: str, payload: dict) -> Path:
-    RESULTS.mkdir(parents=True, exist_ok=True)
+    from realgap.io import atomic_write_text
+
     path = RESULTS / f"{name}.json"
-    path.write_text(json.dumps(payload, indent=2, default=_plain) + "\n")
+    atomic_write_text(path, json.dumps(payload, indent=2, default=_plain) + "\n")
     return path
 
 
