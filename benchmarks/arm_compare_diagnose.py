@@ -14,7 +14,7 @@ from _common import environment, write_json
 from realgap.gap.compare import compare
 from realgap.gap.diagnose import diagnose
 from realgap.gap.reality import Reality, reality_spec
-from realgap.gap.spec import plain_spec, with_values
+from realgap.spec import plain_spec, with_values
 from realgap.sim.excitation import ExcitationConfig, make_excitation
 from realgap.sim.inverse import FilterConfig
 from realgap.sim.scene import load_model

@@ -18,7 +18,7 @@ from _common import write_json
 from realgap.gap.compare import compare
 from realgap.gap.diagnose import diagnose
 from realgap.gap.reality import Reality, reality_spec
-from realgap.gap.spec import add_effect, plain_spec, with_values
+from realgap.spec import add_effect, plain_spec, with_values
 from realgap.sim.demo import DemoConfig, make_demo
 
 # sizes chosen so that each raises the plain model's RMSE well above the noise floor

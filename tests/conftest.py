@@ -13,10 +13,25 @@ def demo_a():
     return make_demo(DemoConfig(start_pose="a"))
 
 
-@pytest.fixture(scope="session")
-def droid_params():
+def committed_params() -> dict:
+    """params.yaml as committed: `realgap effects add` edits the working copy by default, and a
+    user's gap loop must not change what the tests check (outside git: the file as it is)."""
+    import subprocess
+
     import yaml
 
     from realgap.tracking import project_root
 
-    return yaml.safe_load((project_root() / "params.yaml").read_text())["droid"]
+    root = project_root()
+    try:
+        text = subprocess.run(["git", "show", "HEAD:params.yaml"], cwd=root, capture_output=True, text=True,
+                              check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        text = (root / "params.yaml").read_text()
+    return yaml.safe_load(text)
+
+
+@pytest.fixture
+def droid_params():
+    """A fresh copy of the droid section for each test: tests may edit it freely."""
+    return committed_params()["droid"]

@@ -11,7 +11,7 @@ from realgap.gap.compare import compare
 from realgap.gap.diagnose import diagnose
 from realgap.gap.identify import IdentifyConfig, identify
 from realgap.gap.reality import Noise, Reality, reality_spec
-from realgap.gap.spec import add_effect, plain_spec, with_values
+from realgap.spec import add_effect, plain_spec, with_values
 from realgap.measurements import MeasurementError, Measurements, read_measurements, validate, write_measurements
 from realgap.sim.excitation import make_excitation
 from realgap.sim.modes import comparison_mode

@@ -5,7 +5,7 @@ import pytest
 
 from realgap.gap.diagnose import diagnose
 from realgap.gap.reality import Reality, reality_spec
-from realgap.gap.spec import add_effect, plain_spec, with_values
+from realgap.spec import add_effect, plain_spec, with_values
 from realgap.sim.replay import Command, Replayer
 
 pytestmark = pytest.mark.slow

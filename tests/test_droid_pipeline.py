@@ -35,7 +35,7 @@ def test_pipeline_tiny_profile(tiny, monkeypatch):
     # identified parameters move toward the hidden truth
     truth = json.loads((d["meas"] / "reality_truth.json").read_text())["door"]
     init = {n: m for n, m in ident["variants"]["door"]["mu"].items()}
-    from realgap.gap.spec import ModelSpec
+    from realgap.spec import ModelSpec
 
     spec0 = ModelSpec.from_dict(p["model"])
     for k, n in enumerate(spec0.free_names):
@@ -69,7 +69,7 @@ def test_least_squares_keeps_the_cheapest_of_its_starts(demo_a, droid_params):
     from realgap.gap.identify import DroidObjective, IdentifyConfig, _least_squares
     from realgap.gap.reality import Reality, reality_spec
     from realgap.gap.sensitivity import noise_floor
-    from realgap.gap.spec import ModelSpec
+    from realgap.spec import ModelSpec
 
     spec = ModelSpec.from_dict(droid_params["model"])
     m = Reality(reality_spec("door"), seed=5).measure(demo_a, n_trials=2)

@@ -5,17 +5,17 @@ import pytest
 from typer.testing import CliRunner
 
 from realgap.cli import app
-from realgap.effects import CATALOGUE
+from realgap.tasks import get_task
 from realgap.gap.reality import reality_spec
-from realgap.gap.spec import ModelSpec, SpecError, add_effect, plain_spec, remove_effect, with_values
+from realgap.spec import ModelSpec, SpecError, add_effect, plain_spec, remove_effect, with_values
 from realgap.sim.replay import Replayer
 
 runner = CliRunner()
 
 
-@pytest.mark.parametrize("name", sorted(CATALOGUE))
+@pytest.mark.parametrize("name", sorted(get_task("door").catalogue))
 def test_effect_changes_the_simulated_signals(name, demo_a):
-    eff = CATALOGUE[name]
+    eff = get_task("door").effect(name)
     base = plain_spec("door")
     ref = Replayer(base, demo_a).simulate(base.mean()[None])
     # move every parameter of the effect well away from its nominal, up or down inside its bounds
@@ -43,7 +43,8 @@ def test_add_and_remove_round_trip():
 @pytest.mark.parametrize("task, name, message", [
     ("door", "hinge_sprong", "did you mean hinge_spring"),
     ("door", "joint_damping", "already present"),
-    ("arm", "hinge_spring", "is for task(s) door, not 'arm'"),
+    ("arm", "hinge_spring", "unknown effect 'hinge_spring' for task 'arm'"),
+    ("arm", "backlash", "not available for task 'arm': it changes only q"),
 ])
 def test_effects_add_refuses_and_leaves_file_untouched(tmp_path, task, name, message):
     path = tmp_path / "M.yaml"

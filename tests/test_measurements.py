@@ -9,9 +9,8 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from realgap.measurements import (
-    TASKS, UNITS, MeasurementError, Measurements, read_measurements, validate,
-    write_measurements)
+from realgap.measurements import MeasurementError, Measurements, read_measurements, validate, write_measurements
+from realgap.tasks import get_task
 
 RATE = 1000.0
 
@@ -20,7 +19,7 @@ def make_df(task="door", n_trials=2, n=50, rate=RATE):
     """Tiny synthetic log: n_trials x n samples of all required + optional columns."""
     rng = np.random.default_rng(0)
     t = np.arange(n) / rate
-    cols = TASKS[task]["required"] + TASKS[task]["optional"]
+    cols = get_task(task).required_columns + get_task(task).optional_columns
     frames = []
     for k in range(n_trials):
         d = {c: rng.normal(size=n) for c in cols}
@@ -55,7 +54,7 @@ def test_round_trip(tmp_path, suffix):
     pd.testing.assert_frame_equal(r.data, m.data)
     assert (r.task, r.robot, r.source, r.sample_rate, r.info) == (
         m.task, m.robot, m.source, m.sample_rate, m.info)
-    assert r.units == {**UNITS, "tau_ext1": "N·m"}
+    assert r.units == {**get_task("door").columns, "tau_ext1": "N·m"}
 
 
 @pytest.mark.parametrize("extra", ["tau_ext1", "q1_filtered", "door_angle_cmd", "gripper_width",
@@ -100,7 +99,7 @@ def test_interleaved_trials_stack_per_trial():
 
 def test_arm_task_and_sample_rate_inferred(tmp_path):
     m = make_m(task="arm", sample_rate=None)
-    assert set(m.data.columns) == set(TASKS["arm"]["required"] + TASKS["arm"]["optional"])
+    assert set(m.data.columns) == set(get_task("arm").columns)
     assert validate(m).sample_rate == pytest.approx(RATE)
     path = tmp_path / "arm.parquet"
     write_measurements(m, path)
@@ -146,7 +145,7 @@ def test_zero_rows(tmp_path, suffix):
 
 def test_unknown_task(tmp_path):
     path = tmp_path / "x.parquet"
-    with pytest.raises(MeasurementError, match=err_pattern(path, None, "one of ['arm', 'door']")):
+    with pytest.raises(MeasurementError, match=err_pattern(path, None, "one of door, arm")):
         write_measurements(make_m(data=make_df(), task="drawer"), path)
     assert not path.exists()
 

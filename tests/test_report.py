@@ -10,7 +10,7 @@ from realgap.gap.compare import compare
 from realgap.gap.diagnose import diagnose
 from realgap.gap.reality import Reality, reality_spec
 from realgap.gap.report import render
-from realgap.gap.spec import plain_spec, with_values
+from realgap.spec import plain_spec, with_values
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",

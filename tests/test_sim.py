@@ -3,7 +3,7 @@ import copy
 import mujoco
 import numpy as np
 
-from realgap.gap.spec import ModelSpec
+from realgap.spec import ModelSpec
 from realgap.sim.replay import Replayer
 from realgap.sim.scene import load_model
 

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from realgap.gap.spec import ModelSpec, SpecError
+from realgap.spec import ModelSpec, SpecError
 
 
 def test_params_yaml_spec_round_trip(tmp_path, droid_params):

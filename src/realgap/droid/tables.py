@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from realgap.gap.spec import ModelSpec
+from realgap.spec import ModelSpec
 
 
 def table_5_1(init: ModelSpec, identified: dict[str, ModelSpec], truth: dict[str, float] | None = None) -> str:

@@ -1,6 +1,5 @@
-"""Catalogue of physical and sensor effects (see `realgap effects list`)."""
+"""Physical and sensor effects: what an effect is (`base`) and factories tasks build their catalogues from (`library`)."""
 
 from realgap.effects.base import Effect, Param
-from realgap.effects.catalogue import ARM_JOINTS, CATALOGUE, get_effect
 
-__all__ = ["ARM_JOINTS", "CATALOGUE", "Effect", "Param", "get_effect"]
+__all__ = ["Effect", "Param"]

@@ -25,20 +25,15 @@ class Param:
     # gradient-based fit must not chase them.
     smooth: bool = True
     spread: float = 0.0  # prior std given when `effects add` frees the parameter (0: added fixed)
-    # (task, values) where a task's scene ships another value: the nominal leaves the scene as shipped
-    task_nominal: tuple[tuple[str, tuple[float, ...]], ...] = ()
 
     def __post_init__(self):
-        for task, values in (("<all>", self.nominal), *self.task_nominal):
-            if len(values) != self.size:
-                raise ValueError(f"param {self.name}: nominal for {task} has {len(values)} values, size is {self.size}")
+        object.__setattr__(self, "nominal", tuple(float(v) for v in self.nominal))
+        if len(self.nominal) != self.size:
+            raise ValueError(f"param {self.name}: nominal has {len(self.nominal)} values, size is {self.size}")
         if self.labels and len(self.labels) != self.size:
             raise ValueError(f"param {self.name}: {len(self.labels)} labels for size {self.size}")
         if not self.lower < self.upper:
             raise ValueError(f"param {self.name}: lower bound {self.lower} must be below upper {self.upper}")
-
-    def nominal_for(self, task: str | None) -> tuple[float, ...]:
-        return dict(self.task_nominal).get(task, self.nominal)
 
     def element_names(self, effect: str) -> list[str]:
         """Flat names of the scalar elements, e.g. `joint_damping.damping[joint3]`."""
@@ -56,16 +51,17 @@ SignalFn = Callable[[dict[str, np.ndarray], dict[str, np.ndarray], float], dict[
 
 @dataclass(frozen=True)
 class Effect:
-    """A physical or sensor effect of the catalogue.
+    """A physical or sensor effect of a task's catalogue.
 
     A physics effect changes MjModel fields (`apply`); a sensor effect changes the recorded
-    signals (`transform`). Effects absent from a model spec leave the scene as shipped.
+    signals (`transform`). Effects absent from a model spec leave the scene as shipped. A task
+    builds its catalogue from the factories of `realgap.effects.library` with its own scene's
+    element names, sizes and nominal values.
     """
 
     name: str
     physics: str  # one line of physics, shown by `realgap effects list`
     params: tuple[Param, ...]
-    tasks: tuple[str, ...]
     apply: ModelFn | None = None
     transform: SignalFn | None = None
     notes: str = ""

@@ -1,7 +1,7 @@
 """Current model vs measurements: where the model fails.
 
 Runs the model in the task's comparison mode (replay of the measured command, or inverse
-dynamics of a free-motion log) and reports the torque error per channel, the residual over time,
+dynamics of a free-motion log) and reports the error of the fitted signal group per channel, the residual over time,
 the worst segments in words, and how the residual correlates with state.
 """
 
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from realgap.gap.spec import ModelSpec
+from realgap.spec import ModelSpec
 from realgap.sim.modes import comparison_mode
 
 
@@ -19,8 +19,16 @@ def _corr(a: np.ndarray, b: np.ndarray) -> float:
     return float(a @ b / d) if d > 0 else 0.0
 
 
-def worst_segments(t, resid, door, window: float = 0.5, n: int = 3) -> list[dict]:
-    """The n (channel, time window) pairs with the largest mean squared residual, in words."""
+def _context_text(name: str, unit: str, seg: np.ndarray) -> str:
+    if unit == "rad":
+        return f", {name} {np.rad2deg(seg.min()):.0f}–{np.rad2deg(seg.max()):.0f}°"
+    return f", {name} {seg.min():.3g}–{seg.max():.3g} {unit}"
+
+
+def worst_segments(t, resid, channels: list[str], unit: str, context: dict | None = None, window: float = 0.5,
+                   n: int = 3) -> list[dict]:
+    """The n (channel, time window) pairs with the largest mean squared residual, in words;
+    `context` maps a label to (unit, (T,) signal) described over each window (e.g. a door angle)."""
     dt = float(np.median(np.diff(t)))
     w = max(2, int(round(window / dt)))
     csum = np.cumsum(np.vstack([np.zeros((1, resid.shape[1])), resid**2]), axis=0)
@@ -33,44 +41,57 @@ def worst_segments(t, resid, door, window: float = 0.5, n: int = 3) -> list[dict
         taken.append((i, j))
         seg = slice(i, i + w)
         mean = float(resid[seg, j].mean())
-        text = f"tau{j + 1}, t = {t[i]:.1f}–{t[i + w - 1]:.1f} s"
-        if door is not None:
-            text += f", door angle {np.rad2deg(door[seg].min()):.0f}–{np.rad2deg(door[seg].max()):.0f}°"
-        text += f", residual mean {mean:+.2f} N·m"
-        out.append({"channel": f"tau{j + 1}", "t0": float(t[i]), "t1": float(t[i + w - 1]),
+        text = f"{channels[j]}, t = {t[i]:.1f}–{t[i + w - 1]:.1f} s"
+        for label, (u, sig) in (context or {}).items():
+            text += _context_text(label, u, sig[seg])
+        text += f", residual mean {mean:+.2f} {unit}"
+        out.append({"channel": channels[j], "t0": float(t[i]), "t1": float(t[i + w - 1]),
                     "rms": float(np.sqrt(energy[i, j])), "mean": mean, "text": text})
         if len(out) == n:
             break
     return out
 
 
+def context_signals(mode) -> dict[str, tuple[str, np.ndarray]]:
+    """Single-channel measured groups other than the fitted one (e.g. the door angle): label -> (unit, (T,) mean)."""
+    out = {}
+    for g in mode.task.groups_of("measured"):
+        sig = mode.observed.get(g.name)
+        # q and dq are the state the residual is correlated with already
+        if g.name not in (mode.fit, "q", "dq") and len(g.channels) == 1 and sig is not None:
+            out[g.name.replace("_", " ")] = (g.unit, sig.mean(axis=0)[:, 0])
+    return out
+
+
 def compare(spec: ModelSpec, measurements, nthread: int | None = None) -> dict:
     """Error of the spec's mean model against every trial, and where it lies."""
     mode = comparison_mode(measurements)
-    sim = mode.mean_torque(spec, nthread=nthread)
+    sim = mode.mean_signal(spec, nthread=nthread)
     obs = mode.observed
-    real = obs.tau
+    real = obs.y
     err = real - sim[None]
     per = np.sqrt((err**2).mean(axis=(0, 1)))
     scale = real.std(axis=(0, 1))
     t = obs.t
-    resid = err.mean(axis=0)  # (T, 7): the systematic part; noise averages out over trials
-    q, dq = obs.q.mean(axis=0), obs.dq.mean(axis=0)
-    ddq = np.gradient(dq, t, axis=0)
-    door = obs.door_angle.mean(axis=0) if obs.door_angle is not None else None
-    state = {"position": q, "velocity": dq, "sign of velocity": np.sign(dq), "acceleration": ddq,
-             "load (model torque)": sim}
-    corr = {f"tau{j + 1}": {k: _corr(resid[:, j], v[:, j]) for k, v in state.items()} for j in range(7)}
-    if door is not None:
-        for j in range(7):
-            corr[f"tau{j + 1}"]["door angle"] = _corr(resid[:, j], door)
+    resid = err.mean(axis=0)  # (T, C): the systematic part; noise averages out over trials
+    C, names = resid.shape[1], mode.channels
+    state = {"load (model torque)" if mode.unit == "N·m" else "model signal": sim}
+    if obs.q is not None and obs.dq is not None and obs.q.shape[-1] == C:  # one channel per joint
+        q, dq = obs.q.mean(axis=0), obs.dq.mean(axis=0)
+        state = {"position": q, "velocity": dq, "sign of velocity": np.sign(dq),
+                 "acceleration": np.gradient(dq, t, axis=0), **state}
+    context = context_signals(mode)
+    corr = {names[j]: {k: _corr(resid[:, j], v[:, j]) for k, v in state.items()} for j in range(C)}
+    for label, (_, sig) in context.items():
+        for j in range(C):
+            corr[names[j]][label] = _corr(resid[:, j], sig)
     return {
         "rmse": float(np.sqrt((err**2).mean())),
-        "rmse_per_channel": {f"tau{j + 1}": float(v) for j, v in enumerate(per)},
-        "nrmse_per_channel": {f"tau{j + 1}": float(v / s) if s > 0 else float("nan") for j, (v, s) in enumerate(zip(per, scale))},
-        "worst_segments": worst_segments(t, resid, door),
+        "rmse_per_channel": {names[j]: float(v) for j, v in enumerate(per)},
+        "nrmse_per_channel": {names[j]: float(v / s) if s > 0 else float("nan") for j, (v, s) in enumerate(zip(per, scale))},
+        "worst_segments": worst_segments(t, resid, names, mode.unit, context),
         "residual_correlation": corr,
-        "unit": "N·m",
+        "unit": mode.unit,
         "mode": mode.name,
         "trials": int(real.shape[0]),
         "samples": int(real.shape[1]),

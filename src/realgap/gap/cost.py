@@ -30,7 +30,8 @@ def lost_grasp(knob_offset: np.ndarray, phase: np.ndarray, distance: float) -> n
 
 
 def droid_cost(sig: dict[str, np.ndarray], tau_real: np.ndarray, phase: np.ndarray,
-               penalty: float = 10.0, lost_distance: float = 0.03) -> tuple[np.ndarray, np.ndarray]:
-    """J(phi) per simulation: mean RMSE [N·m] to the real trials + `penalty` if the grasp was lost."""
-    lost = lost_grasp(sig["knob_offset"], phase, lost_distance) if phase.any() else np.zeros(len(sig["tau"]), bool)
-    return rmse_to_trials(sig["tau"], tau_real).mean(axis=1) + penalty * lost, lost
+               penalty: float = 10.0, lost_distance: float = 0.03, fit: str = "tau") -> tuple[np.ndarray, np.ndarray]:
+    """J(phi) per simulation: mean RMSE of the fitted group (joint torques, N·m) to the real trials,
+    + `penalty` if the grasp was lost (the task's `grip_penalty` term: `phase` not all False)."""
+    lost = lost_grasp(sig["knob_offset"], phase, lost_distance) if phase.any() else np.zeros(len(sig[fit]), bool)
+    return rmse_to_trials(sig[fit], tau_real).mean(axis=1) + penalty * lost, lost

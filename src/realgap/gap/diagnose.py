@@ -14,10 +14,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from realgap.effects import CATALOGUE
 from realgap.gap.leastsq import map_fit
 from realgap.gap.sensitivity import jacobian, noise_floor
-from realgap.gap.spec import ModelSpec, add_effect
+from realgap.spec import ModelSpec, add_effect
 from realgap.sim.modes import comparison_mode
 
 NOISE_OK = 1.1  # RMSE within this factor of the noise floor: nothing left to add
@@ -27,8 +26,7 @@ TIE = 0.9  # candidates whose fitted signals are this collinear and reduce nearl
 
 def candidates(spec: ModelSpec) -> list[str]:
     """Catalogued effects for the spec's task that it lacks and that have a parameter to fit."""
-    return [n for n, e in CATALOGUE.items()
-            if n not in spec.effects and spec.task in e.tasks and any(p.spread > 0 for p in e.params)]
+    return [n for n, e in spec.catalogue.items() if n not in spec.effects and any(p.spread > 0 for p in e.params)]
 
 
 def _augmented(spec: ModelSpec, names: list[str]) -> ModelSpec:
@@ -50,14 +48,14 @@ def _lsq_reduction(r: np.ndarray, A: np.ndarray) -> tuple[float, np.ndarray]:
 
 def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = None) -> dict:
     mode = comparison_mode(measurements)
-    tau = mode.observed.tau
+    tau = mode.observed.y  # the fitted group (named tau here: joint torques for most tasks)
     N, T, C = tau.shape
     if N < 2:
         raise ValueError(f"diagnose needs at least 2 trials: the noise floor is the spread between repeated "
                          f"trials, and the measurements have {N}")
     floor = noise_floor(tau)
     names = candidates(spec)
-    sim0 = mode.mean_torque(spec, nthread=nthread)
+    sim0 = mode.mean_signal(spec, nthread=nthread)
     mse = float(((tau - sim0[None]) ** 2).mean())  # per-trial squared error of the model as given
     rmse = float(np.sqrt(mse))
     # Re-identify the spec's own parameters first: candidates are screened against what is left.
@@ -68,8 +66,8 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
     rep = mode.simulator(aug, nthread=nthread)
     try:
         x0 = aug.mean()
-        r = (tau.mean(axis=0) - rep.simulate(x0[None])["tau"][0]).reshape(-1)
-        J = jacobian(rep, x0, 0.5 * aug.std())
+        r = (tau.mean(axis=0) - rep.simulate(x0[None])[mode.fit][0]).reshape(-1)
+        J = jacobian(rep, x0, 0.5 * aug.std(), mode.fit)
     finally:
         rep.close()
     elem_effect = [e.effect for e in aug.free]
@@ -107,9 +105,9 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
         ranking.remove(cur)
         ranking.insert(0, cur)
     _mark_ties(ranking, fits, floor)
-    verdict, words = _verdict(rmse, floor, ranking, r.reshape(T, C), mode.observed)
+    verdict, words = _verdict(rmse, floor, ranking, r.reshape(T, C), mode)
     return {"ranking": ranking, "verdict": verdict, "rmse": rmse, "noise_floor": floor, "explanation": words,
-            "mode": mode.name}
+            "mode": mode.name, "unit": mode.unit}
 
 
 def _refit(s: ModelSpec, effect: str, mode, tau, floor, mse, nthread) -> dict:
@@ -119,8 +117,8 @@ def _refit(s: ModelSpec, effect: str, mode, tau, floor, mse, nthread) -> dict:
                 "fitted": {}, "uncertainty": {}}
     rr = mode.simulator(s, nthread=nthread)
     try:
-        x, cov, _ = map_fit(rr, tau.mean(axis=0), floor, iters=5)
-        after = float(((tau - rr.simulate(x[None])["tau"][0][None]) ** 2).mean())
+        x, cov, _ = map_fit(rr, tau.mean(axis=0), floor, iters=5, group=mode.fit)
+        after = float(((tau - rr.simulate(x[None])[mode.fit][0][None]) ** 2).mean())
     finally:
         rr.close()
     sd = np.sqrt(np.clip(np.diag(cov), 0, None))
@@ -164,25 +162,29 @@ def _mark_ties(ranking: list[dict], fits: dict[str, np.ndarray], floor: float) -
                                for t in a["ties"]]
 
 
-def _verdict(rmse, floor, ranking, resid, obs) -> tuple[str, str]:
+def _verdict(rmse, floor, ranking, resid, mode) -> tuple[str, str]:
+    u = mode.unit
     if rmse <= NOISE_OK * floor:
-        return "noise", (f"RMSE {rmse:.4f} N·m is within {NOISE_OK}x the noise floor {floor:.4f} N·m: "
+        return "noise", (f"RMSE {rmse:.4f} {u} is within {NOISE_OK}x the noise floor {floor:.4f} {u}: "
                          "nothing left for an effect to explain")
     best = ranking[0]
     after = best["rmse_after"]
     if best["effect"] != "current_parameters" and after <= EXPLAINED_OK * floor:
         tie = f" (indistinguishable here from {', '.join(best['ties'])})" if best.get("ties") else ""
-        return "explained", (f"adding {best['effect']}{tie} brings RMSE from {rmse:.4f} to {after:.4f} N·m "
+        return "explained", (f"adding {best['effect']}{tie} brings RMSE from {rmse:.4f} to {after:.4f} {u} "
                              f"(noise floor {floor:.4f})")
     if best["effect"] == "current_parameters" and after <= EXPLAINED_OK * floor:
         return "explained", "re-identifying the current parameters explains the error; no effect is missing"
-    return "unexplained", _describe(resid, obs) + f"; best candidate {best['effect']} leaves RMSE {after:.4f} N·m"
+    return "unexplained", _describe(resid, mode) + f"; best candidate {best['effect']} leaves RMSE {after:.4f} {u}"
 
 
-def _describe(resid: np.ndarray, obs) -> str:
+def _describe(resid: np.ndarray, mode) -> str:
     """What the leftover residual looks like, in words."""
-    q, dq = obs.q.mean(axis=0), obs.dq.mean(axis=0)
+    obs = mode.observed
     j = int(np.argmax((resid**2).mean(axis=0)))
+    if obs.q is None or obs.q.shape[-1] != resid.shape[1]:
+        return f"residual largest on {mode.channels[j]}"
+    q, dq = obs.q.mean(axis=0), obs.dq.mean(axis=0)
     r = resid[:, j] - resid[:, j].mean()
 
     def corr(a, b):
@@ -198,4 +200,4 @@ def _describe(resid: np.ndarray, obs) -> str:
                                     for k in (2, 4, 8, 16, 32)),
     }
     name, c = max(tests.items(), key=lambda kv: abs(kv[1]))
-    return f"residual largest on tau{j + 1}, most {name} (correlation {c:+.2f})"
+    return f"residual largest on {mode.channels[j]}, most {name} (correlation {c:+.2f})"

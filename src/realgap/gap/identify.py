@@ -17,7 +17,7 @@ from tqdm.auto import tqdm
 from realgap.gap.cost import droid_cost, grasp_phase
 from realgap.gap.leastsq import map_fit, trusted_elements
 from realgap.gap.sensitivity import noise_floor
-from realgap.gap.spec import ModelSpec
+from realgap.spec import ModelSpec
 from realgap.sim.modes import comparison_mode
 
 
@@ -96,11 +96,12 @@ class DroidObjective:
 
     def __init__(self, spec: ModelSpec, measurements, cfg: IdentifyConfig):
         self.spec, self.cfg = spec, cfg
-        mode = comparison_mode(measurements)  # replay (door) or inverse dynamics (arm)
+        mode = comparison_mode(measurements)  # the task's mode: replay, inverse dynamics, ...
         self.replayer = mode.simulator(spec, nthread=cfg.nthread)
-        self.tau_real = mode.observed.tau
-        # only the door task grasps: elsewhere there is no grasp to lose
-        self.phase = (grasp_phase(mode.command.gripper_cmd) if spec.task == "door"
+        self.fit = mode.fit
+        self.tau_real = mode.observed.y  # the fitted group (joint torques for the droid tasks)
+        # Eq. 5.1's grasp-loss term, for tasks that grasp
+        self.phase = (grasp_phase(mode.command.gripper_cmd) if "grip_penalty" in mode.task.cost_terms
                       else np.zeros(self.tau_real.shape[1], bool))
 
     @property
@@ -109,7 +110,7 @@ class DroidObjective:
 
     def __call__(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         sig = self.replayer.simulate(X)
-        return droid_cost(sig, self.tau_real, self.phase, self.cfg.penalty, self.cfg.lost_distance)
+        return droid_cost(sig, self.tau_real, self.phase, self.cfg.penalty, self.cfg.lost_distance, self.fit)
 
     def close(self):
         self.replayer.close()
@@ -198,9 +199,9 @@ def _least_squares(obj: DroidObjective, floor: float, cfg: IdentifyConfig) -> tu
     """The least-squares fit from every start of `cfg.warm_starts`: (estimate, Laplace cov, start) of the cheapest."""
     rep = obj.replayer
     mu0, sd0 = rep.spec.mean(), rep.spec.std()
-    trusted = trusted_elements(rep)
-    fits = [map_fit(rep, obj.tau_real.mean(axis=0), floor, cfg.warm_iters, x0=mu0 + k * sd0 * ~trusted,
-                    trusted=trusted)[:2] for k in cfg.warm_starts]
+    trusted = trusted_elements(rep, obj.fit)
+    fits = [map_fit(rep, obj.tau_real.mean(axis=0), floor, cfg.warm_iters, group=obj.fit,
+                    x0=mu0 + k * sd0 * ~trusted, trusted=trusted)[:2] for k in cfg.warm_starts]
     J = obj(np.array([x for x, _ in fits]))[0]
     best = int(np.argmin(J))
     return fits[best][0], fits[best][1], cfg.warm_starts[best]

@@ -23,24 +23,28 @@ def _png(fig) -> str:
     return base64.b64encode(buf.getvalue()).decode()
 
 
-def _overlay(t, real, sim):
-    fig, axes = plt.subplots(7, 1, figsize=(9, 11), sharex=True)
+def _overlay(t, real, sim, channels, unit):
+    C = len(channels)
+    fig, axes = plt.subplots(C, 1, figsize=(9, 1.0 + 10.0 * C / 7), sharex=True, squeeze=False)
+    axes = axes[:, 0]
     for j, ax in enumerate(axes):
         ax.plot(t, real[:, j], color="k", lw=0.8, label="measured (mean of trials)")
         ax.plot(t, sim[:, j], color="tab:red", lw=1.0, ls="--", label="model")
-        ax.set_ylabel(f"tau{j + 1}\n[N·m]", fontsize=8)
+        ax.set_ylabel(f"{channels[j]}\n[{unit}]", fontsize=8)
     axes[0].legend(fontsize=7, loc="upper right")
     axes[-1].set_xlabel("t [s]")
     fig.tight_layout()
     return fig
 
 
-def _heatmap(t, resid):
+def _heatmap(t, resid, group, unit):
+    C = resid.shape[1]
     fig, ax = plt.subplots(figsize=(9, 2.8))
     lim = float(np.abs(resid).max()) or 1.0
     im = ax.imshow(resid.T, aspect="auto", cmap="RdBu_r", vmin=-lim, vmax=lim,
-                   extent=(t[0], t[-1], 7.5, 0.5), interpolation="nearest")
-    ax.set(xlabel="t [s]", ylabel="channel (tau)", yticks=range(1, 8), title="residual measured - model [N·m]")
+                   extent=(t[0], t[-1], C + 0.5, 0.5), interpolation="nearest")
+    ax.set(xlabel="t [s]", ylabel=f"channel ({group})", yticks=range(1, C + 1),
+           title=f"residual measured - model [{unit}]")
     fig.colorbar(im, ax=ax)
     fig.tight_layout()
     return fig
@@ -55,10 +59,10 @@ def _ranking(ranking):
     return fig
 
 
-def _revisions(revs):
+def _revisions(revs, unit):
     fig, ax = plt.subplots(figsize=(7, 3))
     ax.plot(range(len(revs)), [r["rmse"] for r in revs], "o-", color="tab:green")
-    ax.set(xlabel="model revision", ylabel="RMSE [N·m]", title="error per model revision")
+    ax.set(xlabel="model revision", ylabel=f"RMSE [{unit}]", title="error per model revision")
     ax.set_xticks(range(len(revs)))
     fig.tight_layout()
     return fig
@@ -67,17 +71,18 @@ def _revisions(revs):
 def render(spec, measurements, cmp: dict, diag: dict | None, revs: list[dict], title: str) -> str:
     """The report page as an HTML string."""
     mode = comparison_mode(measurements)
-    sim = mode.mean_torque(spec)
+    sim = mode.mean_signal(spec)
     t = mode.observed.t
-    real = mode.observed.tau.mean(axis=0)
+    real = mode.observed.y.mean(axis=0)
+    u = mode.unit
     esc = html.escape
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>{esc(title)}</title>",
              "<style>body{font-family:sans-serif;max-width:980px;margin:2em auto}table{border-collapse:collapse}"
              "td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}img{max-width:100%}</style></head><body>",
              f"<h1>{esc(title)}</h1>",
              f"<p id='summary'>Model <code>{esc(spec.source)}</code> (effects: {esc(', '.join(spec.effects) or 'none')}) "
-             f"against {cmp['trials']} trials: RMSE <b id='rmse'>{cmp['rmse']:.4f}</b> N·m.</p>",
-             "<h2>Error per channel</h2><table id='channels'><tr><th>channel</th><th>RMSE [N·m]</th><th>NRMSE</th></tr>"]
+             f"against {cmp['trials']} trials: RMSE <b id='rmse'>{cmp['rmse']:.4f}</b> {u}.</p>",
+             f"<h2>Error per channel</h2><table id='channels'><tr><th>channel</th><th>RMSE [{u}]</th><th>NRMSE</th></tr>"]
     for k, v in cmp["rmse_per_channel"].items():
         parts.append(f"<tr><td>{k}</td><td>{v:.4f}</td><td>{cmp['nrmse_per_channel'][k]:.3f}</td></tr>")
     parts.append("</table><h2>Where the model fails</h2><ul id='segments'>")
@@ -86,11 +91,11 @@ def render(spec, measurements, cmp: dict, diag: dict | None, revs: list[dict], t
     if diag:
         parts.append(f"<h2>Diagnosis</h2><p id='verdict'><b>{esc(diag['verdict'])}</b>: {esc(diag['explanation'])}</p>")
         parts.append(f"<img id='ranking' alt='effect ranking' src='data:image/png;base64,{_png(_ranking(diag['ranking']))}'>")
-    parts.append(f"<h2>Measured vs model</h2><img id='overlay' alt='overlays' src='data:image/png;base64,{_png(_overlay(t, real, sim))}'>")
+    parts.append(f"<h2>Measured vs model</h2><img id='overlay' alt='overlays' src='data:image/png;base64,{_png(_overlay(t, real, sim, mode.channels, u))}'>")
     parts.append(f"<h2>Residual</h2><img id='heatmap' alt='residual heat-map' "
-                 f"src='data:image/png;base64,{_png(_heatmap(t, real - sim))}'>")
+                 f"src='data:image/png;base64,{_png(_heatmap(t, real - sim, mode.fit, u))}'>")
     if revs:
         parts.append(f"<h2>Model revisions</h2><img id='revisions' alt='error per revision' "
-                     f"src='data:image/png;base64,{_png(_revisions(revs))}'>")
+                     f"src='data:image/png;base64,{_png(_revisions(revs, u))}'>")
     parts.append("</body></html>")
     return "\n".join(parts)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from realgap.gap.spec import ModelSpec
+from realgap.spec import ModelSpec
 from realgap.sim.modes import Simulator
 
 

@@ -1,7 +1,7 @@
-"""Robot measurement files (sim stand-in or real robot): schema, validation, I/O."""
+"""Robot measurement files (sim stand-in or real robot): schema from the task's signal groups, validation, I/O."""
 
 from .io import read_measurements, write_measurements
-from .schema import TASKS, UNIT_ALIASES, UNITS, MeasurementError, Measurements, validate
+from .schema import UNIT_ALIASES, MeasurementError, Measurements, known_units, validate
 
-__all__ = ["TASKS", "UNITS", "UNIT_ALIASES", "MeasurementError", "Measurements",
-           "read_measurements", "validate", "write_measurements"]
+__all__ = ["UNIT_ALIASES", "MeasurementError", "Measurements", "known_units", "read_measurements", "validate",
+           "write_measurements"]

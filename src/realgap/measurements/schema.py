@@ -1,4 +1,4 @@
-"""Column schema, task registry, the Measurements container and its validation.
+"""Column schema (from the task's signal groups), the Measurements container and its validation.
 
 One row per sample; simulated and real-robot files share this schema, so every
 check here is about the data, never about where it came from.
@@ -15,34 +15,20 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-N_JOINTS = 7
-
-
-def _joints(prefix: str) -> list[str]:
-    return [f"{prefix}{i}" for i in range(1, N_JOINTS + 1)]
-
-
-# Canonical unit of every known column ("1" = dimensionless).
-UNITS: dict[str, str] = {
-    "t": "s",
-    "trial": "1",
-    **{c: "rad" for c in _joints("q")},
-    **{c: "rad/s" for c in _joints("dq")},
-    **{c: "N·m" for c in _joints("tau")},
-    **{c: "rad" for c in _joints("q_cmd")},
-    "gripper_cmd": "m",  # commanded opening of each finger
-    "door_angle": "rad",
-}
+from realgap import tasks
 
 # Spellings accepted on read; always written canonically.
 UNIT_ALIASES: dict[str, str] = {"Nm": "N·m", "N*m": "N·m", "N.m": "N·m"}
 
-_ARM = ["t", "trial", *_joints("q"), *_joints("dq"), *_joints("tau")]
-TASKS: dict[str, dict[str, list[str]]] = {
-    "door": {"required": [*_ARM, *_joints("q_cmd"), "gripper_cmd"], "optional": ["door_angle"]},
-    "arm": {"required": _ARM, "optional": _joints("q_cmd")},  # free motion, no contact
-}
-TASK_WORDS = {"door": "opening a door: the arm in contact, replayed", "arm": "free motion of the arm without contact"}
+
+def known_units() -> dict[str, str]:
+    """Canonical unit of every column of every registered task ("1" = dimensionless)."""
+    out: dict[str, str] = {}
+    for task in tasks.all_tasks():
+        for col, unit in task.columns.items():
+            out.setdefault(col, unit)
+    return out
+
 
 # Words seen in hand-made logs, mapped onto schema names so 'torque1' is caught as 'tau1'.
 _SYNONYMS = {"torque": "tau", "effort": "tau", "time": "t", "pos": "q", "position": "q",
@@ -64,11 +50,15 @@ class MeasurementError(ValueError):
 class Measurements:
     data: pd.DataFrame
     task: str
-    robot: str = "panda"
+    robot: str = ""  # "" -> the task's robot
     source: str = "unknown"
     sample_rate: float | None = None  # Hz; None -> inferred from the median dt by validate()
     info: dict = field(default_factory=dict)  # free-form JSON (e.g. hidden sim parameters)
     units: dict[str, str] = field(default_factory=dict)  # missing = canonical ("" for extras)
+
+    def __post_init__(self):
+        if not self.robot and self.task in tasks.names():
+            self.robot = tasks.get_task(self.task).robot
 
     @property
     def trials(self) -> list[int]:
@@ -78,12 +68,14 @@ class Measurements:
     def n_trials(self) -> int:
         return len(self.trials)
 
-    def array(self, prefix: str) -> np.ndarray:
-        """Stack `prefix`1..`prefix`7 (or the single column `prefix`) -> (n_trials, n_samples, k)."""
-        cols = [c for c in _joints(prefix) if c in self.data] or (
-            [prefix] if prefix in self.data else [])
-        if not cols:
-            raise KeyError(f"no column '{prefix}' or '{prefix}1'..'{prefix}{N_JOINTS}'")
+    def array(self, group: str) -> np.ndarray:
+        """The columns of signal group `group` of the task (or the single column `group`) ->
+        (n_trials, n_samples, channels)."""
+        task = tasks.get_task(self.task)
+        cols = list(task.group(group).channels) if group in task.group_names else [group]
+        missing = [c for c in cols if c not in self.data]
+        if missing:
+            raise KeyError(f"no column {missing[0]!r} of signal group {group!r} in the measurements")
         # Stable sort keeps each trial's sample order even if trials are interleaved.
         d = self.data.sort_values("trial", kind="stable")
         return d[cols].to_numpy(dtype=float).reshape(self.n_trials, -1, len(cols))
@@ -95,7 +87,7 @@ class Measurements:
         return self.data.loc[self.data["trial"] == self.trials[0], "t"].to_numpy(dtype=float)
 
     def unit(self, column: str) -> str:
-        return self.units.get(column, UNITS.get(column, ""))
+        return self.units.get(column, known_units().get(column, ""))
 
 
 def _norm(name: str) -> str:
@@ -104,16 +96,14 @@ def _norm(name: str) -> str:
     return _SYNONYMS.get(m[1], m[1]) + m[2] if m else key
 
 
-_NORM_KNOWN = {_norm(k): k for k in UNITS}
-
-
-def _near_miss(col: str) -> str | None:
+def _near_miss(col: str, units: dict[str, str]) -> str | None:
     """Known name that `col` is probably a misspelling of, else None."""
-    if col in UNITS:
+    if col in units:
         return None
-    if _norm(col) in _NORM_KNOWN:
-        return _NORM_KNOWN[_norm(col)]
-    close = difflib.get_close_matches(col, list(UNITS), n=1, cutoff=_CLOSE_CUTOFF)
+    norm_known = {_norm(k): k for k in units}
+    if _norm(col) in norm_known:
+        return norm_known[_norm(col)]
+    close = difflib.get_close_matches(col, list(units), n=1, cutoff=_CLOSE_CUTOFF)
     return close[0] if close else None
 
 
@@ -131,8 +121,10 @@ def validate(m: Measurements, path="<memory>") -> Measurements:
     df = m.data
     if len(df) == 0:
         raise err("file has zero sample rows", "at least one row per sample")
-    if m.task not in TASKS:
-        raise err(f"unknown task {m.task!r}", f"one of {sorted(TASKS)}")
+    if m.task not in tasks.names():
+        raise err(f"unknown task {m.task!r}", f"one of {', '.join(tasks.names())}")
+    task = tasks.get_task(m.task)
+    canon = known_units()
     for key in ("robot", "source"):
         if not isinstance(getattr(m, key), str):
             raise err(f"metadata {key!r} is {getattr(m, key)!r}", "a string")
@@ -143,29 +135,33 @@ def validate(m: Measurements, path="<memory>") -> Measurements:
     for col in df.columns:
         if not isinstance(col, str):
             raise err(f"column name {col!r} is not a string", "string column names")
-        hit = _near_miss(col)
+        hit = _near_miss(col, canon)
         if hit is not None:
             raise err(f"found {col!r}, did you mean {hit!r}?", f"{hit!r}", col)
-    spec = TASKS[m.task]
-    own = set(spec["required"]) | set(spec["optional"])
+    own = task.columns
+    others = [t for t in tasks.all_tasks() if t.name != task.name]
     for col in df.columns:  # e.g. door_angle in a free-motion log: the wrong task, not an extra
-        other = [k for k, v in TASKS.items() if col not in own and col in v["required"] + v["optional"]]
+        other = [t for t in others if col not in own and col in t.columns]
         if other:
-            raise err(f"column of task {other[0]!r} ({TASK_WORDS[other[0]]}) in measurements for task "
-                      f"{m.task!r} ({TASK_WORDS[m.task]})",
-                      f"only the columns of task {m.task!r}, or the file given as task {other[0]!r}", col)
-    for col in spec["required"]:
+            o = other[0]
+            raise err(f"column of task {o.name!r} ({o.description}) in measurements for task "
+                      f"{task.name!r} ({task.description})",
+                      f"only the columns of task {task.name!r} ({task.columns_text()}), or the file given as task "
+                      f"{o.name!r}", col)
+    for col in task.required_columns:
         if col not in df:
-            fits = [k for k, v in TASKS.items() if k != m.task and set(v["required"]) <= set(df.columns)]
-            hint = f" (the columns fit task {fits[0]!r}: {TASK_WORDS[fits[0]]})" if fits else ""
-            raise err(f"missing required column for task {m.task!r}{hint}", f"column {col!r}", col)
-    known = [c for c in df.columns if c in UNITS]
+            fits = [t for t in others if set(t.required_columns) <= set(df.columns)]
+            hint = f" (the columns fit task {fits[0].name!r}: {fits[0].description})" if fits else ""
+            raise err(f"missing required column for task {task.name!r}{hint}",
+                      f"column {col!r} (task {task.name!r} needs {task.columns_text(task.required_columns)})", col)
+    canon = {**canon, **own}  # the task's own units win where two tasks share a column name
+    known = [c for c in df.columns if c in canon]
 
     units = {c: UNIT_ALIASES.get(u, u) for c, u in m.units.items()}
     for col in known:
-        unit = units.get(col, UNITS[col])
-        if unit != UNITS[col]:
-            raise err(f"found unit {unit!r}" if unit else "no unit given", f"{UNITS[col]!r}", col)
+        unit = units.get(col, canon[col])
+        if unit != canon[col]:
+            raise err(f"found unit {unit!r}" if unit else "no unit given", f"{canon[col]!r}", col)
 
     for col in known:
         s = df[col]

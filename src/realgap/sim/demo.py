@@ -16,6 +16,7 @@ from scipy.interpolate import CubicSpline
 
 from realgap.sim.replay import Command
 from realgap.sim.scene import N_ARM, load_model
+from realgap.tasks.door import TASK as DOOR  # this demonstration is the door task's
 
 # Postures the IK null space is pulled to; 'a' is the default demonstration (Fig. 5.3a).
 START_POSES = {
@@ -59,7 +60,7 @@ class _IK:
     """Damped least squares on the grip site's pose with a posture task in the null space."""
 
     def __init__(self, posture, model: mujoco.MjModel | None = None):
-        self.m = load_model("door") if model is None else model
+        self.m = load_model(DOOR) if model is None else model
         self.d = mujoco.MjData(self.m)
         self.site = self.m.site("grip").id
         self.hinge = self.m.joint("door_hinge").qposadr[0]
@@ -142,8 +143,13 @@ def make_demo(cfg: DemoConfig = DemoConfig()) -> Command:
     return Command(t=t, q_cmd=q_cmd, gripper_cmd=grip)
 
 
+def stand_in_command(task, start_pose: str = "a", demo_file=None) -> Command:
+    """What the door's reality stand-in executes: a demonstration file, or the scripted demo."""
+    return load_command(demo_file) if demo_file else make_demo(DemoConfig(start_pose=start_pose))
+
+
 def save_command(cmd: Command, path, info: dict | None = None) -> None:
-    """Write a command (demonstration) as Parquet: t, q_cmd1..7, gripper_cmd."""
+    """Write a command (demonstration) as Parquet: t, q_cmd1..n, gripper_cmd (where there are fingers)."""
     import json
 
     import pandas as pd
@@ -152,9 +158,10 @@ def save_command(cmd: Command, path, info: dict | None = None) -> None:
 
     from realgap.io import atomic_write_bytes
 
-    df = pd.DataFrame({"t": cmd.t, **{f"q_cmd{j + 1}": cmd.q_cmd[:, j] for j in range(N_ARM)},
-                       "gripper_cmd": cmd.gripper_cmd})
-    table = pa.Table.from_pandas(df, preserve_index=False)
+    cols = {"t": cmd.t, **{f"q_cmd{j + 1}": cmd.q_cmd[:, j] for j in range(cmd.q_cmd.shape[1])}}
+    if cmd.gripper_cmd is not None:
+        cols["gripper_cmd"] = cmd.gripper_cmd
+    table = pa.Table.from_pandas(pd.DataFrame(cols), preserve_index=False)
     table = table.replace_schema_metadata({**(table.schema.metadata or {}),
                                            b"realgap_command": json.dumps(info or {}).encode()})
     sink = pa.BufferOutputStream()
@@ -163,14 +170,18 @@ def save_command(cmd: Command, path, info: dict | None = None) -> None:
 
 
 def load_command(path) -> Command:
+    """A command file: t, q_cmd1..q_cmdn, and gripper_cmd where the robot has fingers."""
     import pandas as pd
 
-    cols = ["t", *[f"q_cmd{j + 1}" for j in range(N_ARM)], "gripper_cmd"]
     try:
         df = pd.read_parquet(path)
     except Exception as exc:  # noqa: BLE001 - any unreadable file gets the same clear message
         raise ValueError(f"{path}: not a readable Parquet command file ({exc})") from None
-    missing = [c for c in cols if c not in df]
+    n = 0
+    while f"q_cmd{n + 1}" in df:
+        n += 1
+    missing = [c for c in ("t", "q_cmd1") if c not in df]
     if missing:
-        raise ValueError(f"{path}: column '{missing[0]}' missing; expected columns {', '.join(cols)}")
-    return Command(t=df["t"].to_numpy(), q_cmd=df[cols[1:-1]].to_numpy(), gripper_cmd=df["gripper_cmd"].to_numpy())
+        raise ValueError(f"{path}: column '{missing[0]}' missing; expected columns t, q_cmd1..q_cmdN[, gripper_cmd]")
+    grip = df["gripper_cmd"].to_numpy() if "gripper_cmd" in df else None
+    return Command(t=df["t"].to_numpy(), q_cmd=df[[f"q_cmd{j + 1}" for j in range(n)]].to_numpy(), gripper_cmd=grip)

@@ -15,7 +15,7 @@ import mujoco
 import numpy as np
 
 from realgap.sim.replay import Command
-from realgap.sim.scene import N_ARM
+from realgap.sim.scene import joint_addresses, load_model
 
 READY = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)  # the Panda's usual ready pose [rad]
 
@@ -32,25 +32,29 @@ class ExcitationConfig:
     seed: int = 0  # phases of the sinusoids
 
     def __post_init__(self):
-        if len(self.centre) != N_ARM:
-            raise ValueError(f"excitation.centre: expected {N_ARM} joint angles, got {len(self.centre)}")
         if not (self.duration > 2 * self.ramp >= 0 and self.rate > 0 and self.amplitude >= 0):
             raise ValueError("excitation: need duration > 2*ramp >= 0, rate > 0 and amplitude >= 0")
 
 
-def make_excitation(model: mujoco.MjModel, cfg: ExcitationConfig = ExcitationConfig()) -> Command:
-    """Joint targets of the excitation; `model` gives the joint limits."""
+def make_excitation(model: mujoco.MjModel, cfg: ExcitationConfig = ExcitationConfig(),
+                    joints: tuple[str, ...] | None = None) -> Command:
+    """Joint targets of the excitation; `model` gives the joint limits of `joints` (default: its
+    first len(cfg.centre) joints)."""
+    n_j = len(cfg.centre)
+    jnt = np.array([model.joint(j).id for j in joints]) if joints else np.arange(n_j)
+    if len(jnt) != n_j:
+        raise ValueError(f"excitation.centre: expected {len(jnt)} joint angles, got {n_j}")
     n = int(round(cfg.duration * cfg.rate)) + 1
     t = np.arange(n) / cfg.rate
     rng = np.random.default_rng(cfg.seed)
     f = np.asarray(cfg.frequencies, float)
     weights = 1.0 / np.arange(1, len(f) + 1)
-    phase = rng.uniform(0.0, 2 * np.pi, (N_ARM, len(f)))
+    phase = rng.uniform(0.0, 2 * np.pi, (n_j, len(f)))
     wave = np.sin(2 * np.pi * f * t[:, None, None] + phase) @ (weights / weights.sum())  # (T, 7), |.| <= 1
     edge = np.clip(np.minimum(t, t[-1] - t) / cfg.ramp, 0.0, 1.0) if cfg.ramp > 0 else np.ones(n)
     fade = 0.5 - 0.5 * np.cos(np.pi * edge)
     centre = np.asarray(cfg.centre, float)
-    lo, hi = model.jnt_range[:N_ARM, 0] + cfg.limit_margin, model.jnt_range[:N_ARM, 1] - cfg.limit_margin
+    lo, hi = model.jnt_range[jnt, 0] + cfg.limit_margin, model.jnt_range[jnt, 1] - cfg.limit_margin
     if np.any(centre < lo) or np.any(centre > hi):
         raise ValueError(f"excitation.centre {centre.tolist()} is not inside the joint limits less "
                          f"{cfg.limit_margin} rad")
@@ -59,15 +63,22 @@ def make_excitation(model: mujoco.MjModel, cfg: ExcitationConfig = ExcitationCon
     return Command(t=t, q_cmd=q_cmd, gripper_cmd=np.zeros(n))
 
 
-def settled_start(model: mujoco.MjModel, command: Command, iters: int = 5) -> Command:
+def settled_start(model: mujoco.MjModel, command: Command, joints: tuple[str, ...], iters: int = 5) -> Command:
     """The command starting from the pose where the position controller holds the arm against
-    gravity at its first target, so the recording begins at rest rather than with a sag."""
-    kp = model.actuator_gainprm[:N_ARM, 0]
+    gravity at its first target, so the recording begins at rest rather than with a sag.
+    Actuator k is the position servo of joint k."""
+    qa, da = joint_addresses(model, joints)
+    kp = model.actuator_gainprm[: len(joints), 0]
     d = mujoco.MjData(model)
     target = command.q_cmd[0]
     q = target.copy()
     for _ in range(iters):  # kp (target - q) = g(q): converges since dg/dq << kp
-        d.qpos[:N_ARM] = q
+        d.qpos[qa] = q
         mujoco.mj_forward(model, d)
-        q = target - d.qfrc_bias[:N_ARM] / kp
+        q = target - d.qfrc_bias[da] / kp
     return dataclasses.replace(command, q0=q)
+
+
+def stand_in_command(task) -> Command:
+    """What the reality stand-in of a free-motion task executes: the excitation trajectory."""
+    return make_excitation(load_model(task), joints=task.joints)

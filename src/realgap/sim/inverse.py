@@ -27,10 +27,11 @@ import mujoco
 import numpy as np
 from scipy import signal
 
-from realgap.gap.spec import ModelSpec
 from realgap.measurements import MeasurementError
 from realgap.sim.replay import apply_sensor_effects, spec_models
-from realgap.sim.scene import N_ARM, load_model
+from realgap.sim.scene import joint_addresses, load_model
+from realgap.spec import ModelSpec
+from realgap.tasks import get_task
 
 
 @dataclass(frozen=True)
@@ -56,9 +57,9 @@ class ArmMotion:
     """Measured motion and torques on the inverse-dynamics time grid."""
 
     t: np.ndarray  # (T,) s
-    q: np.ndarray  # (T, 7) rad, mean over trials of the filtered q: the model's input
-    dq: np.ndarray  # (T, 7) rad/s
-    ddq: np.ndarray  # (T, 7) rad/s^2
+    q: np.ndarray  # (T, n) rad, mean over trials of the filtered q: the model's input
+    dq: np.ndarray  # (T, n) rad/s
+    ddq: np.ndarray  # (T, n) rad/s^2
     coulomb: np.ndarray  # (T, 7) low-passed tanh(dq / friction_velocity): torque per N·m of friction loss
     tau: np.ndarray  # (N, T, 7) N·m measured in each trial
     q_trials: np.ndarray  # (N, T, 7) filtered q of each trial
@@ -129,14 +130,15 @@ class InverseDynamics:
     def __init__(self, spec: ModelSpec, motion: ArmMotion, nthread: int | None = None):
         # nthread is accepted for the Replayer interface; the loop below holds the GIL anyway
         self.spec, self.motion = spec, motion
-        self.base = load_model(spec.task)
+        self.task = get_task(spec.task)
+        self.base = load_model(self.task)
         spec.apply(self.base)
         self.base.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
         self.t = motion.t
         self.dt = float(np.median(np.diff(motion.t)))
         self._data = mujoco.MjData(self.base)
         self._scratch = mujoco.MjData(self.base)
-        self._dofs = np.array([self.base.joint(i).dofadr[0] for i in range(N_ARM)])
+        self._qpos, self._dofs = joint_addresses(self.base, self.task.joints)
         self.steps = 0  # inverse-dynamics evaluations so far
 
     def models(self, X: np.ndarray) -> list[mujoco.MjModel]:
@@ -156,13 +158,13 @@ class InverseDynamics:
     def _torque(self, model: mujoco.MjModel) -> np.ndarray:
         d, mo = self._data, self.motion
         out = np.empty_like(mo.q)
-        qpos, qvel, qacc, frc = d.qpos, d.qvel, d.qacc, d.qfrc_inverse
-        for k in range(len(out)):  # the arm's joints are the scene's first 7 dofs
-            qpos[:N_ARM] = mo.q[k]
-            qvel[:N_ARM] = mo.dq[k]
-            qacc[:N_ARM] = mo.ddq[k]
+        qa, da = self._qpos, self._dofs
+        for k in range(len(out)):
+            d.qpos[qa] = mo.q[k]
+            d.qvel[da] = mo.dq[k]
+            d.qacc[da] = mo.ddq[k]
             mujoco.mj_inverse(model, d)
-            out[k] = frc[:N_ARM]
+            out[k] = d.qfrc_inverse[da]
         return out + model.dof_frictionloss[self._dofs] * mo.coulomb
 
     def close(self):

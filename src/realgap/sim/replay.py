@@ -8,52 +8,50 @@ from __future__ import annotations
 
 import copy
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 from mujoco import rollout as mj_rollout
 
-from realgap.gap.spec import ModelSpec
-from realgap.sim.scene import N_ARM, load_model, sensor_slices
-
-# Signal groups recorded by the scene's sensors, in channel order.
-GROUPS = {
-    "tau": [f"tau{i}" for i in range(1, 8)],
-    "q": [f"q{i}" for i in range(1, 8)],
-    "dq": [f"dq{i}" for i in range(1, 8)],
-    "door_angle": ["door_angle"],
-    "knob_offset": ["knob_offset"],
-}
-
+from realgap.sim.scene import joint_addresses, load_model, sensor_slices
+from realgap.spec import ModelSpec
+from realgap.tasks import get_task
 
 @dataclass
 class Command:
-    """What the robot is told to do: joint targets and finger opening over time."""
+    """What the robot is told to do: joint targets (and the finger opening, where it has fingers) over time."""
 
     t: np.ndarray  # (T,) s, starting at 0
-    q_cmd: np.ndarray  # (T, 7) rad
-    gripper_cmd: np.ndarray  # (T,) m, opening of each finger
-    q0: np.ndarray | None = None  # (7,) initial joint positions; default q_cmd[0]
-    door0: float = 0.0
+    q_cmd: np.ndarray  # (T, n) rad, one column per actuated joint of the task
+    gripper_cmd: np.ndarray | None = None  # (T,) m, opening of each finger
+    q0: np.ndarray | None = None  # (n,) initial joint positions; default q_cmd[0]
+    start: dict = field(default_factory=dict)  # initial positions of other scene joints (e.g. a door hinge)
 
     def __post_init__(self):
         self.t = np.asarray(self.t, float)
         self.q_cmd = np.asarray(self.q_cmd, float)
-        self.gripper_cmd = np.asarray(self.gripper_cmd, float)
+        if self.q_cmd.ndim == 1:
+            self.q_cmd = self.q_cmd[:, None]
+        if self.gripper_cmd is not None:
+            self.gripper_cmd = np.asarray(self.gripper_cmd, float)
         if self.q0 is None:
             self.q0 = self.q_cmd[0].copy()
 
     @classmethod
     def from_measurements(cls, m) -> "Command":
         """The command of a measurements file (identical in every trial); q0 from the measured q."""
+        task = get_task(m.task)
         d = m.data[m.data["trial"] == m.trials[0]]
         q0 = m.array("q")[:, 0, :].mean(axis=0)  # the arm sags under gravity from the first sample on
-        # The door rests until the gripper reaches it: average its tracked angle over 0.1 s (camera
-        # noise), and never start it beyond its closed stop.
-        door0 = max(0.0, float(m.array("door_angle")[:, :100, 0].mean())) if "door_angle" in m.data else 0.0
-        return cls(t=d["t"].to_numpy() - d["t"].iloc[0], q_cmd=d[[f"q_cmd{i}" for i in range(1, 8)]].to_numpy(),
-                   gripper_cmd=d["gripper_cmd"].to_numpy(), q0=q0, door0=door0)
+        grip = d["gripper_cmd"].to_numpy() if "gripper_cmd" in task.group_names else None
+        cmd = cls(t=d["t"].to_numpy() - d["t"].iloc[0], q_cmd=d[list(task.group("q_cmd").channels)].to_numpy(),
+                  gripper_cmd=grip, q0=q0)
+        if task.start_qpos is not None:
+            measured = {g.name: m.array(g.name) for g in task.groups_of("measured")
+                        if all(c in m.data for c in g.channels)}
+            cmd.start = task.start_qpos(cmd, measured)
+        return cmd
 
 
 def default_threads() -> int:
@@ -65,7 +63,8 @@ class Replayer:
 
     def __init__(self, spec: ModelSpec, command: Command, nthread: int | None = None):
         self.spec, self.command = spec, command
-        self.base = load_model(spec.task)
+        self.task = get_task(spec.task)
+        self.base = load_model(self.task)
         spec.apply(self.base)  # fixed elements and means; free elements overwritten per variant
         self.dt = float(self.base.opt.timestep)
         self.nthread = nthread or default_threads()
@@ -73,12 +72,21 @@ class Replayer:
         t_sim = np.arange(self.nstep) * self.dt
         self.t = t_sim
         # Sample k of a rollout is sensed at t = k*dt with control k applied (mj_step senses first).
+        # actuators: one position servo per joint target, then the fingers (if any) on one opening
+        n = command.q_cmd.shape[1]
         ctrl = np.empty((self.nstep, self.base.nu))
-        for j in range(N_ARM):
+        for j in range(n):
             ctrl[:, j] = np.interp(t_sim, command.t, command.q_cmd[:, j])
-        ctrl[:, N_ARM:] = np.interp(t_sim, command.t, command.gripper_cmd)[:, None]
+        if self.base.nu > n:
+            if command.gripper_cmd is None:
+                raise ValueError(f"task {self.task.name}: the scene has {self.base.nu} actuators and the command "
+                                 f"drives {n}; expected a gripper_cmd for the rest")
+            ctrl[:, n:] = np.interp(t_sim, command.t, command.gripper_cmd)[:, None]
         self.ctrl = ctrl
         self._slices = sensor_slices(self.base)
+        # signal groups the scene's sensors record, in channel order
+        self.groups = {g.name: list(g.sensors) for g in self.task.groups_of("measured", "sim")
+                       if g.sensors and all(n_ in self._slices for n_ in g.sensors)}
         self._spec_state = mujoco.mjtState.mjSTATE_FULLPHYSICS
         self.initial_state = self._initial_state()
         self._resample = not (len(command.t) == self.nstep and np.allclose(command.t, t_sim, atol=1e-9))
@@ -90,12 +98,11 @@ class Replayer:
 
     def _initial_state(self) -> np.ndarray:
         m, d = self.base, mujoco.MjData(self.base)
-        d.qpos[:N_ARM] = self.command.q0
-        # the door scene's gripper and door; the arm scene has neither
-        for name, value in (("finger_left", self.command.gripper_cmd[0]), ("finger_right", self.command.gripper_cmd[0]),
-                            ("door_hinge", self.command.door0)):
-            if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name) >= 0:
-                d.qpos[m.joint(name).qposadr[0]] = value
+        d.qpos[joint_addresses(m, self.task.joints)[0]] = self.command.q0
+        start = dict(self.task.start_qpos(self.command, None)) if self.task.start_qpos else {}
+        start.update(self.command.start)
+        for name, value in start.items():  # e.g. the fingers and the door hinge
+            d.qpos[m.joint(name).qposadr[0]] = value
         mujoco.mj_forward(m, d)
         state = np.empty(mujoco.mj_stateSize(m, self._spec_state))
         mujoco.mj_getState(m, d, state, self._spec_state)
@@ -116,7 +123,7 @@ class Replayer:
                            state=state, sensordata=sens)
         self.steps += len(models) * self.nstep
         sig = {g: np.concatenate([sens[:, :, self._slices[n]] for n in names], axis=-1)
-               for g, names in GROUPS.items() if all(n in self._slices for n in names)}
+               for g, names in self.groups.items()}
         if X is not None and self.spec.sensor_effects():
             sig = apply_sensor_effects(self.spec, sig, X, self.dt)
         if self._resample:

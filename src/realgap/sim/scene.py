@@ -1,32 +1,46 @@
-"""The MJCF scenes shipped with the package (no download at run time)."""
+"""Scenes of the registered tasks, compiled once and copied per use (nothing downloaded)."""
 
 from __future__ import annotations
 
 import copy
 from functools import lru_cache
 from importlib import resources
+from pathlib import Path
 
 import mujoco
+import numpy as np
 
-SCENE_FILES = {"door": "panda_door.xml", "arm": "panda_arm.xml"}
-ARM_JOINTS = tuple(f"joint{i}" for i in range(1, 8))
-N_ARM = len(ARM_JOINTS)
+from realgap.tasks import Task, get_task
+
+
+def compile_scene(scene: str) -> mujoco.MjModel:
+    """A task's scene: "package:relative/path.xml" (package data), a file path, or inline MJCF."""
+    if scene.lstrip().startswith("<"):
+        return mujoco.MjModel.from_xml_string(scene)
+    pkg, sep, rel = scene.partition(":")
+    if sep and not Path(scene).exists():
+        xml = resources.files(pkg).joinpath(rel)
+        with resources.as_file(xml) as path:
+            return mujoco.MjModel.from_xml_path(str(path))
+    return mujoco.MjModel.from_xml_path(scene)
 
 
 @lru_cache(maxsize=None)
-def _compiled(task: str) -> mujoco.MjModel:
-    try:
-        name = SCENE_FILES[task]
-    except KeyError:
-        raise KeyError(f"unknown task {task!r}; expected one of {', '.join(SCENE_FILES)}") from None
-    xml = resources.files("realgap.sim").joinpath("scenes", name)
-    with resources.as_file(xml) as path:
-        return mujoco.MjModel.from_xml_path(str(path))
+def _compiled(name: str, scene: str) -> mujoco.MjModel:
+    return compile_scene(scene)
 
 
-def load_model(task: str) -> mujoco.MjModel:
+def load_model(task: str | Task) -> mujoco.MjModel:
     """A fresh copy of the task's compiled scene (callers may modify it)."""
-    return copy.copy(_compiled(task))
+    t = get_task(task)
+    return copy.copy(_compiled(t.name, t.scene))
+
+
+def joint_addresses(model: mujoco.MjModel, joints) -> tuple:
+    """(qpos addresses, dof addresses) of the named joints, in order."""
+    qpos = np.array([model.joint(j).qposadr[0] for j in joints], dtype=int)
+    dof = np.array([model.joint(j).dofadr[0] for j in joints], dtype=int)
+    return qpos, dof
 
 
 def sensor_slices(model: mujoco.MjModel) -> dict[str, slice]:
@@ -36,3 +50,9 @@ def sensor_slices(model: mujoco.MjModel) -> dict[str, slice]:
         s = model.sensor(i)
         out[s.name] = slice(int(s.adr[0]), int(s.adr[0] + s.dim[0]))
     return out
+
+
+# The Panda's joints, for the door-specific modules (demonstration, environment) that predate the registry.
+from realgap.tasks.panda import JOINTS as ARM_JOINTS  # noqa: E402
+
+N_ARM = len(ARM_JOINTS)

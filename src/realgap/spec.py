@@ -12,7 +12,7 @@ YAML form (one file, or a section of params.yaml)::
       names: [knob_mass.mass, hinge_spring.stiffness]
       matrix: [[0.01, 0.0], [0.0, 2.5e-05]]
 
-A parameter left out of an effect keeps its catalogue nominal (for the spec's task), fixed.
+A parameter left out of an effect keeps its nominal in the task's catalogue, fixed.
 """
 
 from __future__ import annotations
@@ -25,9 +25,8 @@ import mujoco
 import numpy as np
 import yaml
 
-from realgap.effects import CATALOGUE, Effect, get_effect
-
-TASKS = ("door", "arm")
+from realgap.effects import Effect
+from realgap.tasks import Task, get_task
 
 
 class SpecError(ValueError):
@@ -113,17 +112,24 @@ class ModelSpec:
         atomic_write_text(path, yaml.safe_dump(self.to_dict(), sort_keys=False))
 
     # ---- validation ---------------------------------------------------------------------
+    @property
+    def task_def(self) -> Task:
+        return get_task(self.task)
+
+    @property
+    def catalogue(self) -> dict[str, Effect]:
+        return self.task_def.catalogue
+
     def _validate(self):
-        if self.task not in TASKS:
-            raise SpecError(self.source, "task", f"unknown task {self.task!r}; expected one of {', '.join(TASKS)}")
+        try:
+            task = get_task(self.task)
+        except KeyError as exc:
+            raise SpecError(self.source, "task", exc.args[0]) from None
         for name, params in self.effects.items():
             try:
-                eff = get_effect(name)
+                eff = task.effect(name)
             except KeyError as exc:
                 raise SpecError(self.source, f"effects.{name}", exc.args[0]) from None
-            if self.task not in eff.tasks:
-                raise SpecError(self.source, f"effects.{name}",
-                                f"effect is for task(s) {', '.join(eff.tasks)}, not {self.task!r}")
             params = params or {}
             if not isinstance(params, dict):
                 raise SpecError(self.source, f"effects.{name}", "expected a mapping parameter -> {mean, std} or {value}")
@@ -167,11 +173,12 @@ class ModelSpec:
     # ---- elements -----------------------------------------------------------------------
     def elements(self) -> list[Element]:
         out = []
+        cat = self.catalogue
         for ename, params in self.effects.items():
-            eff = CATALOGUE[ename]
+            eff = cat[ename]
             params = params or {}
             for p in eff.params:
-                entry = params.get(p.name, {"value": list(p.nominal_for(self.task))})
+                entry = params.get(p.name, {"value": list(p.nominal)})
                 free = "mean" in entry
                 mean = _as_vector(entry["mean" if free else "value"], p.size)
                 std = _as_vector(entry["std"], p.size) if free else np.zeros(p.size)
@@ -207,9 +214,9 @@ class ModelSpec:
         x = self.mean() if x is None else np.asarray(x, dtype=float)
         out: dict[str, dict[str, np.ndarray]] = {}
         k = 0
+        cat = self.catalogue
         for e in self.elements():
-            arr = out.setdefault(e.effect, {}).setdefault(
-                e.param, np.zeros(CATALOGUE[e.effect].param(e.param).size))
+            arr = out.setdefault(e.effect, {}).setdefault(e.param, np.zeros(cat[e.effect].param(e.param).size))
             if e.free:
                 arr[e.index] = x[k]
                 k += 1
@@ -218,10 +225,12 @@ class ModelSpec:
         return out
 
     def physics_effects(self) -> list[Effect]:
-        return [CATALOGUE[n] for n in self.effects if CATALOGUE[n].kind == "physics"]
+        cat = self.catalogue
+        return [cat[n] for n in self.effects if cat[n].kind == "physics"]
 
     def sensor_effects(self) -> list[Effect]:
-        return [CATALOGUE[n] for n in self.effects if CATALOGUE[n].kind == "sensor"]
+        cat = self.catalogue
+        return [cat[n] for n in self.effects if cat[n].kind == "sensor"]
 
     def apply(self, model: mujoco.MjModel, x: np.ndarray | None = None) -> None:
         """Write this spec's physics (free elements from `x`) into `model` in place."""
@@ -251,7 +260,7 @@ class ModelSpec:
         std = np.sqrt(np.clip(np.diag(cov), 0, None))
         for k, e in enumerate(self.free):
             entry = new[e.effect].setdefault(e.param, {})
-            size = CATALOGUE[e.effect].param(e.param).size
+            size = self.catalogue[e.effect].param(e.param).size
             for key in ("mean", "std"):
                 cur = _as_vector(entry.get(key, 0.0), size).astype(float)
                 cur[e.index] = (mean if key == "mean" else std)[k]
@@ -265,7 +274,7 @@ class ModelSpec:
         new = copy.deepcopy(self.effects)
         for k, e in enumerate(self.free):
             entry = new[e.effect][e.param]
-            size = CATALOGUE[e.effect].param(e.param).size
+            size = self.catalogue[e.effect].param(e.param).size
             cur = _as_vector(entry.get("mean", entry.get("value")), size).astype(float)
             cur[e.index] = x[k]
             stds = _as_vector(entry.get("std", 0.0), size)
@@ -301,40 +310,28 @@ def _plain(obj):
     return obj
 
 
-# The model a user starts from (`realgap spec --task T`): the plain scene with the parameters one
-# would identify first; every other effect is off until the gap loop adds it.
-PLAIN = {
-    "door": {
-        "door_mass": {"mass": {"mean": 1.144, "std": 0.5}},
-        "knob_mass": {"mass": {"mean": 0.199, "std": 0.1}},
-        "hinge_damping": {"damping": {"mean": 2.0, "std": 1.0}},
-        "joint_damping": {"damping": {"mean": [100.0] * 5 + [10.0, 0.4], "std": [2.0] * 5 + [1.0, 0.2]}},
-    },
-    "arm": {},  # the arm with its published inertial parameters and nothing else
-}
-
-
 def plain_spec(task: str) -> ModelSpec:
-    if task not in PLAIN:
-        raise SpecError("<default>", "task", f"unknown task {task!r}; expected one of {', '.join(PLAIN)}")
-    return ModelSpec(task, copy.deepcopy(PLAIN[task]), source=f"plain:{task}")
+    """The model a user starts from (`realgap spec --task T`): the task's plain scene with the
+    parameters one would identify first; every other effect is off until the gap loop adds it."""
+    try:
+        t = get_task(task)
+    except KeyError as exc:
+        raise SpecError("<default>", "task", exc.args[0]) from None
+    return ModelSpec(t.name, copy.deepcopy(t.plain), source=f"plain:{t.name}")
 
 
 def add_effect(spec: ModelSpec, name: str) -> ModelSpec:
     """The spec with effect `name` switched on: parameters with a catalogue spread are free at
     their nominal value, the others fixed there."""
     try:
-        eff = get_effect(name)
+        eff = spec.task_def.effect(name)
     except KeyError as exc:
         raise SpecError(spec.source, f"effects.{name}", exc.args[0]) from None
     if name in spec.effects:
         raise SpecError(spec.source, f"effects.{name}", "effect already present; remove it first to reset it")
-    if spec.task not in eff.tasks:
-        raise SpecError(spec.source, f"effects.{name}",
-                        f"effect is for task(s) {', '.join(eff.tasks)}, not {spec.task!r}")
     entry = {}
     for p in eff.params:
-        nominal = p.nominal_for(spec.task)
+        nominal = p.nominal
         val = list(nominal) if p.size > 1 else nominal[0]
         entry[p.name] = {"mean": val, "std": p.spread} if p.spread > 0 else {"value": val}
     effects = {**copy.deepcopy(spec.effects), name: entry}
@@ -349,7 +346,7 @@ def remove_effect(spec: ModelSpec, name: str) -> ModelSpec:
     return ModelSpec(spec.task, effects, source=spec.source)
 
 
-def parse_assignment(text: str) -> tuple[str, str | None, list[float]]:
+def parse_assignment(text: str, task: str) -> tuple[str, str | None, list[float]]:
     """`NAME=VALUE` (one-parameter effect) or `NAME.PARAM=VALUE`; VALUE is a number or a
     comma-separated list."""
     key, sep, val = text.partition("=")
@@ -360,7 +357,7 @@ def parse_assignment(text: str) -> tuple[str, str | None, list[float]]:
         values = [float(v) for v in val.split(",")]
     except ValueError:
         raise ValueError(f"--effect {text!r}: value {val!r} is not a number or a list of numbers") from None
-    eff = get_effect(name)
+    eff = get_task(task).effect(name)
     if not param:
         if len(eff.params) != 1:
             raise ValueError(f"--effect {text!r}: {name} has parameters {', '.join(p.name for p in eff.params)}; "
@@ -374,8 +371,8 @@ def with_values(spec: ModelSpec, assignments: list[str]) -> ModelSpec:
     """The spec with fixed values set from `--effect` assignments (effects switched on as needed)."""
     effects = copy.deepcopy(spec.effects)
     for text in assignments:
-        name, param, values = parse_assignment(text)
-        p = get_effect(name).param(param)
+        name, param, values = parse_assignment(text, spec.task)
+        p = spec.catalogue[name].param(param)
         if len(values) not in (1, p.size):
             raise ValueError(f"--effect {text!r}: expected 1 or {p.size} values for {name}.{param}")
         v = values * p.size if len(values) == 1 else values

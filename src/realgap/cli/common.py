@@ -1,0 +1,78 @@
+"""The `realgap` application object and what every command shares: loading, errors, output."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Close the reality gap between a MuJoCo model and robot measurements.")
+
+DEFAULT_MODEL = "params.yaml:droid.model"
+
+
+def _fail(msg: str) -> None:
+    typer.echo(f"error: {msg}", err=True)
+    raise typer.Exit(2)
+
+
+def _load_spec(model: str):
+    from realgap.spec import ModelSpec, SpecError
+
+    path, _, key = model.partition(":")
+    try:
+        return ModelSpec.load(path, key or None)
+    except SpecError as exc:
+        _fail(str(exc))
+
+
+def _load_data(path: Path, task: Optional[str] = None):
+    from realgap.measurements import MeasurementError, read_measurements
+
+    try:
+        return read_measurements(path, task=task)
+    except MeasurementError as exc:
+        _fail(str(exc))
+
+
+def _log_revision(spec, data: Path, m, command: str, extra: dict | None = None, rmse: float | None = None) -> None:
+    """Record this model revision and its error against the data (MLflow; see `realgap history`)."""
+    from realgap import tracking
+
+    if rmse is None:
+        from realgap.gap.compare import compare as run_compare
+
+        rmse = run_compare(spec, m)["rmse"]
+    try:
+        tracking.log_revision(spec, str(Path(data).resolve()), rmse, command, extra)
+    except Exception as exc:  # noqa: BLE001 - tracking must never lose the user's result
+        typer.echo(f"warning: could not log to MLflow ({exc})", err=True)
+
+
+def _spec_and_data(model: str, data: Path):
+    """The spec and the measurements, refused together when they are for different tasks or the
+    measurements do not suit the task's comparison mode (e.g. arm trials that are different motions)."""
+    from realgap.measurements import MeasurementError
+    from realgap.sim.modes import comparison_mode
+
+    spec = _load_spec(model)
+    m = _load_data(data, task=spec.task)
+    if m.task != spec.task:
+        _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
+    try:
+        comparison_mode(m, where=str(data))
+    except MeasurementError as exc:
+        _fail(str(exc))
+    return spec, m
+
+
+def _emit(obj: dict, as_json: bool, text: str) -> None:
+    typer.echo(json.dumps(obj, indent=2) if as_json else text)
+
+
+
+effects_app = typer.Typer(no_args_is_help=True, help="The effect catalogue; switch effects on and off in a spec.")
+app.add_typer(effects_app, name="effects")

@@ -1,0 +1,216 @@
+"""Commands of the gap loop: measure, compare, diagnose, identify, report, history, demo."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from realgap.cli.common import DEFAULT_MODEL, _emit, _fail, _log_revision, _spec_and_data, app
+
+
+@app.command()
+def demo(out: Path = typer.Option(..., help="Parquet file for the command (t, q_cmd1..7, gripper_cmd)"),
+         start_pose: str = typer.Option("a", help="start pose: a (Fig. 5.3a) or b"),
+         open_angle: float = typer.Option(40.0, help="door opening angle [deg]")):
+    """Write the scripted door-opening demonstration q_d."""
+    from realgap.sim.demo import DemoConfig, make_demo, save_command
+
+    try:
+        cmd = make_demo(DemoConfig(start_pose=start_pose, open_angle_deg=open_angle))
+    except ValueError as exc:
+        _fail(str(exc))
+    save_command(cmd, out, info={"start_pose": start_pose})
+    typer.echo(f"wrote {out}: {len(cmd.t)} samples, {cmd.t[-1]:.2f} s")
+
+
+def _reality_command(task, options: dict):
+    """What the stand-in robot executes: the task's command (a demonstration, an excitation ...)."""
+    from realgap.tasks import resolve
+
+    given = {k: v for k, v in options.items() if v is not None}
+    extra = sorted(set(given) - set(task.command_options))
+    if extra:
+        flag = "--" + extra[0].replace("_file", "").replace("_", "-")
+        takes = ", ".join("--" + o.replace("_file", "").replace("_", "-") for o in task.command_options) or "none"
+        raise ValueError(f"{flag}: task {task.name} ({task.description}) takes no such option "
+                         f"(its stand-in command's options: {takes})")
+    if task.command is None:
+        raise ValueError(f"task {task.name} has no stand-in command: measure it on the robot")
+    return resolve(task.command)(task, **given)
+
+
+@app.command()
+def measure(out: Path = typer.Option(..., help="measurements file to write (.parquet or .csv)"),
+            task: Optional[str] = typer.Option(None, help="task (see `realgap tasks`); default: the variant's task, "
+                                               "else door"),
+            variant: Optional[str] = typer.Option(None, help="reality variant of the task (see `realgap tasks`; "
+                                                  "door: door, door_1spring, door_2spring, plain; arm: arm)"),
+            demo_file: Optional[Path] = typer.Option(None, "--demo", help="command file; default: scripted demo"),
+            start_pose: Optional[str] = typer.Option(None, help="start pose of the scripted demo when --demo is not "
+                                                     "given (door: a or b; default a)"),
+            trials: int = typer.Option(10, min=1, help="N repetitions of the demonstration or excitation"),
+            noise_tau: Optional[float] = typer.Option(None, min=0.0, help="torque sensor noise std [N·m] "
+                                                      "(default: the task's, 0.05 for the arm's sensors)"),
+            effect: list[str] = typer.Option([], "--effect", help="hidden effect NAME=VALUE or NAME.PARAM=VALUE (repeatable)"),
+            seed: int = typer.Option(0),
+            as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """Run the task's command (door: the demonstration; arm: an excitation trajectory) in the
+    reality stand-in (hidden parameters, hidden effects, noise)."""
+    from realgap import tasks
+    from realgap.gap.reality import Noise, Reality, reality_spec, variants
+    from realgap.measurements import MeasurementError, write_measurements
+    from realgap.spec import SpecError, with_values
+
+    known = variants()
+    if variant is not None and variant not in known:
+        _fail(f"--variant {variant!r}: expected one of " + ", ".join(f"{v} (task {t})" for v, t in known.items()))
+    name = task or (known[variant] if variant else tasks.DEFAULT)
+    try:
+        t = tasks.get_task(name)
+    except KeyError as exc:
+        _fail(f"--task: {exc.args[0]}")
+    variant = variant or next(iter(t.variants), None)
+    if variant is None:
+        _fail(f"task {t.name} has no reality stand-in variant")
+    if known[variant] != t.name:
+        _fail(f"--variant {variant!r} is a reality of task {known[variant]!r}, not {t.name!r}")
+    if noise_tau is not None and "tau" not in t.noise():
+        _fail(f"--noise-tau: task {t.name} measures no torque group 'tau'")
+    noise = Noise() if noise_tau is None else Noise(tau=noise_tau)
+    try:
+        spec = with_values(reality_spec(variant), effect)
+        cmd = _reality_command(t, {"start_pose": start_pose, "demo_file": demo_file})
+    except (ValueError, KeyError, SpecError) as exc:
+        _fail(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc))
+    m = Reality(spec, noise, seed=seed).measure(cmd, n_trials=trials)
+    try:
+        write_measurements(m, out)
+    except MeasurementError as exc:
+        _fail(str(exc))
+    summary = {"out": str(out), "task": t.name, "variant": variant, "trials": trials, "samples": len(cmd.t)}
+    text = f"wrote {out}: {trials} trials x {len(cmd.t)} samples"
+    if t.summary is not None:
+        extra = t.summary(m)
+        text += ", " + extra.pop("text", "")
+        summary.update(extra)
+    _emit(summary, as_json, text)
+
+
+@app.command()
+def identify(data: Path = typer.Option(..., help="measurements file"),
+             model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
+             out: Optional[Path] = typer.Option(None, help="write the identified spec here"),
+             max_iter: int = typer.Option(40, min=1, help="CMA-ES generation budget"),
+             seed: int = typer.Option(0),
+             threads: Optional[int] = typer.Option(None, min=1, help="simulation threads (default: all cores)"),
+             as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """Identify the distribution Phi* of the spec's free parameters (DROID, CMA-ES)."""
+    from realgap.gap.identify import IdentifyConfig
+    from realgap.gap.identify import identify as run_identify
+
+    spec, m = _spec_and_data(model, data)
+    if not spec.free:
+        if out:
+            spec.save(out)
+        _emit({"parameters": [], "mu": {}, "sigma": {}, "cost_init": None, "cost_final": None,
+               "message": "nothing to identify: no parameter has a mean and std"}, as_json,
+              f"nothing to identify in {spec.source}: every parameter is fixed" + (f"; wrote it unchanged to {out}" if out else ""))
+        return
+    res = run_identify(spec, m, IdentifyConfig(max_iter=max_iter, seed=seed, nthread=threads), progress=not as_json)
+    if out:
+        res.spec.save(out)
+    s = res.summary()
+    _log_revision(res.spec, data, m, "identify", {"cost_init": s["cost_init"], "cost_final": s["cost_final"]})
+    lines = [f"cost {s['cost_init']:.4f} -> {s['cost_final']:.4f} N·m ({s['cost_reduction']:.0%} lower) "
+             f"in {s['generations']} generations, {s['wall_time_s']:.1f} s; {s['stop_reason']}"]
+    lines += [f"  {n:36s} {s['mu'][n]:11.4g} ± {s['sigma'][n]:.3g} {s['units'][n]}" for n in s["parameters"]]
+    if out:
+        lines.append(f"wrote {out}")
+    _emit(s, as_json, "\n".join(lines))
+
+
+@app.command()
+def compare(data: Path = typer.Option(..., help="measurements file"),
+            model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
+            as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """Current model vs measurements: torque RMSE per joint and overall (task door: replay of the
+    command; task arm: inverse dynamics of the measured motion)."""
+    from realgap.gap.compare import compare as run_compare
+
+    spec, m = _spec_and_data(model, data)
+    r = run_compare(spec, m)
+    _log_revision(spec, data, m, "compare", rmse=r["rmse"])
+    u = r["unit"]
+    text = f"RMSE {r['rmse']:.4f} {u} over {r['trials']} trials ({r['mode'].replace('_', ' ')})\n" + "\n".join(
+        f"  {k}: {v:.4f} {u} (NRMSE {r['nrmse_per_channel'][k]:.3f})" for k, v in r["rmse_per_channel"].items())
+    text += "\nworst segments:\n" + "\n".join(f"  {s['text']}" for s in r["worst_segments"])
+    j = max(r["rmse_per_channel"], key=r["rmse_per_channel"].get)
+    c = r["residual_correlation"][j]
+    text += f"\nresidual of {j} correlates with: " + ", ".join(f"{k} {v:+.2f}" for k, v in c.items())
+    _emit(r, as_json, text)
+
+
+@app.command()
+def diagnose(data: Path = typer.Option(..., help="measurements file"),
+             model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
+             top: int = typer.Option(3, min=1, help="candidates refitted nonlinearly"),
+             as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """Which catalogued effect is missing: ranked by the share of the squared error it removes."""
+    from realgap.gap.diagnose import diagnose as run_diagnose
+
+    spec, m = _spec_and_data(model, data)
+    try:
+        d = run_diagnose(spec, m, top=top)
+    except ValueError as exc:
+        _fail(f"{data}: {exc}")
+    _log_revision(spec, data, m, "diagnose", rmse=d["rmse"])
+    lines = [f"verdict: {d['verdict']}: {d['explanation']}",
+             f"RMSE {d['rmse']:.4f} {d['unit']}, noise floor {d['noise_floor']:.4f} {d['unit']}",
+             "ranking (share of squared error removed):"]
+    for e in d["ranking"][:8]:
+        fitted = ", ".join(f"{k}={v:.4g}±{e['uncertainty'][k]:.2g}" for k, v in list(e["fitted"].items())[:4])
+        tie = f"  [ties: {', '.join(e['ties'])}; {e['tell_apart'][0]}]" if e.get("ties") else ""
+        lines.append(f"  {e['effect']:20s} {e['predicted_reduction']:6.1%} ({e['method']}) {fitted}{tie}")
+    _emit(d, as_json, "\n".join(lines))
+
+
+@app.command()
+def report(data: Path = typer.Option(..., help="measurements file"),
+           model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
+           out: Path = typer.Option(Path("report.html"), help="HTML file to write"),
+           with_diagnosis: bool = typer.Option(True, "--diagnose/--no-diagnose", help="include the effect ranking")):
+    """A static HTML page: overlays, residual heat-map, effect ranking, error per model revision."""
+    from realgap import tracking
+    from realgap.gap.compare import compare as run_compare
+    from realgap.gap.diagnose import diagnose as run_diagnose
+    from realgap.gap.report import render
+    from realgap.io import atomic_write_text
+
+    spec, m = _spec_and_data(model, data)
+    cmp = run_compare(spec, m)
+    diag = run_diagnose(spec, m) if with_diagnosis else None
+    revs = tracking.revisions(spec.source) if tracking.enabled() else []
+    atomic_write_text(out, render(spec, m, cmp, diag, revs, f"realgap report: {Path(data).name}"))
+    typer.echo(f"wrote {out}")
+
+
+@app.command()
+def history(model: Optional[str] = typer.Option(None, help="only revisions of this spec (as given to --model)"),
+            as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """The error of every model revision, in order: watch it fall as effects are added."""
+    from realgap import tracking
+
+    revs = tracking.revisions(model)
+    if as_json:
+        typer.echo(json.dumps(revs, indent=2))
+        return
+    if not revs:
+        typer.echo(f"no model revisions recorded in {tracking.tracking_uri()}")
+        return
+    top = max(r["rmse"] for r in revs if r["rmse"] is not None)
+    for k, r in enumerate(revs):
+        bar = "#" * int(round(40 * r["rmse"] / top)) if top else ""
+        typer.echo(f"{k:3d} {r['time'][:19]} {r['command']:9s} rmse {r['rmse']:.4f} N·m {bar}  [{r['effects']}]")

@@ -1,0 +1,1 @@
+"""The gap loop: compare, diagnose, identify, report; the reality stand-in."""
