@@ -74,3 +74,30 @@ def test_history_records_each_revision(data, tmp_path, monkeypatch):
     revs = json.loads(r.output[r.output.index("["):])
     assert [("hinge_friction" in x["effects"]) for x in revs] == [False, True]
     assert all(x["rmse"] > 0 for x in revs)
+
+
+def test_identify_with_params_section_matches_the_pipeline_stage_settings(data, tmp_path, droid_params):
+    """`realgap identify --params FILE:droid` builds the very IdentifyConfig the droid-identify stage builds."""
+    from realgap.droid.pipeline import identify_config
+    from realgap.gap.identify import IdentifyConfig, identify
+    from realgap.measurements import read_measurements
+    from realgap.spec import ModelSpec
+
+    import yaml
+
+    droid_params["identify"].update(max_iter=2, popsize=6, elite=2, warm_start=False)
+    droid_params["seed"] = 4
+    params = tmp_path / "params.yaml"
+    params.write_text(yaml.safe_dump({"droid": droid_params}))
+    small = {"task": "door", "effects": {"hinge_damping": {"damping": {"mean": 2.0, "std": 1.0}}}}
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump(small))
+    r = runner.invoke(app, ["identify", "--data", str(data), "--model", str(tmp_path / "m.yaml"),
+                            "--params", f"{params}:droid", "--json"])
+    assert r.exit_code == 0, r.output
+    cli = json.loads(r.output[r.output.index("{"):])
+    cfg = identify_config(droid_params)
+    assert cfg == IdentifyConfig.from_params(droid_params)
+    stage = identify(ModelSpec.from_dict(small), read_measurements(data), cfg, progress=False).summary()
+    assert cli["mu"] == stage["mu"] and cli["sigma"] == stage["sigma"] and cli["generations"] == 2
+    bad = runner.invoke(app, ["identify", "--data", str(data), "--params", f"{params}:droid.nothing"])
+    assert bad.exit_code == 2 and "has no section 'droid.nothing'" in bad.output

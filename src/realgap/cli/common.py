@@ -29,6 +29,26 @@ def _load_spec(model: str):
         _fail(str(exc))
 
 
+def _params_section(ref: str) -> dict:
+    """The dotted section KEY of a YAML file given as FILE:KEY (the whole file without :KEY)."""
+    import yaml
+
+    path, _, key = ref.partition(":")
+    try:
+        d = yaml.safe_load(Path(path).read_text())
+    except OSError as exc:
+        _fail(f"--params {ref}: cannot read {path} ({exc.strerror})")
+    except yaml.YAMLError as exc:
+        _fail(f"--params {ref}: {path} is not valid YAML ({exc})")
+    for part in filter(None, key.split(".")):
+        if not isinstance(d, dict) or part not in d:
+            _fail(f"--params {ref}: {path} has no section '{key}'")
+        d = d[part]
+    if not isinstance(d, dict):
+        _fail(f"--params {ref}: section '{key}' is a {type(d).__name__}, expected a mapping")
+    return d
+
+
 def _load_data(path: Path, task: Optional[str] = None):
     from realgap.measurements import MeasurementError, read_measurements
 

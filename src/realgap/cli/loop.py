@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 from typing import Optional
 
 import typer
 
-from realgap.cli.common import DEFAULT_MODEL, _emit, _fail, _log_revision, _spec_and_data, app
+from realgap.cli.common import DEFAULT_MODEL, _emit, _fail, _log_revision, _params_section, _spec_and_data, app
 
 
 @app.command()
@@ -103,14 +104,26 @@ def measure(out: Path = typer.Option(..., help="measurements file to write (.par
 def identify(data: Path = typer.Option(..., help="measurements file"),
              model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
              out: Optional[Path] = typer.Option(None, help="write the identified spec here"),
-             max_iter: int = typer.Option(40, min=1, help="CMA-ES generation budget"),
-             seed: int = typer.Option(0),
-             threads: Optional[int] = typer.Option(None, min=1, help="simulation threads (default: all cores)"),
+             params: Optional[str] = typer.Option(None, "--params", help="settings from a params section FILE:KEY "
+                                                  "holding `identify` and `seed`, e.g. params.yaml:droid (what the "
+                                                  "droid-identify stage uses); default: IdentifyConfig's defaults"),
+             max_iter: Optional[int] = typer.Option(None, min=1, help="CMA-ES generation budget (overrides --params; "
+                                                    "default 40)"),
+             seed: Optional[int] = typer.Option(None, help="overrides --params (default 0)"),
+             threads: Optional[int] = typer.Option(None, min=1, help="simulation threads (default: all cores; "
+                                                   "results do not depend on it)"),
              as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
     """Identify the distribution Phi* of the spec's free parameters (DROID, CMA-ES)."""
     from realgap.gap.identify import IdentifyConfig
     from realgap.gap.identify import identify as run_identify
 
+    section = _params_section(params) if params else {}
+    try:
+        cfg = IdentifyConfig.from_params(section, where=params or "<defaults>", max_iter=max_iter, seed=seed)
+    except (TypeError, ValueError) as exc:
+        _fail(str(exc))
+    # threads only choose how the batch is spread over cores: they never change a result
+    cfg = dataclasses.replace(cfg, nthread=threads)
     spec, m = _spec_and_data(model, data)
     if not spec.free:
         if out:
@@ -119,7 +132,7 @@ def identify(data: Path = typer.Option(..., help="measurements file"),
                "message": "nothing to identify: no parameter has a mean and std"}, as_json,
               f"nothing to identify in {spec.source}: every parameter is fixed" + (f"; wrote it unchanged to {out}" if out else ""))
         return
-    res = run_identify(spec, m, IdentifyConfig(max_iter=max_iter, seed=seed, nthread=threads), progress=not as_json)
+    res = run_identify(spec, m, cfg, progress=not as_json)
     if out:
         res.spec.save(out)
     s = res.summary()

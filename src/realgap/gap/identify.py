@@ -51,6 +51,20 @@ class IdentifyConfig:
         if not self.warm_starts:
             raise ValueError("identify.warm_starts must list at least one start (0 = mu_init)")
 
+    @classmethod
+    def from_params(cls, section: dict, where: str = "params.yaml:droid", **override) -> "IdentifyConfig":
+        """From a params section holding `identify` (these fields) and `seed`, as the droid-identify
+        stage reads it; unknown fields are refused by name. `override` wins (e.g. CLI flags)."""
+        fields = dict(section.get("identify") or {})
+        unknown = sorted(set(fields) - set(cls.__dataclass_fields__) - {"seed"})
+        if unknown:
+            raise ValueError(f"{where}: field 'identify.{unknown[0]}': unknown; expected one of "
+                             f"{', '.join(k for k in cls.__dataclass_fields__ if k != 'seed')}")
+        if "seed" in section:
+            fields["seed"] = section["seed"]
+        fields.update({k: v for k, v in override.items() if v is not None})
+        return cls(**fields)
+
 
 @dataclass
 class IdentifyResult:
