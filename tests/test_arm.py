@@ -3,6 +3,7 @@
 import json
 
 import numpy as np
+import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
@@ -66,11 +67,43 @@ def test_other_hidden_effects_rank_first(excitation, hidden, effect):
     assert d["ranking"][0]["effect"] == effect
 
 
-def test_trials_of_different_motions_are_refused(excitation):
-    m = _measure(excitation, trials=3)
-    m.data.loc[m.data["trial"] == 1, "q2"] += 0.2 * np.sin(3.0 * m.data.loc[m.data["trial"] == 1, "t"])
-    with pytest.raises(MeasurementError, match="repeat one excitation trajectory"):
-        comparison_mode(m)
+def test_trials_of_different_motions_are_separate_trajectories(excitation):
+    """Different excitations in one file identify one model together: each trial's inverse
+    dynamics at its own motion, laid end to end (no mean motion, no spread as noise floor)."""
+    from realgap.sim.excitation import ExcitationConfig
+    model = load_model("arm")
+    other = make_excitation(model, ExcitationConfig(seed=7))
+    quiet = Noise(tau=0.0, q=0.0, dq=0.0)
+    a, b = _measure(excitation, noise=quiet, trials=1), _measure(other, noise=quiet, trials=1)
+    b.data["trial"] = 1
+    m = Measurements(pd.concat([a.data, b.data], ignore_index=True), task="arm", sample_rate=a.sample_rate)
+    mode = comparison_mode(m)
+    assert mode.motion.layout == "separate" and "different motions" in mode.motion.notes[0]
+    single = [comparison_mode(x).observed.tau.shape[1] for x in (a, b)]
+    assert mode.observed.tau.shape == (1, sum(single), 7)
+    assert np.all(np.diff(mode.observed.t) > 0) and set(mode.motion.trial) == {0, 1}
+    spec = plain_spec("arm")
+    sim = mode.simulator(spec).simulate(spec.mean()[None])["tau"][0]
+    real = mode.observed.tau[0]
+    assert np.sqrt(((real - sim) ** 2).mean()) < 0.01 * real.std()
+
+
+def test_repeated_trials_keep_the_mean_motion_path(excitation):
+    """The repeated-trial path is the reference computation, bit for bit: filter every trial,
+    trim, decimate, drop stuck samples of the mean motion, average."""
+    from scipy import signal
+
+    from realgap.sim.inverse import FilterConfig
+    m = _measure(excitation, ["joint_friction=0.5"], trials=3)
+    mo = comparison_mode(m).motion
+    cfg, rate = FilterConfig(), m.sample_rate
+    sos = signal.butter(cfg.order, cfg.cutoff, fs=rate, output="sos")
+    keep = np.arange(100, m.array("q").shape[1] - 100, 5)
+    dq = signal.sosfiltfilt(sos, m.array("dq"), axis=1)[:, keep]
+    moving = np.all(np.abs(dq.mean(0)) >= cfg.stiction_velocity, axis=1)
+    assert mo.layout == "repeated" and not mo.notes
+    assert np.array_equal(mo.t, m.time()[keep[moving]]) and np.array_equal(mo.dq, dq[:, moving].mean(0))
+    assert np.array_equal(mo.tau, m.array("tau")[:, keep[moving]])
 
 
 def _door_columns(m: Measurements) -> Measurements:

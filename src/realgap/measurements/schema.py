@@ -35,6 +35,9 @@ _SYNONYMS = {"torque": "tau", "effort": "tau", "time": "t", "pos": "q", "positio
              "vel": "dq", "velocity": "dq"}
 _CLOSE_CUTOFF = 0.85  # high enough that e.g. 'tau_ext1' or 'door_angle_cmd' stay legal extras
 SAMPLE_RATE_TOL = 0.01  # relative mismatch allowed between sample_rate and 1/median(dt)
+# Irregular sampling is accepted (real logs jitter; the sample rate is 1/median(dt)), but a step
+# longer than this many median steps is a gap in the recording: no filter can bridge it honestly.
+MAX_STEP = 10.0
 
 
 class MeasurementError(ValueError):
@@ -197,6 +200,14 @@ def validate(m: Measurements, path="<memory>") -> Measurements:
                       "trial")
 
     median_dt = float(np.nanmedian(dt)) if n0 > 1 else math.nan
+    if median_dt > 0:
+        long = (dt > MAX_STEP * median_dt).to_numpy()
+        if long.any():
+            i = int(np.argmax(long))
+            raise err(f"gap of {dt.iloc[i]:g} s in trial {int(trial.iloc[i])} before {_row_desc(df, i)}, "
+                      f"{dt.iloc[i] / median_dt:.0f}x the median time step {median_dt:g} s",
+                      f"time steps of at most {MAX_STEP:g}x the median (irregular steps are fine; cut the log "
+                      "into trials at gaps)", "t")
     rate = m.sample_rate
     if rate is None:
         if not median_dt > 0:

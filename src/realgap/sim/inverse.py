@@ -8,10 +8,15 @@ Measured signals are prepared once (`arm_motion`):
 2. `trim` seconds at each end are dropped, where the filter sees its own padding;
 3. every k-th sample is kept so that about `rate` Hz remain (the filter already removed what
    would alias);
-4. the model's input is the mean motion over the trials, which must repeat one excitation (the
-   trials' spread is the noise floor, as in replay mode). tau is decimated without a low-pass:
-   the spread between trials then measures the very noise the comparison sees, and Coulomb
-   friction steps stay as sharp as the model's.
+4. trials that repeat one excitation (within `repeat_tol` of its swing): the model's input is
+   their mean motion, and their spread is the noise floor, as in replay mode. tau is decimated
+   without a low-pass: the spread between trials then measures the very noise the comparison
+   sees, and Coulomb friction steps stay as sharp as the model's. One trial, or trials that are
+   different motions: each trial is its own input, and the trials are laid end to end in time
+   (`layout` "single" / "separate"; the noise floor then comes from `realgap.gap.noise`);
+5. an irregularly sampled log (a real robot's, typically) is resampled onto a uniform grid for
+   the filter, and the filtered motion is read back at the measured samples' own times, so tau is
+   never interpolated (`notes` says so).
 
 Then for each parameter sample, tau_model(t) = mj_inverse(q(t), dq(t), ddq(t)): mass matrix with
 armature, Coriolis and gravity, minus passive forces (joint damping), plus Coulomb friction. One
@@ -21,7 +26,7 @@ pass over the time steps per model; the time steps are few after decimation (~10
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -34,6 +39,9 @@ from realgap.spec import ModelSpec
 from realgap.tasks import get_task
 
 
+REGULAR_TOL = 1e-3  # a log whose time steps all lie within this share of the median step is regular
+
+
 @dataclass(frozen=True)
 class FilterConfig:
     cutoff: float = 20.0  # Hz: low-pass of q and dq; above the excitation, below the noise
@@ -41,7 +49,7 @@ class FilterConfig:
     rate: float = 200.0  # Hz kept after filtering (10x the cutoff)
     trim: float = 0.1  # s dropped at each end of every trial
     friction_velocity: float = 0.002  # rad/s: Coulomb friction is frictionloss * tanh(dq / this)
-    repeat_tol: float = 0.05  # a trial may deviate from the trials' mean motion by this share of its swing
+    repeat_tol: float = 0.05  # trials within this share of the motion's swing of their mean repeat one motion
     stiction_velocity: float = 0.05  # rad/s: samples where a joint moves slower are left out (see below)
 
     def __post_init__(self):
@@ -65,24 +73,37 @@ class ArmMotion:
     q_trials: np.ndarray  # (N, T, 7) filtered q of each trial
     dq_trials: np.ndarray  # (N, T, 7)
     cfg: FilterConfig
+    layout: str = "repeated"  # "repeated" (N trials of one motion), "single", "separate" (motions end to end)
+    trial: np.ndarray | None = None  # (T,) trial of each sample when trials are laid end to end
+    notes: list[str] = field(default_factory=list)  # what was done to the log, for the output
 
 
 def arm_motion(m, cfg: FilterConfig = FilterConfig(), where: str = "<measurements>") -> ArmMotion:
-    """Filter, differentiate, trim and decimate a free-motion log (see the module docstring)."""
+    """Filter, differentiate, trim and decimate a free-motion log (see the module docstring).
+
+    Regularly sampled trials that repeat one motion (or one trial) take the mean-motion path;
+    irregularly sampled logs and trials that are different motions take the per-trial path.
+    """
     rate = float(m.sample_rate)
     if cfg.cutoff >= 0.5 * rate:
         raise MeasurementError(where, f"sample rate {rate:g} Hz is too low for the {cfg.cutoff:g} Hz low-pass",
                                f"a sample rate above {2 * cfg.cutoff:g} Hz", "t")
     q, dq, tau = m.array("q"), m.array("dq"), m.array("tau")
+    t_all = m.array("t")[:, :, 0]
+    sos = signal.butter(cfg.order, cfg.cutoff, fs=rate, output="sos")
+    steps = np.diff(t_all, axis=1)
+    med = float(np.median(steps)) if steps.size else 1.0 / rate
+    if steps.size and np.abs(steps - med).max() > REGULAR_TOL * med:
+        parts = [_irregular_trial(t_all[i], q[i], dq[i], tau[i], rate, sos, cfg, where) for i in range(len(q))]
+        note = (f"irregular sampling (steps {steps.min() * 1e3:.3g}-{steps.max() * 1e3:.3g} ms, median "
+                f"{med * 1e3:.3g} ms): q and dq were resampled by linear interpolation onto a uniform "
+                f"{rate:g} Hz grid for the low-pass; the model is evaluated at the measured samples' own times "
+                "(tau is not interpolated)")
+        return _independent(parts, cfg, [note] + ([_SEPARATE] if len(parts) > 1 else []))
     n_trim = int(math.ceil(cfg.trim * rate))
     step = max(1, int(round(rate / cfg.rate)))
     keep = np.arange(n_trim, q.shape[1] - n_trim, step)
-    sos = signal.butter(cfg.order, cfg.cutoff, fs=rate, output="sos")
-    pad = 3 * (2 * cfg.order + 1)  # sosfiltfilt's default edge padding
-    if len(keep) < 3 or q.shape[1] <= pad:
-        raise MeasurementError(where, f"trials of {q.shape[1]} samples are too short for filtering and "
-                               f"trimming {cfg.trim:g} s at each end",
-                               f"more than {max(2 * n_trim + 3 * step, pad + 1)} samples per trial", "t")
+    _check_length(q.shape[1], keep, n_trim, step, cfg, where)
     q_f = signal.sosfiltfilt(sos, q, axis=1)
     dq_f = signal.sosfiltfilt(sos, dq, axis=1)
     ddq_f = np.gradient(dq_f, 1.0 / rate, axis=1)
@@ -91,28 +112,84 @@ def arm_motion(m, cfg: FilterConfig = FilterConfig(), where: str = "<measurement
     # the same low-pass or their sum would show a spike.
     coulomb = signal.sosfiltfilt(sos, np.tanh(dq / cfg.friction_velocity), axis=1)
     q_f, dq_f, ddq_f, coulomb, tau = (a[:, keep] for a in (q_f, dq_f, ddq_f, coulomb, tau))
+    if not _repeats(q_f, cfg.repeat_tol):
+        parts = [(t_all[i][keep], q_f[i], dq_f[i], ddq_f[i], coulomb[i], tau[i]) for i in range(len(q_f))]
+        return _independent(parts, cfg, [_SEPARATE])
     # Near a velocity reversal a joint with Coulomb friction sticks: friction then holds whatever
     # the controller leaves over, a torque no function of (q, dq, ddq) gives. Friction
     # identification leaves those samples out; so does this comparison.
     moving = np.all(np.abs(dq_f.mean(0)) >= cfg.stiction_velocity, axis=1)
     keep, (q_f, dq_f, ddq_f, coulomb, tau) = keep[moving], (a[:, moving] for a in (q_f, dq_f, ddq_f, coulomb, tau))
-    _check_repeats(q_f, cfg.repeat_tol, where)
     return ArmMotion(t=m.time()[keep], q=q_f.mean(0), dq=dq_f.mean(0), ddq=ddq_f.mean(0), coulomb=coulomb.mean(0),
-                     tau=tau, q_trials=q_f, dq_trials=dq_f, cfg=cfg)
+                     tau=tau, q_trials=q_f, dq_trials=dq_f, cfg=cfg,
+                     layout="repeated" if len(q_f) > 1 else "single")
 
 
-def _check_repeats(q: np.ndarray, tol: float, where: str) -> None:
-    """Refuse trials that are different motions: the model torque is computed from their mean."""
+_SEPARATE = ("trials that are different motions: inverse dynamics of each trial at its own motion, concatenated "
+             "in time; the noise floor comes from the signal itself, not from the trials' spread")
+
+
+def _check_length(n: int, keep: np.ndarray, n_trim: int, step: int, cfg: FilterConfig, where: str) -> None:
+    pad = 3 * (2 * cfg.order + 1)  # sosfiltfilt's default edge padding
+    if len(keep) < 3 or n <= pad:
+        raise MeasurementError(where, f"trials of {n} samples are too short for filtering and "
+                               f"trimming {cfg.trim:g} s at each end",
+                               f"more than {max(2 * n_trim + 3 * step, pad + 1)} samples per trial", "t")
+
+
+def _irregular_trial(t, q, dq, tau, rate, sos, cfg: FilterConfig, where: str):
+    """One irregularly sampled trial: q and dq interpolated onto a uniform grid at `rate` for the
+    low-pass (a Butterworth assumes uniform steps), the filtered signals read back at every k-th
+    measured sample; tau stays as measured, so its noise stays white and its timing exact."""
+    tu = t[0] + np.arange(int(math.floor((t[-1] - t[0]) * rate)) + 1) / rate
+
+    def on_grid(x):
+        return np.stack([np.interp(tu, t, x[:, j]) for j in range(x.shape[1])], axis=1)
+
+    step = max(1, int(round(rate / cfg.rate)))
+    inside = np.flatnonzero((t >= t[0] + cfg.trim) & (t <= t[-1] - cfg.trim))
+    keep = inside[::step]
+    _check_length(len(tu), keep, int(math.ceil(cfg.trim * rate)), step, cfg, where)
+    dq_u = on_grid(dq)
+    q_f = signal.sosfiltfilt(sos, on_grid(q), axis=0)
+    dq_f = signal.sosfiltfilt(sos, dq_u, axis=0)
+    ddq_f = np.gradient(dq_f, 1.0 / rate, axis=0)
+    coulomb = signal.sosfiltfilt(sos, np.tanh(dq_u / cfg.friction_velocity), axis=0)
+
+    def back(x):  # the filtered signals are band-limited far below the grid rate: linear is exact enough
+        return np.stack([np.interp(t[keep], tu, x[:, j]) for j in range(x.shape[1])], axis=1)
+
+    return (t[keep], back(q_f), back(dq_f), back(ddq_f), back(coulomb), tau[keep])
+
+
+TRIAL_GAP = 1.0  # s: trials laid end to end in the comparison's time start at least this far apart
+
+
+def _independent(parts, cfg: FilterConfig, notes: list[str]) -> ArmMotion:
+    """Per-trial motions (t, q, dq, ddq, coulomb, tau), each without its stuck samples, end to end."""
+    out, shift_end, trial = [], -np.inf, []
+    for i, (t, *arrays) in enumerate(parts):
+        moving = np.all(np.abs(arrays[1]) >= cfg.stiction_velocity, axis=1)
+        t = t[moving]
+        if len(t) and t[0] < shift_end + TRIAL_GAP:  # keep the file's own times where they already follow
+            t = t + (shift_end + TRIAL_GAP - t[0])
+        shift_end = t[-1] if len(t) else shift_end
+        out.append([t] + [a[moving] for a in arrays])
+        trial.append(np.full(len(t), i))
+    t, q, dq, ddq, coulomb, tau = (np.concatenate(a) for a in zip(*out))
+    return ArmMotion(t=t, q=q, dq=dq, ddq=ddq, coulomb=coulomb, tau=tau[None], q_trials=q[None],
+                     dq_trials=dq[None], cfg=cfg, layout="separate" if len(parts) > 1 else "single",
+                     trial=np.concatenate(trial), notes=notes)
+
+
+def _repeats(q: np.ndarray, tol: float) -> bool:
+    """Whether the trials repeat one motion: each within `tol` of the motion's RMS swing from the mean."""
+    if q.shape[0] < 2:
+        return True
     mean = q.mean(0)
     swing = float(np.sqrt(((mean - mean.mean(0)) ** 2).mean()))
     dev = np.sqrt(((q - mean) ** 2).mean(axis=(1, 2)))
-    k = int(np.argmax(dev))
-    if q.shape[0] > 1 and dev[k] > tol * swing:
-        raise MeasurementError(
-            where, f"trial {k} deviates from the trials' mean motion by {dev[k]:.3g} rad RMS "
-            f"({dev[k] / swing:.0%} of the motion's {swing:.3g} rad RMS swing)",
-            f"trials that repeat one excitation trajectory (within {tol:.0%}); put different trajectories "
-            "in different files", "q")
+    return bool(dev.max() <= tol * swing)
 
 
 class InverseDynamics:
