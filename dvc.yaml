@@ -44,6 +44,8 @@ stages:
     deps:
       - stages/droid_identify.py
       - src/realgap/droid/pipeline.py
+      - src/realgap/droid/figures.py      # Fig. 5.5c's cost trace, logged per dataset
+      - src/realgap/droid/plotting.py
       - src/realgap/gap
       - src/realgap/measurements
       - src/realgap/effects
@@ -69,6 +71,7 @@ stages:
       - stages/droid_evaluate.py
       - src/realgap/droid/pipeline.py
       - src/realgap/droid/figures.py
+      - src/realgap/droid/plotting.py
       - src/realgap/droid/tables.py
       - src/realgap/gap
       - src/realgap/measurements
@@ -98,7 +101,7 @@ stages:
     cmd: python stages/droid_methods.py
     deps:
       - stages/droid_methods.py
-      - src/realgap/droid/transfer.py
+      - src/realgap/droid/methods.py
       - src/realgap/spec.py
       - src/realgap/effects
       - src/realgap/tasks
@@ -118,7 +121,8 @@ stages:
       - stages/droid_train.py
       - src/realgap/droid/env.py
       - src/realgap/droid/policy.py
-      - src/realgap/droid/transfer.py   # jobs, env_config, stage_train
+      - src/realgap/droid/training.py   # jobs, env_config, stage_train
+      - src/realgap/droid/methods.py    # load_methods
       - src/realgap/rl
       - src/realgap/sim
       - src/realgap/effects
@@ -149,8 +153,11 @@ stages:
       - src/realgap/droid/env.py
       - src/realgap/droid/policy.py
       - src/realgap/droid/transfer.py
+      - src/realgap/droid/training.py
+      - src/realgap/droid/methods.py
       - src/realgap/droid/tables.py
-      - src/realgap/droid/figures.py
+      - src/realgap/droid/policy_figures.py
+      - src/realgap/droid/plotting.py
       - src/realgap/rl
       - src/realgap/sim
       - src/realgap/effects

@@ -23,7 +23,8 @@ from prefect import flow, task
 from prefect.task_runners import ThreadPoolTaskRunner
 
 from realgap import params as params_view
-from realgap.droid import figures, pipeline, transfer
+from realgap.droid import methods as droid_methods
+from realgap.droid import pipeline, training, transfer
 from realgap.droid.policy import TrainJob, train_many
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -69,7 +70,7 @@ def evaluate(p: dict, root: str, meas_dir: str, models_dir: str) -> dict:
 @task
 def methods(p: dict, root: str, models_dir: str, evaluation: dict) -> str:
     out = _dir(root, "models", "droid_methods")  # `evaluation`: only orders this after evaluate
-    transfer.stage_methods(_view(p, "droid-methods"), Path(models_dir), _dir(root, "reports", "droid"), out)
+    droid_methods.stage_methods(_view(p, "droid-methods"), Path(models_dir), _dir(root, "reports", "droid"), out)
     return str(out)
 
 
@@ -81,9 +82,8 @@ def train_policy(job: TrainJob) -> dict:
 @task
 def record_and_transfer(p: dict, root: str, methods_dir: str, results: list[dict]) -> dict:
     reports = _dir(root, "reports", "droid")
-    transfer.record_training(_view(p, "droid-train"), results, reports)
+    training.record_training(_view(p, "droid-train"), results, reports)
     out = transfer.stage_transfer(_view(p, "droid-transfer"), Path(methods_dir), _dir(root, "models", "droid_policies"), reports)
-    figures.learning_curves_file(reports / "learning_curves.csv", reports / "transfer" / "learning_curves.png")
     return out
 
 
@@ -96,7 +96,7 @@ def droid_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = str
     ident = evaluate(p, out_root, meas, models)
     specs = methods(p, out_root, models, ident)
     train_p = _view(p, "droid-train")
-    jobs = transfer.jobs(train_p, Path(specs), _dir(out_root, "models", "droid_policies"))
+    jobs = training.jobs(train_p, Path(specs), _dir(out_root, "models", "droid_policies"))
     w = max(1, train_p["policy"]["workers"])
     results = []
     for k in range(0, len(jobs), w):  # policy.workers trainings at a time, in parallel

@@ -2,7 +2,7 @@
 
 from _common import ROOT, folder, params
 
-from realgap.droid.transfer import stage_methods
+from realgap.droid.methods import stage_methods
 
 if __name__ == "__main__":
     stage_methods(params("droid-methods"), ROOT / "models/droid", ROOT / "reports/droid", folder("models", "droid_methods"))

@@ -2,7 +2,7 @@
 
 from _common import ROOT, folder, params
 
-from realgap.droid.transfer import stage_train
+from realgap.droid.training import stage_train
 
 if __name__ == "__main__":
     stage_train(params("droid-train"), ROOT / "models/droid_methods", folder("models", "droid_policies"), folder("reports", "droid"))

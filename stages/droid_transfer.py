@@ -3,10 +3,8 @@ and the learning-curve figure of droid-train's curves (drawn here, so a plot cha
 
 from _common import ROOT, folder, params
 
-from realgap.droid.figures import learning_curves_file
 from realgap.droid.transfer import stage_transfer
 
 if __name__ == "__main__":
     reports = folder("reports", "droid")
     stage_transfer(params("droid-transfer"), ROOT / "models/droid_methods", ROOT / "models/droid_policies", reports)
-    learning_curves_file(reports / "learning_curves.csv", reports / "transfer" / "learning_curves.png")

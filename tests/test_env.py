@@ -131,7 +131,9 @@ def test_ppo_learns_to_open_the_door(tmp_path, init_spec):
 
 def test_tiny_train_and_transfer_stages(tmp_path, droid_params):
     """droid-methods, -train and -transfer end to end on a tiny budget: every output, with the documented keys."""
-    from realgap.droid.transfer import stage_methods, stage_train, stage_transfer
+    from realgap.droid.methods import stage_methods
+    from realgap.droid.training import stage_train
+    from realgap.droid.transfer import stage_transfer
 
     p = json.loads(json.dumps(droid_params))
     p["policy"].update(eval_runs=2, knob_shifts=[-0.05], workers=2, seeds=1)
@@ -157,12 +159,12 @@ def test_tiny_train_and_transfer_stages(tmp_path, droid_params):
         assert m["runs"] == 2 and m["success_gap"] == pytest.approx(m["sim_success"] - m["real_success"])
         assert m["real_success"] * m["runs"] in (0, 1, 2)  # a fraction of the runs
     assert "DROID_DR_knob-5cm" in out["generalisation"]
-    for f in ("table_5_2.md", "transfer/fig5_6_angles.png", "train/learning_curves.png", "learning_curves.csv"):
+    for f in ("table_5_2.md", "transfer/fig5_6_angles.png", "transfer/learning_curves.png", "learning_curves.csv"):
         assert (tmp_path / "rep" / f).stat().st_size > 0
 
 
 def test_droid_dr_keeps_the_prior_where_the_torques_identify_nothing(init_spec):
-    from realgap.droid.transfer import prior_where_unidentified
+    from realgap.droid.methods import prior_where_unidentified
 
     names = init_spec.free_names
     phi = init_spec.with_distribution(init_spec.mean() * 1.1, np.diag((0.01 * init_spec.std()) ** 2))
@@ -178,7 +180,7 @@ def test_droid_dr_keeps_the_prior_where_the_torques_identify_nothing(init_spec):
 
 def test_droid_dr_requires_the_widening(tmp_path, droid_params):
     """No silent default: params.yaml's value (3.0) or an error naming the field."""
-    from realgap.droid.transfer import method_specs, unidentified_widen
+    from realgap.droid.methods import method_specs, unidentified_widen
 
     assert unidentified_widen(droid_params) == droid_params["policy"]["unidentified_widen"]
     p = json.loads(json.dumps(droid_params))
@@ -189,7 +191,7 @@ def test_droid_dr_requires_the_widening(tmp_path, droid_params):
 
 def test_method_specs_round_trip_exactly_and_unchanged_inputs_rewrite_identical_files(tmp_path, droid_params, init_spec):
     """droid-train's cache key is models/droid_methods: it must not change unless Phi* or the identified set does."""
-    from realgap.droid.transfer import METHODS, load_methods, method_specs, stage_methods
+    from realgap.droid.methods import METHODS, load_methods, method_specs, stage_methods
 
     models, rep = tmp_path / "models", tmp_path / "rep"
     models.mkdir(), rep.mkdir()

@@ -36,7 +36,7 @@ def _view(params: dict, stage: str):
 
 
 def test_every_droid_stage_reads_only_what_it_declares(tmp_path, monkeypatch):
-    from realgap.droid import figures, pipeline, transfer
+    from realgap.droid import methods, pipeline, training, transfer
 
     monkeypatch.setenv("REALGAP_MLFLOW", "1")  # tracking reads the params it logs through the view too
     monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{tmp_path / 'mlflow.db'}")
@@ -48,10 +48,9 @@ def test_every_droid_stage_reads_only_what_it_declares(tmp_path, monkeypatch):
     pipeline.stage_measure(_view(p, "droid-measure"), d["demo"], d["meas"])
     pipeline.stage_identify(_view(p, "droid-identify"), d["meas"], d["models"], d["reports"], progress=False)
     pipeline.stage_evaluate(_view(p, "droid-evaluate"), d["meas"], d["models"], d["reports"])
-    transfer.stage_methods(_view(p, "droid-methods"), d["models"], d["reports"], d["methods"])
-    transfer.stage_train(_view(p, "droid-train"), d["methods"], d["policies"], d["reports"], progress=False)
+    methods.stage_methods(_view(p, "droid-methods"), d["models"], d["reports"], d["methods"])
+    training.stage_train(_view(p, "droid-train"), d["methods"], d["policies"], d["reports"], progress=False)
     out = transfer.stage_transfer(_view(p, "droid-transfer"), d["methods"], d["policies"], d["reports"])
-    figures.learning_curves_file(d["reports"] / "learning_curves.csv", d["reports"] / "transfer" / "learning_curves.png")
     assert set(out["generalisation"]) == {"DROID_DR_knob-5cm"}
     for f in ("identify.json", "evaluate.json", "table_5_1.md", "torque_before_after.csv", "train.json",
               "learning_curves.csv", "table_5_2.md", "transfer/fig5_6_angles.png", "transfer/learning_curves.png"):
@@ -100,10 +99,14 @@ def test_what_re_runs_when_a_setting_changes():
     assert [s for s in STAGES if _reads(s, "droid.policy.workers")] == []
     assert [s for s in STAGES if _reads(s, "droid.demo.start_pose")] == ["droid-demo", "droid-measure"]
     assert [s for s in STAGES if _reads(s, "droid.measure.noise.door_angle")] == ["droid-measure"]
-    figure_stages = [s for s in STAGES if "src/realgap/droid/figures.py" in stages[s]["deps"]]
-    assert "droid-train" not in figure_stages and "droid-transfer" in figure_stages
+    # a figure re-runs the one stage that draws it: identification figures, policy figures
+    drawn_by = {f: [s for s in STAGES if f"src/realgap/droid/{f}" in stages[s]["deps"]]
+                for f in ("figures.py", "policy_figures.py", "tables.py")}
+    assert "droid-train" not in drawn_by["figures.py"] + drawn_by["policy_figures.py"] + drawn_by["tables.py"]
+    assert drawn_by["policy_figures.py"] == ["droid-transfer"]
+    assert "droid-transfer" not in drawn_by["figures.py"]
     train = stages["droid-train"]["deps"]
-    assert not any(re.search(r"(figures|tables)\.py$", dep) for dep in train)
+    assert not any(re.search(r"(figures|tables|transfer)\.py$", dep) for dep in train)
 
 
 # ---------------------------------------------------------------- the view itself
