@@ -119,7 +119,8 @@ def identify(data: Path = typer.Option(..., help="measurements file"),
 
     section = _params_section(params) if params else {}
     try:
-        cfg = IdentifyConfig.from_params(section, where=params or "<defaults>", max_iter=max_iter, seed=seed)
+        src, _, key = (params or "").partition(":")
+        cfg = IdentifyConfig.from_params(section, where=key, source=src or "<defaults>", max_iter=max_iter, seed=seed)
     except (TypeError, ValueError) as exc:
         _fail(str(exc))
     # threads only choose how the batch is spread over cores: they never change a result
@@ -152,12 +153,18 @@ def compare(data: Path = typer.Option(..., help="measurements file"),
     """Current model vs measurements: torque RMSE per joint and overall (task door: replay of the
     command; task arm: inverse dynamics of the measured motion)."""
     from realgap.gap.compare import compare as run_compare
+    from realgap.gap.sensitivity import noise_floor
+    from realgap.sim.modes import comparison_mode
 
     spec, m = _spec_and_data(model, data)
     r = run_compare(spec, m)
     _log_revision(spec, data, m, "compare", rmse=r["rmse"])
     u = r["unit"]
-    text = f"RMSE {r['rmse']:.4f} {u} over {r['trials']} trials ({r['mode'].replace('_', ' ')})\n" + "\n".join(
+    floor = noise_floor(comparison_mode(m, where=str(data)).observed.y)
+    r = {**r, "noise_floor": floor if floor == floor else None}  # NaN (one trial) is not JSON
+    floor_text = (f"noise floor {floor:.4f} {u} (spread between trials); RMSE {r['rmse'] / floor:.2f}x it"
+                  if r["noise_floor"] else "noise floor unknown: one trial (record two or more repeats)")
+    text = f"RMSE {r['rmse']:.4f} {u} over {r['trials']} trials ({r['mode'].replace('_', ' ')}); {floor_text}\n" + "\n".join(
         f"  {k}: {v:.4f} {u} (NRMSE {r['nrmse_per_channel'][k]:.3f})" for k, v in r["rmse_per_channel"].items())
     text += "\nworst segments:\n" + "\n".join(f"  {s['text']}" for s in r["worst_segments"])
     j = max(r["rmse_per_channel"], key=r["rmse_per_channel"].get)
@@ -180,13 +187,21 @@ def diagnose(data: Path = typer.Option(..., help="measurements file"),
     except ValueError as exc:
         _fail(f"{data}: {exc}")
     _log_revision(spec, data, m, "diagnose", rmse=d["rmse"])
+    u = d["unit"]
     lines = [f"verdict: {d['verdict']}: {d['explanation']}",
-             f"RMSE {d['rmse']:.4f} {d['unit']}, noise floor {d['noise_floor']:.4f} {d['unit']}",
-             "ranking (share of squared error removed):"]
+             f"RMSE {d['rmse']:.4f} {u}, noise floor {d['noise_floor']:.4f} {u}",
+             "ranking by refitted error (each candidate refitted with the spec's own parameters; "
+             "linear = the first-look estimate):"]
     for e in d["ranking"][:8]:
         fitted = ", ".join(f"{k}={v:.4g}±{e['uncertainty'][k]:.2g}" for k, v in list(e["fitted"].items())[:4])
         tie = f"  [ties: {', '.join(e['ties'])}; {e['tell_apart'][0]}]" if e.get("ties") else ""
-        lines.append(f"  {e['effect']:20s} {e['predicted_reduction']:6.1%} ({e['method']}) {fitted}{tie}")
+        lin = f", linear {e['linear_reduction']:.0%}" if e.get("linear_reduction") is not None else ""
+        lines.append(f"  {e['effect']:20s} leaves {e['rmse_after']:.4f} {u} ({e['predicted_reduction']:6.1%} removed{lin}) "
+                     f"{fitted}{tie}")
+    if d.get("disagreements"):
+        lines.append("linear screen vs refit: " + "; ".join(d["disagreements"]))
+    if d.get("drift"):
+        lines.append("drift (re-identified values far from the catalogue's): " + "; ".join(x["text"] for x in d["drift"]))
     _emit(d, as_json, "\n".join(lines))
 
 
@@ -204,9 +219,15 @@ def report(data: Path = typer.Option(..., help="measurements file"),
 
     spec, m = _spec_and_data(model, data)
     cmp = run_compare(spec, m)
-    diag = run_diagnose(spec, m) if with_diagnosis else None
+    diag, notes = None, []
+    if with_diagnosis:
+        try:
+            diag = run_diagnose(spec, m)
+        except ValueError as exc:  # e.g. one trial: no noise floor, so no diagnosis
+            notes.append(f"No diagnosis: {exc}.")
+            typer.echo(f"{data}: {exc}; the report leaves the diagnosis out", err=True)
     revs = tracking.revisions(spec.source) if tracking.enabled() else []
-    atomic_write_text(out, render(spec, m, cmp, diag, revs, f"realgap report: {Path(data).name}"))
+    atomic_write_text(out, render(spec, m, cmp, diag, revs, f"realgap report: {Path(data).name}", notes=tuple(notes)))
     typer.echo(f"wrote {out}")
 
 

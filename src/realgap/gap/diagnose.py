@@ -1,27 +1,38 @@
-"""Which physical effect is missing? Rank catalogued effects by how much error they would remove.
+"""Which physical effect is missing? Rank catalogued effects by the error left after refitting them.
 
-1. Sensitivity: one batched finite-difference Jacobian of the simulated torques over the spec's
-   own free elements and the parameters of every catalogued effect not yet in the spec.
-2. Linear screen: for each candidate, the least-squares fit of the residual by the spec's own
-   parameters plus the candidate's (so a mis-set mass is not blamed on a missing spring); the
-   spec's parameters alone give the `current_parameters` entry.
-3. Nonlinear check: the leading candidates are refitted (regularised Gauss-Newton) with the spec.
-4. Verdict: `noise` (the model already fits to the noise floor), `explained` (the leading effect
-   brings the error near the floor) or `unexplained` (structure remains; described in words).
+1. Re-identify the spec's own parameters (a short LM fit): `current_parameters`.
+2. Linear screen (a first look): one batched finite-difference Jacobian of one augmented spec
+   (own parameters + every candidate's) at that point; per candidate, the least-squares fit of
+   the residual by the own and the candidate's columns.
+3. Nonlinear screen (the ranking): every candidate is refitted together with the spec's own
+   parameters by batched Levenberg-Marquardt (`gap.screen`) from several starts (its nominal,
+   the linear estimate and three times it, each with the own parameters as re-identified and,
+   when they drifted, at the catalogue's values), so a stiff spring seen from stiffness 0 and a
+   spec whose damping already absorbed it reach the same answer. Ranked by refitted error.
+4. Drift (`gap.drift`): own parameters far from their catalogued values are symptoms; among
+   candidates that fit equally, one that lets them return ranks first.
+5. Verdict: `noise`, `explained` or `unexplained`; it quotes refitted numbers only. Unexplained
+   residuals are described by fractions in [0, 1] (`gap.describe`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from realgap.gap.leastsq import map_fit
-from realgap.gap.sensitivity import jacobian, noise_floor
+from realgap.gap.describe import words
+from realgap.gap.drift import drifted, reference
+from realgap.gap.screen import Fit, Screen, jacobian_columns, simulate
+from realgap.gap.sensitivity import noise_floor
 from realgap.spec import ModelSpec, add_effect
 from realgap.sim.modes import comparison_mode
 
 NOISE_OK = 1.1  # RMSE within this factor of the noise floor: nothing left to add
 EXPLAINED_OK = 1.3  # after adding the leading effect, RMSE within this factor: explained
 TIE = 0.9  # candidates whose fitted signals are this collinear and reduce nearly as much tie
+SAME = 0.05  # errors within this fraction of the noise floor are the same error
+PRIOR_SCALE = 10.0  # smooth elements' prior widened as in `leastsq.map_fit`: it holds only unseen directions
+STARTS = (1.0, 3.0)  # candidate starts: nominal + k * (linear estimate - nominal), besides the nominal
+ITERS = 5  # LM iterations of the batched screen
 
 
 def candidates(spec: ModelSpec) -> list[str]:
@@ -35,97 +46,117 @@ def _augmented(spec: ModelSpec, names: list[str]) -> ModelSpec:
     return spec
 
 
-def _lsq_reduction(r: np.ndarray, A: np.ndarray) -> tuple[float, np.ndarray]:
-    """Squared-error removed by the least-squares fit of r with the columns of A, and the fit."""
+def _lsq(r: np.ndarray, A: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+    """Squared error removed by the least-squares fit of r by the columns of A, the fit, the coefficients."""
     if A.shape[1] == 0:
-        return 0.0, np.zeros_like(r)
+        return 0.0, np.zeros_like(r), np.zeros(0)
     scale = np.linalg.norm(A, axis=0)
     keep = scale > 0
-    coef, *_ = np.linalg.lstsq(A[:, keep] / scale[keep], r, rcond=None)
-    fit = (A[:, keep] / scale[keep]) @ coef
-    return float(r @ r - (r - fit) @ (r - fit)), fit
+    c, *_ = np.linalg.lstsq(A[:, keep] / scale[keep], r, rcond=None)
+    coef = np.zeros(A.shape[1])
+    coef[keep] = c / scale[keep]
+    fit = A @ coef
+    return float(r @ r - (r - fit) @ (r - fit)), fit, coef
 
 
 def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = None) -> dict:
+    """Rank the candidate effects; `top` is kept for the CLI (every candidate is refitted now)."""
     mode = comparison_mode(measurements)
-    tau = mode.observed.y  # the fitted group (named tau here: joint torques for most tasks)
-    N, T, C = tau.shape
+    y = mode.observed.y  # the fitted group: (N trials, T, C)
+    N, T, C = y.shape
     if N < 2:
         raise ValueError(f"diagnose needs at least 2 trials: the noise floor is the spread between repeated "
                          f"trials, and the measurements have {N}")
-    floor = noise_floor(tau)
+    floor = noise_floor(y)
     names = candidates(spec)
-    sim0 = mode.mean_signal(spec, nthread=nthread)
-    mse = float(((tau - sim0[None]) ** 2).mean())  # per-trial squared error of the model as given
-    rmse = float(np.sqrt(mse))
-    # Re-identify the spec's own parameters first: candidates are screened against what is left.
-    cur = {"effect": "current_parameters", **_refit(spec, "current_parameters", mode, tau, floor, mse, nthread)}
-    x_cur = cur.pop("x")
-    refitted = spec.with_distribution(x_cur, np.diag(spec.std() ** 2)) if spec.free else spec
-    aug = _augmented(refitted, names)
+    aug = _augmented(spec, names)
+    elems = aug.free
+    effect_of = np.array([e.effect for e in elems])
+    own = np.isin(effect_of, list(spec.effects))
+    nom, spread, _ = reference(aug, elems)
+    lo, hi = aug.bounds()
+    # own elements: centred where the spec has them, at least as wide as the catalogue's prior (an
+    # identified spec's narrow sigma must not pin a value a missing effect bent)
+    sd = np.where(own, np.maximum(aug.std(), spread), spread)
+    smooth = np.array([e.smooth for e in elems])
+    mu = aug.mean()
     rep = mode.simulator(aug, nthread=nthread)
     try:
-        x0 = aug.mean()
-        r = (tau.mean(axis=0) - rep.simulate(x0[None])[mode.fit][0]).reshape(-1)
-        J = jacobian(rep, x0, 0.5 * aug.std(), mode.fit)
+        scr = Screen(rep, mode.fit, y.mean(axis=0), floor, mu, sd * np.where(smooth, PRIOR_SCALE, 1.0), lo, hi, 0.5 * sd)
+        err = lambda s: float(((y.reshape(N, -1) - s[None]) ** 2).mean())  # noqa: E731  per-trial MSE
+        s0 = simulate(rep, mu[None], mode.fit)[0]
+        mse = err(s0)
+        rmse = float(np.sqrt(mse))
+        # 1. re-identify the own parameters (from the spec, and from the catalogue's values if they differ)
+        own_idx = list(np.flatnonzero(own))
+        back = mu.copy()
+        back[own] = nom[own]
+        J = np.zeros((s0.size, len(elems)))
+        cur = Fit("current_parameters", own, [mu] + ([back] if np.any(np.abs(mu - back)[own] > sd[own]) else []))
+        if own.any():
+            J[:, own_idx] = jacobian_columns(rep, mu, own_idx, 0.5 * sd, mode.fit, lo, hi)
+            scr.run([cur], J, iters=4)
+        else:
+            cur.x, cur.sim, cur.cost, cur.cov = mu, s0, scr.cost(s0, mu, own), np.zeros((0, 0))
+        # 2. linear screen at the re-identified point
+        base = cur.x.copy()
+        J = jacobian_columns(rep, base, list(range(len(elems))), 0.5 * sd, mode.fit, lo, hi)
+        r = scr.y - cur.sim
+        gone = mse - err(cur.sim)
+        ceiling = max(0.0, 1.0 - floor**2 / mse)  # a linear fit also fits noise: no prediction below the floor
+        lin, fits = {}, [cur]
+        for n in names:
+            mask = own | (effect_of == n)
+            red, _, coef = _lsq(r, J[:, mask])
+            lin[n] = min(ceiling, max(0.0, (gone + red / r.size) / mse))
+            step = np.zeros(len(elems))
+            step[mask] = coef
+            starts = [base] + [np.clip(base + k * step, lo, hi) for k in STARTS]
+            if cur.start == 0 and np.any(np.abs(base - back)[own] > sd[own]):  # also from the catalogue's values
+                starts += [np.where(own, back, s) for s in starts]
+            fits.append(Fit(n, mask, starts, refresh=(effect_of == n) & smooth))
+        # 3. nonlinear screen: every candidate with the own parameters, one batch per iteration
+        cur.starts = [cur.x]
+        scr.run([f for f in fits if f.mask.any()], J, iters=ITERS)
     finally:
         rep.close()
-    elem_effect = [e.effect for e in aug.free]
-    own = [i for i, e in enumerate(elem_effect) if e in spec.effects]
-    _, base_fit = _lsq_reduction(r, J[:, own])
-    gone = mse - cur["rmse_after"] ** 2  # removed by re-identification alone
-    ranking, fits = [cur], {}
-    # a linear fit also fits noise: no prediction goes below the noise floor
-    ceiling = max(0.0, 1.0 - floor**2 / mse)
-    for n in names:
-        red, fit = _lsq_reduction(r, J[:, own + [i for i, e in enumerate(elem_effect) if e == n]])
-        fits[n] = fit - base_fit
-        ranking.append({"effect": n, "predicted_reduction": min(ceiling, (gone + red / (T * C)) / mse),
-                        "fitted": {}, "uncertainty": {}, "method": "linear"})
-    ranking.sort(key=lambda e: -e["predicted_reduction"])
-    for entry in [e for e in ranking if e["effect"] != "current_parameters"][:top]:
-        fit = _refit(add_effect(refitted, entry["effect"]), entry["effect"], mode, tau, floor, mse, nthread)
-        fit.pop("x")
-        entry.update(fit)
-    # effects known to be confusable with the leader are refitted too, so a tie can be seen
-    lead = max((e for e in ranking if e["method"] == "refit" and e is not cur), key=lambda e: e["predicted_reduction"],
-               default=None)
-    if lead is not None:
-        for e in ranking:
-            if e["method"] == "linear" and frozenset({lead["effect"], e["effect"]}) in HINTS:
-                fit = _refit(add_effect(refitted, e["effect"]), e["effect"], mode, tau, floor, mse, nthread)
-                fit.pop("x")
-                e.update(fit)
-    for e in ranking:
-        e.setdefault("rmse_after", float(np.sqrt(mse * max(0.0, 1.0 - e["predicted_reduction"]))))
-    ranking.sort(key=lambda e: (-round(e["predicted_reduction"], 4), e["method"] != "refit"))
+    ranking = [_entry(f, err, mse, elems, own, effect_of, lin, aug) for f in fits]
+    ranking.sort(key=lambda e: e["rmse_after"])
+    cur_e = next(e for e in ranking if e["effect"] == "current_parameters")
     # an effect ranks above re-identification only if it removes clearly more error
-    best = ranking[0]
-    if best is not cur and best["rmse_after"] > cur["rmse_after"] - 0.05 * floor:
-        ranking.remove(cur)
-        ranking.insert(0, cur)
-    _mark_ties(ranking, fits, floor)
-    verdict, words = _verdict(rmse, floor, ranking, r.reshape(T, C), mode)
-    return {"ranking": ranking, "verdict": verdict, "rmse": rmse, "noise_floor": floor, "explanation": words,
-            "mode": mode.name, "unit": mode.unit}
+    if ranking[0] is not cur_e and ranking[0]["rmse_after"] > cur_e["rmse_after"] - SAME * floor:
+        ranking.remove(cur_e)
+        ranking.insert(0, cur_e)
+    sims = {f.name: f.sim - cur.sim for f in fits}
+    _mark_ties(ranking, sims, floor)
+    _prefer_no_drift(ranking, floor)
+    linear_order = sorted(lin, key=lambda n: -lin[n])
+    out = {"ranking": ranking, "rmse": rmse, "noise_floor": floor, "mode": mode.name, "unit": mode.unit,
+           "drift": cur_e["drift"], "linear_first": linear_order[0] if linear_order else None}
+    out["disagreements"] = _disagreements(ranking, linear_order, floor, mode.unit)
+    obs = mode.observed
+    resid = (scr.y - ranking[0]["_sim"] if ranking[0]["effect"] != "current_parameters" else r).reshape(T, C)
+    q = obs.q.mean(axis=0) if obs.q is not None else None
+    dq = obs.dq.mean(axis=0) if obs.dq is not None else None
+    out["residual_text"], out["residual_patterns"] = words(resid, obs.t, cur.sim.reshape(T, C), mode.channels, q, dq)
+    out["verdict"], out["explanation"] = _verdict(rmse, floor, ranking, out, mode.unit)
+    for e in ranking:
+        e.pop("_sim")
+    return out
 
 
-def _refit(s: ModelSpec, effect: str, mode, tau, floor, mse, nthread) -> dict:
-    """Regularised Gauss-Newton of spec `s` on the mean trial: error after, fitted values, sigmas."""
-    if not s.free:
-        return {"x": np.zeros(0), "predicted_reduction": 0.0, "method": "refit", "rmse_after": float(np.sqrt(mse)),
-                "fitted": {}, "uncertainty": {}}
-    rr = mode.simulator(s, nthread=nthread)
-    try:
-        x, cov, _ = map_fit(rr, tau.mean(axis=0), floor, iters=5, group=mode.fit)
-        after = float(((tau - rr.simulate(x[None])[mode.fit][0][None]) ** 2).mean())
-    finally:
-        rr.close()
-    sd = np.sqrt(np.clip(np.diag(cov), 0, None))
-    mine = [k for k, e in enumerate(s.free) if effect == "current_parameters" or e.effect == effect]
-    return {"x": x, "predicted_reduction": max(0.0, 1.0 - after / mse), "method": "refit", "rmse_after": float(np.sqrt(after)),
-            "fitted": {s.free[k].name: float(x[k]) for k in mine},
-            "uncertainty": {s.free[k].name: float(sd[k]) for k in mine}}
+def _entry(f: Fit, err, mse, elems, own, effect_of, lin, spec) -> dict:
+    """A ranking entry from a finished fit: refitted error, the effect's values and sigmas, drift."""
+    after = err(f.sim)
+    idx = np.flatnonzero(f.mask)
+    sd = np.sqrt(np.clip(np.diag(f.cov), 0, None)) if f.cov is not None and f.cov.size else np.zeros(len(idx))
+    mine = [k for k, i in enumerate(idx) if f.name == "current_parameters" or effect_of[i] == f.name]
+    e = {"effect": f.name, "predicted_reduction": max(0.0, 1.0 - after / mse), "rmse_after": float(np.sqrt(after)),
+         "method": "refit", "linear_reduction": lin.get(f.name),
+         "fitted": {elems[idx[k]].name: float(f.x[idx[k]]) for k in mine},
+         "uncertainty": {elems[idx[k]].name: float(sd[k]) for k in mine},
+         "drift": drifted(spec, [elems[i] for i in idx], f.x[idx]), "start": f.start, "_sim": f.sim}
+    return e
 
 
 # What motion separates effects that these data cannot tell apart.
@@ -139,19 +170,16 @@ HINTS = {
 }
 
 
-def _mark_ties(ranking: list[dict], fits: dict[str, np.ndarray], floor: float) -> None:
-    """Candidates whose fits leave the same error and whose fitted signals are collinear tie."""
+def _mark_ties(ranking: list[dict], sims: dict[str, np.ndarray], floor: float) -> None:
+    """Refits that leave the same error and whose fitted signals are collinear (or both fit to the noise) tie."""
     for a in ranking:
         a["ties"] = []
         for b in ranking:
-            # only nonlinear refits are compared: linear estimates are a screen, not a verdict
-            if b is a or a["effect"] not in fits or b["effect"] not in fits or "refit" not in (a["method"], b["method"]) \
-                    or a["method"] != b["method"]:
+            if b is a or "current_parameters" in (a["effect"], b["effect"]):
                 continue
-            fa, fb = fits[a["effect"]], fits[b["effect"]]
+            fa, fb = sims[a["effect"]], sims[b["effect"]]
             na, nb = np.linalg.norm(fa), np.linalg.norm(fb)
-            same_error = abs(a["rmse_after"] - b["rmse_after"]) <= 0.05 * floor
-            # both reproduce the data to the noise: nothing here can tell them apart
+            same_error = abs(a["rmse_after"] - b["rmse_after"]) <= SAME * floor
             both_fit = max(a["rmse_after"], b["rmse_after"]) <= EXPLAINED_OK * floor
             collinear = na > 0 and nb > 0 and abs(fa @ fb) / (na * nb) >= TIE
             if same_error and (both_fit or collinear):
@@ -162,42 +190,67 @@ def _mark_ties(ranking: list[dict], fits: dict[str, np.ndarray], floor: float) -
                                for t in a["ties"]]
 
 
-def _verdict(rmse, floor, ranking, resid, mode) -> tuple[str, str]:
-    u = mode.unit
-    if rmse <= NOISE_OK * floor:
-        return "noise", (f"RMSE {rmse:.4f} {u} is within {NOISE_OK}x the noise floor {floor:.4f} {u}: "
-                         "nothing left for an effect to explain")
+def _prefer_no_drift(ranking: list[dict], floor: float) -> None:
+    """Among the leader and its ties, the one whose fit bends fewest catalogued values ranks first."""
+    lead = ranking[0]
+    if lead["effect"] == "current_parameters" or not lead["ties"]:
+        return
+    group = [lead] + [e for e in ranking if e["effect"] in lead["ties"]]
+    best = min(group, key=lambda e: (len(e["drift"]), e["rmse_after"]))
+    if best is not lead and len(best["drift"]) < len(lead["drift"]):
+        ranking.remove(best)
+        ranking.insert(0, best)
+
+
+def _disagreements(ranking: list[dict], linear_order: list[str], floor: float, u: str) -> list[str]:
+    """Where the linear first look and the refits disagree about the leaders."""
+    refit = [e["effect"] for e in ranking if e["effect"] != "current_parameters"]
+    by = {e["effect"]: e for e in ranking}
+    out = []
+    for n in linear_order[:3]:
+        if n not in refit[:3]:
+            out.append(f"{n}: linear screen {by[n]['linear_reduction']:.0%}, refitted it leaves "
+                       f"{by[n]['rmse_after']:.4f} {u} (refit rank {refit.index(n) + 1})")
+    for n in refit[:3]:
+        if n not in linear_order[:3]:
+            out.append(f"{n}: refit rank {refit.index(n) + 1} ({by[n]['rmse_after']:.4f} {u}), linear screen rank "
+                       f"{linear_order.index(n) + 1} ({by[n]['linear_reduction']:.0%})")
+    return out
+
+
+def _drift_words(entries: list[dict]) -> str:
+    return "; ".join(d["text"] for d in entries)
+
+
+def _verdict(rmse, floor, ranking, out, u) -> tuple[str, str]:
     best = ranking[0]
     after = best["rmse_after"]
-    if best["effect"] != "current_parameters" and after <= EXPLAINED_OK * floor:
+    cur = next(e for e in ranking if e["effect"] == "current_parameters")
+    drift = cur["drift"]
+    # candidates that fit as well as re-identification and bring drifted values back
+    fixers = [e for e in ranking if e is not cur and e["rmse_after"] <= cur["rmse_after"] + SAME * floor
+              and len(e["drift"]) < len(drift)]
+    warn = ""
+    if drift:
+        warn = (f"; drift: re-identified, {_drift_words(drift)}"
+                + (f" ({fixers[0]['effect']} would let it return)" if fixers else
+                   " and no catalogued effect lets it return (a mis-set value, or a cause outside the catalogue)"))
+    if best is not cur and best["drift"]:
+        warn += f"; {best['effect']} bends catalogued values: {_drift_words(best['drift'])}"
+    if rmse <= NOISE_OK * floor and not (drift and fixers):
+        return "noise", (f"RMSE {rmse:.4f} {u} is within {NOISE_OK}x the noise floor {floor:.4f} {u}: "
+                         "nothing left for an effect to explain" + warn)
+    if best is cur and drift and fixers and cur["rmse_after"] <= EXPLAINED_OK * floor:
+        f = fixers[0]
+        return "explained", (f"adding {f['effect']} fits as well as re-identification ({f['rmse_after']:.4f} {u}, "
+                             f"noise floor {floor:.4f}) and lets drifted values return: {_drift_words(drift)}")
+    if best is not cur and after <= EXPLAINED_OK * floor:
         tie = f" (indistinguishable here from {', '.join(best['ties'])})" if best.get("ties") else ""
-        return "explained", (f"adding {best['effect']}{tie} brings RMSE from {rmse:.4f} to {after:.4f} {u} "
-                             f"(noise floor {floor:.4f})")
-    if best["effect"] == "current_parameters" and after <= EXPLAINED_OK * floor:
-        return "explained", "re-identifying the current parameters explains the error; no effect is missing"
-    return "unexplained", _describe(resid, mode) + f"; best candidate {best['effect']} leaves RMSE {after:.4f} {u}"
-
-
-def _describe(resid: np.ndarray, mode) -> str:
-    """What the leftover residual looks like, in words."""
-    obs = mode.observed
-    j = int(np.argmax((resid**2).mean(axis=0)))
-    if obs.q is None or obs.q.shape[-1] != resid.shape[1]:
-        return f"residual largest on {mode.channels[j]}"
-    q, dq = obs.q.mean(axis=0), obs.dq.mean(axis=0)
-    r = resid[:, j] - resid[:, j].mean()
-
-    def corr(a, b):
-        a, b = a - a.mean(), b - b.mean()
-        d = np.linalg.norm(a) * np.linalg.norm(b)
-        return float(a @ b / d) if d > 0 else 0.0
-
-    tests = {
-        "tied to the sign of velocity": corr(r, np.sign(dq[:, j])),
-        "proportional to velocity": corr(r, dq[:, j]),
-        # any phase: the combined correlation with sin and cos of a harmonic of the joint angle
-        "periodic in position": max(np.hypot(corr(r, np.sin(k * q[:, j])), corr(r, np.cos(k * q[:, j])))
-                                    for k in (2, 4, 8, 16, 32)),
-    }
-    name, c = max(tests.items(), key=lambda kv: abs(kv[1]))
-    return f"residual largest on {mode.channels[j]}, most {name} (correlation {c:+.2f})"
+        return "explained", (f"adding {best['effect']}{tie} and refitting brings RMSE from {rmse:.4f} to {after:.4f} "
+                             f"{u} (noise floor {floor:.4f})" + warn)
+    if best is cur and after <= EXPLAINED_OK * floor:
+        return "explained", ("re-identifying the current parameters explains the error "
+                             f"({after:.4f} {u}, noise floor {floor:.4f}); no effect is missing" + warn)
+    return "unexplained", (f"no catalogued effect brings the error near the noise floor {floor:.4f} {u}: the best, "
+                           f"{best['effect']}, leaves {after:.4f} {u} ({after / floor:.1f}x the floor) after refitting; "
+                           f"the cause may lie outside the catalogue. {out['residual_text']}" + warn)

@@ -50,11 +50,30 @@ def _heatmap(t, resid, group, unit):
     return fig
 
 
+def shares(ranking: list[dict]) -> list[tuple[str, float, bool]]:
+    """(label, share [0-1], tied) per bar: re-identification's share once, and each effect's own
+    share beyond it (the refit of an effect re-identifies the spec's parameters too)."""
+    cur = next((e["predicted_reduction"] for e in ranking if e["effect"] == "current_parameters"), 0.0)
+    out = []
+    for e in ranking[:10]:
+        if e["effect"] == "current_parameters":
+            out.append(("re-identification", cur, False))
+        else:
+            out.append((e["effect"], max(0.0, e["predicted_reduction"] - cur), bool(e.get("ties"))))
+    return out
+
+
 def _ranking(ranking):
-    top = ranking[:10]
-    fig, ax = plt.subplots(figsize=(7, 0.35 * len(top) + 1))
-    ax.barh([e["effect"] for e in top][::-1], [100 * e["predicted_reduction"] for e in top][::-1], color="tab:blue")
-    ax.set(xlabel="share of squared error removed [%]", xlim=(0, 100), title="which effect is missing")
+    bars = shares(ranking)[::-1]
+    fig, ax = plt.subplots(figsize=(7, 0.35 * len(bars) + 1.2))
+    labels = [f"{n} (tie)" if tie else n for n, _, tie in bars]
+    colors = ["tab:gray" if n == "re-identification" else "tab:orange" if tie else "tab:blue" for n, _, tie in bars]
+    ax.barh(labels, [100 * v for _, v, _ in bars], color=colors, hatch=None)
+    for k, (_, v, tie) in enumerate(bars):
+        ax.text(100 * v + 1, k, f"{100 * v:.0f} %" + ("  tied" if tie else ""), va="center", fontsize=7)
+    ax.set(xlabel="share of squared error removed [%]: re-identification alone, and each effect beyond it",
+           xlim=(0, 110), title="refitted candidates (a description, not a recommendation)")
+    ax.xaxis.label.set_size(8)
     fig.tight_layout()
     return fig
 
@@ -68,7 +87,8 @@ def _revisions(revs, unit):
     return fig
 
 
-def render(spec, measurements, cmp: dict, diag: dict | None, revs: list[dict], title: str) -> str:
+def render(spec, measurements, cmp: dict, diag: dict | None, revs: list[dict], title: str,
+           notes: tuple[str, ...] = ()) -> str:
     """The report page as an HTML string."""
     mode = comparison_mode(measurements)
     sim = mode.mean_signal(spec)
@@ -88,8 +108,11 @@ def render(spec, measurements, cmp: dict, diag: dict | None, revs: list[dict], t
     parts.append("</table><h2>Where the model fails</h2><ul id='segments'>")
     parts += [f"<li>{esc(s['text'])}</li>" for s in cmp["worst_segments"]]
     parts.append("</ul>")
+    parts += [f"<p class='note'>{esc(n)}</p>" for n in notes]
     if diag:
         parts.append(f"<h2>Diagnosis</h2><p id='verdict'><b>{esc(diag['verdict'])}</b>: {esc(diag['explanation'])}</p>")
+        if diag.get("drift"):
+            parts.append("<p id='drift'>Drift: " + esc("; ".join(d["text"] for d in diag["drift"])) + "</p>")
         parts.append(f"<img id='ranking' alt='effect ranking' src='data:image/png;base64,{_png(_ranking(diag['ranking']))}'>")
     parts.append(f"<h2>Measured vs model</h2><img id='overlay' alt='overlays' src='data:image/png;base64,{_png(_overlay(t, real, sim, mode.channels, u))}'>")
     parts.append(f"<h2>Residual</h2><img id='heatmap' alt='residual heat-map' "

@@ -18,8 +18,10 @@ from typing import Protocol
 
 import numpy as np
 
+from realgap.measurements import MeasurementError
 from realgap.sim.inverse import ArmMotion, FilterConfig, InverseDynamics, arm_motion
 from realgap.sim.replay import Command, Replayer
+from realgap.sim.scene import load_model
 from realgap.spec import ModelSpec
 from realgap.tasks import Task, get_task, resolve
 
@@ -61,11 +63,12 @@ class Mode:
     name = ""
     observed: Observed
 
-    def __init__(self, m):
+    def __init__(self, m, where: str = "<measurements>"):
         self.task: Task = get_task(m.task)
         self.fit = self.task.fit
         g = self.task.group(self.fit)
         self.channels, self.unit = list(g.channels), g.unit
+        check_joint_limits(m, self.task, where)
 
     def _check(self, spec: ModelSpec) -> None:
         if spec.task != self.task.name:
@@ -87,7 +90,7 @@ class ReplayMode(Mode):
     name = "replay"
 
     def __init__(self, m, where: str = "<measurements>"):
-        super().__init__(m)
+        super().__init__(m, where)
         self.command = Command.from_measurements(m)
         sig = {g.name: m.array(g.name) for g in self.task.groups_of("measured") if all(c in m.data for c in g.channels)}
         self.observed = Observed(m.time(), sig, self.fit)
@@ -101,7 +104,7 @@ class InverseDynamicsMode(Mode):
     name = "inverse_dynamics"
 
     def __init__(self, m, where: str = "<measurements>", cfg: FilterConfig = FilterConfig()):
-        super().__init__(m)
+        super().__init__(m, where)
         self.motion: ArmMotion = arm_motion(m, cfg, where)
         mo = self.motion
         self.observed = Observed(mo.t, {"tau": mo.tau, "q": mo.q_trials, "dq": mo.dq_trials}, self.fit)
@@ -109,6 +112,31 @@ class InverseDynamicsMode(Mode):
     def simulator(self, spec: ModelSpec, nthread: int | None = None) -> InverseDynamics:
         self._check(spec)
         return InverseDynamics(spec, self.motion, nthread=nthread)
+
+
+LIMIT_MARGIN = 0.2  # rad beyond a joint limit still accepted (noise, backlash, a controller overshoot)
+
+
+def check_joint_limits(m, task: Task, where: str) -> None:
+    """Refuse joint positions outside the scene's joint limits: degrees labelled rad, most often.
+
+    Checks every measured or command group with one channel per joint of `task.joints` in rad."""
+    model = load_model(task)
+    joints = [model.joint(j) for j in task.joints]
+    for g in task.groups:
+        if g.unit != "rad" or len(g.channels) != len(joints) or g.kind == "sim":
+            continue
+        for col, jnt in zip(g.channels, joints):
+            if col not in m.data or not model.jnt_limited[jnt.id]:
+                continue
+            lo, hi = model.jnt_range[jnt.id]
+            v = m.data[col].to_numpy()
+            bad = (v < lo - LIMIT_MARGIN) | (v > hi + LIMIT_MARGIN)
+            if bad.any():
+                x = float(v[np.argmax(bad)])
+                hint = " (degrees given as radians?)" if np.abs(np.deg2rad(v)).max() <= max(abs(lo), abs(hi)) + LIMIT_MARGIN else ""
+                raise MeasurementError(where, f"{int(bad.sum())} samples outside the joint limits of {jnt.name}, "
+                                       f"e.g. {x:.4g} rad{hint}", f"values in [{lo:.3f}, {hi:.3f}] rad", column=col)
 
 
 MODES: dict[str, type[Mode]] = {"replay": ReplayMode, "inverse_dynamics": InverseDynamicsMode}

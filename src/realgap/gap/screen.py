@@ -1,0 +1,169 @@
+"""Batched Levenberg-Marquardt refits of many candidate models at once.
+
+Every candidate of a diagnosis is a *fit*: a mask over the elements of one augmented spec (the
+spec's own parameters plus the candidate's; the other candidates stay at their nominal, i.e.
+off). All fits advance together: each iteration's trial steps of every fit are one batched
+rollout of the augmented simulator. The Jacobians start from one shared finite-difference
+Jacobian and are kept current by Broyden rank-one updates from every trial the fit evaluates
+(the trials are simulated anyway), so an iteration costs a few rollouts per fit, not 2p.
+Where a candidate moves far from where that Jacobian was taken (a stiff spring seen from
+stiffness 0), its own columns are re-differenced once, in one batch for all such fits.
+
+A fit may start from several points (e.g. a spring at 0 and at the linear estimate and beyond):
+the starts run one LM step each and the cheapest is kept.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+CHUNK = 48  # rollouts per simulate call: bounds the simulator's per-batch-size buffers
+PAD = 4  # batch sizes are padded to a multiple of this, so few buffer sizes are ever allocated
+
+
+def simulate(sim, X: np.ndarray, group: str) -> np.ndarray:
+    """The fitted group for each row of X, flattened: (B, T*C), in chunks of fixed sizes."""
+    X = np.atleast_2d(X)
+    out = []
+    for k in range(0, len(X), CHUNK):
+        part = X[k:k + CHUNK]
+        n = len(part)
+        pad = (-n) % PAD
+        if pad:
+            part = np.vstack([part, np.repeat(part[-1:], pad, 0)])
+        out.append(sim.simulate(part)[group][:n].reshape(n, -1))
+    return np.vstack(out)
+
+
+def jacobian_columns(sim, x: np.ndarray, cols: list[int], step: np.ndarray, group: str, lo, hi) -> np.ndarray:
+    """Central differences of the fitted signal at x for the elements `cols`: (T*C, len(cols))."""
+    X, h = _stencil(x, cols, step, lo, hi)
+    S = simulate(sim, X, group)
+    return ((S[0::2] - S[1::2]) / h[:, None]).T
+
+
+@dataclass
+class Fit:
+    """One model of the screen: which elements move, from where."""
+
+    name: str
+    mask: np.ndarray  # (P,) bool: the elements this fit moves
+    starts: list[np.ndarray]  # full (P,) vectors; elements outside the mask are the base point
+    refresh: np.ndarray | None = None  # (P,) bool: columns to re-difference if the fit moved far
+    # filled by the screen
+    x: np.ndarray | None = None
+    sim: np.ndarray | None = None
+    cost: float = np.inf
+    cov: np.ndarray | None = None  # Laplace covariance of the masked elements
+    start: int = 0
+    history: list[float] = field(default_factory=list)
+
+
+class Screen:
+    """Shared state of a batched fit: the simulator, target, prior and bounds in element space."""
+
+    def __init__(self, sim, group: str, target: np.ndarray, sigma: float, mu: np.ndarray, sd_prior: np.ndarray,
+                 lo: np.ndarray, hi: np.ndarray, step: np.ndarray):
+        self.sim, self.group, self.y, self.sigma = sim, group, target.reshape(-1), sigma
+        self.mu, self.sd, self.lo, self.hi, self.step = mu, sd_prior, lo, hi, step
+
+    def cost(self, s: np.ndarray, x: np.ndarray, mask: np.ndarray) -> float:
+        """MAP objective: squared misfit over the noise + the prior on the fit's own elements."""
+        return float(((s - self.y) ** 2).sum() / self.sigma**2 + (((x - self.mu) / self.sd)[mask] ** 2).sum())
+
+    def _step(self, J, s, x, mask, lam):
+        """The damped Gauss-Newton step of the masked elements, in physical units, clipped to bounds."""
+        idx = np.flatnonzero(mask)
+        Jw = J / self.sigma
+        H = Jw.T @ Jw + np.diag(1.0 / self.sd[idx] ** 2)
+        g = Jw.T @ ((s - self.y) / self.sigma) + (x[idx] - self.mu[idx]) / self.sd[idx] ** 2
+        new = x.copy()
+        new[idx] = np.clip(x[idx] - np.linalg.solve(H + lam * np.diag(np.diag(H)), g), self.lo[idx], self.hi[idx])
+        return new, H
+
+    def run(self, fits: list[Fit], J0: np.ndarray, iters: int = 5, lambdas=(0.1, 1.0, 10.0),
+            lam0: float = 1e-2) -> list[Fit]:
+        """Advance every fit `iters` LM iterations; one batched rollout per iteration."""
+        # 1. every start of every fit: its signal, then one LM step from it (two batched rollouts)
+        tracks = [(f, k, s) for f in fits for k, s in enumerate(f.starts)]
+        S0 = simulate(self.sim, np.array([s for _, _, s in tracks]), self.group)
+        steps = [self._step(J0[:, f.mask], S0[i], s, f.mask, lam0)[0] for i, (f, _, s) in enumerate(tracks)]
+        S1 = simulate(self.sim, np.array(steps), self.group)
+        for i, (f, k, s) in enumerate(tracks):
+            for x, sig in ((s, S0[i]), (steps[i], S1[i])):
+                c = self.cost(sig, x, f.mask)
+                if c < f.cost:
+                    f.x, f.sim, f.cost, f.start = x, sig, c, k
+        for f in fits:
+            f.history.append(f.cost)
+        # 2. re-difference the columns of fits that moved far from where J0 was taken
+        Js = {id(f): J0[:, f.mask].copy() for f in fits}
+        far = [f for f in fits if f.refresh is not None and f.refresh.any()
+               and np.any(np.abs(f.x - f.starts[0])[f.refresh] > self.sd[f.refresh] / 10.0)]
+        if far:
+            X, spans = [], []
+            for f in far:
+                cols = np.flatnonzero(f.refresh)
+                X.append(_stencil(f.x, cols, self.step, self.lo, self.hi))
+                spans.append(cols)
+            S = simulate(self.sim, np.vstack([x for x, _ in X]), self.group)
+            k = 0
+            for f, (_, h), cols in zip(far, X, spans):
+                D = ((S[k:k + 2 * len(cols):2] - S[k + 1:k + 2 * len(cols):2]) / h[:, None]).T
+                k += 2 * len(cols)
+                where = np.searchsorted(np.flatnonzero(f.mask), cols)
+                Js[id(f)][:, where] = D
+        # 3. LM iterations: all fits' trial steps in one rollout, Broyden updates from each trial
+        lam = {id(f): lam0 for f in fits}
+        active = list(fits)
+        for _ in range(iters):
+            if not active:
+                break
+            trials = [(f, self._step(Js[id(f)], f.sim, f.x, f.mask, lam[id(f)] * m)[0], lam[id(f)] * m)
+                      for f in active for m in lambdas]
+            S = simulate(self.sim, np.array([x for _, x, _ in trials]), self.group)
+            nxt = []
+            for f in active:
+                mine = [(S[i], x, lm) for i, (g, x, lm) in enumerate(trials) if g is f]
+                costs = [self.cost(s, x, f.mask) for s, x, _ in mine]
+                b = int(np.argmin(costs))
+                s, x, lm = mine[b]
+                _broyden(Js[id(f)], x[f.mask] - f.x[f.mask], s - f.sim, self.sd[f.mask])
+                if costs[b] < f.cost:
+                    improved = (f.cost - costs[b]) > 1e-4 * f.cost
+                    f.x, f.sim, f.cost = x, s, costs[b]
+                    lam[id(f)] = max(lm / 3.0, 1e-6)
+                    if improved:
+                        nxt.append(f)
+                else:
+                    lam[id(f)] = lm * 10.0
+                    if lam[id(f)] < 1e4:
+                        nxt.append(f)
+                f.history.append(f.cost)
+            active = nxt
+        for f in fits:
+            idx = np.flatnonzero(f.mask)
+            Jw = Js[id(f)] / self.sigma
+            f.cov = np.linalg.inv(Jw.T @ Jw + np.diag(1.0 / self.sd[idx] ** 2))
+        return fits
+
+
+def _stencil(x, cols, step, lo, hi):
+    X = np.repeat(x[None], 2 * len(cols), 0)
+    h = np.empty(len(cols))
+    for k, j in enumerate(cols):
+        up, dn = min(x[j] + step[j], hi[j]), max(x[j] - step[j], lo[j])
+        X[2 * k, j], X[2 * k + 1, j] = up, dn
+        h[k] = up - dn
+    return X, h
+
+
+def _broyden(J: np.ndarray, dx: np.ndarray, ds: np.ndarray, scale: np.ndarray) -> None:
+    """Rank-one secant update of J in place so that J dx = ds, in prior-scaled coordinates (so an
+    element in kg and one in N·m/rad are updated alike); skipped for a null step."""
+    z = dx / scale
+    n = float(z @ z)
+    if n > 0:
+        J += np.outer(ds - J @ dx, z / (n * scale))

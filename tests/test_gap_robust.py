@@ -1,0 +1,110 @@
+"""The gap loop, robust and honest (issue 17): a stiff spring found from either route, drift
+reported, residuals described in [0, 1], and the small things a user hits."""
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from realgap.cli import app
+from realgap.gap.describe import patterns
+from realgap.gap.drift import drifted
+from realgap.gap.reality import Reality, reality_spec
+from realgap.gap.report import shares
+from realgap.measurements import MeasurementError, write_measurements
+from realgap.sim.modes import comparison_mode
+from realgap.spec import add_effect, plain_spec, with_values
+
+runner = CliRunner()
+
+
+def _measure(demo, effects=(), trials=5, seed=1):
+    return Reality(with_values(reality_spec("plain"), list(effects)), seed=seed).measure(demo, n_trials=trials)
+
+
+@pytest.mark.slow
+def test_stiff_spring_leads_from_the_plain_and_from_the_identified_spec(demo_a):
+    """hinge_spring.stiffness=2.0: the plain spec's identification absorbs it into hinge damping;
+    diagnose from either spec ranks the spring first on refitted numbers and closes the gap."""
+    from realgap.gap.leastsq import map_fit
+    from realgap.gap.sensitivity import noise_floor
+    from realgap.gap.diagnose import diagnose
+    from realgap.sim.replay import Command, Replayer
+
+    m = _measure(demo_a, ["hinge_spring.stiffness=2.0"], seed=4)
+    plain = plain_spec("door")
+    rep = Replayer(plain, Command.from_measurements(m))
+    x, cov, _ = map_fit(rep, m.array("tau").mean(axis=0), noise_floor(m.array("tau")), iters=6)
+    rep.close()
+    # as `identify --out` writes it: the absorbed values with narrow sigmas
+    identified = plain.with_distribution(x, np.diag((0.05 * plain.std()) ** 2))
+    for spec in (plain, identified):
+        d = diagnose(spec, m)
+        top = d["ranking"][0]
+        assert top["effect"] == "hinge_spring", [(e["effect"], e["rmse_after"]) for e in d["ranking"][:4]]
+        assert top["method"] == "refit" and top["rmse_after"] <= 1.3 * d["noise_floor"]
+        assert d["verdict"] == "explained" and f"{top['rmse_after']:.4f}" in d["explanation"]
+        assert 1.5 <= top["fitted"]["hinge_spring.stiffness"] <= 2.5
+
+
+def test_drift_names_published_values_moved_far_and_ignores_an_effects_size():
+    spec = add_effect(add_effect(plain_spec("door"), "link_mass"), "payload")
+    el = {e.name: e for e in spec.free}
+    names = ["link_mass.mass[link1]", "link_mass.mass[link7]", "payload.mass", "hinge_damping.damping"]
+    x = np.array([3.60, 0.76, 2.0, 0.0])  # link 1 moved 7 spreads, link 7 not; hinge damping at 0
+    d = {e["element"]: e for e in drifted(spec, [el[n] for n in names], x)}
+    assert set(d) == {"link_mass.mass[link1]", "hinge_damping.damping"}
+    assert d["link_mass.mass[link1]"]["z"] < -3 and "below" in d["link_mass.mass[link1]"]["text"]
+    assert d["hinge_damping.damping"]["bound"] == "lower"
+
+
+def test_residual_patterns_are_fractions_and_name_the_right_shape():
+    t = np.linspace(0, 5, 2001)
+    q = np.column_stack([0.5 * np.sin(2 * np.pi * 0.4 * t), 0.3 * np.cos(2 * np.pi * 0.7 * t)])
+    dq = np.gradient(q, t, axis=0)
+    model = np.column_stack([np.sin(t), np.cos(t)]) * 5
+    rng = np.random.default_rng(0)
+    noise = 0.01 * rng.standard_normal(q.shape)
+    for resid, name in ((0.3 + noise, "constant offset"), (0.2 * np.sign(dq) + noise, "sign of velocity"),
+                        (0.1 * np.sin(40 * q) + noise, "periodic in position")):
+        m = patterns(resid, t, model, q, dq)
+        assert all(0.0 <= v <= 1.0 for v in m.values()), m
+        assert max(m, key=m.get) == name, m
+        assert m[name] > 0.8
+    # a constant is not "proportional to velocity"
+    assert patterns(0.3 + noise, t, model, q, dq)["velocity"] < 0.2
+
+
+def test_ranking_chart_shows_each_effects_own_share_and_ties():
+    ranking = [{"effect": "payload", "predicted_reduction": 0.99, "ties": ["link_mass"]},
+               {"effect": "link_mass", "predicted_reduction": 0.99, "ties": ["payload"]},
+               {"effect": "current_parameters", "predicted_reduction": 0.40, "ties": []},
+               {"effect": "sensor_bias", "predicted_reduction": 0.45, "ties": []}]
+    s = {n: (v, tie) for n, v, tie in shares(ranking)}
+    assert s["re-identification"] == (0.40, False)
+    assert s["payload"][0] == pytest.approx(0.59) and s["payload"][1] and s["link_mass"][1]
+    assert s["sensor_bias"] == (pytest.approx(0.05), False)
+
+
+def test_joint_positions_in_degrees_are_refused_with_file_and_column(demo_a):
+    m = _measure(demo_a, trials=2)
+    m.data["q4"] = np.rad2deg(m.data["q4"])
+    with pytest.raises(MeasurementError) as exc:
+        comparison_mode(m, where="deg.parquet")
+    msg = str(exc.value)
+    assert "deg.parquet" in msg and "column 'q4'" in msg and "joint limits" in msg and "degrees" in msg
+
+
+def test_compare_prints_the_noise_floor_and_report_takes_one_trial(demo_a, tmp_path):
+    two, one = tmp_path / "two.parquet", tmp_path / "one.parquet"
+    write_measurements(_measure(demo_a, trials=2), two)
+    write_measurements(_measure(demo_a, trials=1), one)
+    r = runner.invoke(app, ["compare", "--data", str(two)])
+    assert r.exit_code == 0, r.output
+    assert "noise floor 0.0" in r.output
+    r = runner.invoke(app, ["compare", "--data", str(one)])
+    assert r.exit_code == 0 and "noise floor unknown" in r.output, r.output
+    out = tmp_path / "r.html"
+    r = runner.invoke(app, ["report", "--data", str(one), "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    page = out.read_text()
+    assert "No diagnosis" in page and "at least 2 trials" in page and "id='overlay'" in page
