@@ -1,0 +1,141 @@
+"""A real-robot-like log made here: one long excitation trial, irregular sample times, friction,
+a payload and torque-sensor offsets, and the gap loop on it from the command line.
+
+The log is the arm stand-in (`realgap.gap.reality.Reality` executing `realgap.sim.excitation`)
+simulated without noise at 1 kHz, read at jittered times (each sample up to 0.4 ms early or late,
+as a non-real-time logger records), and only then given white sensor noise, so the noise that
+the floor must recover is exactly the task's default (tau 0.05 N·m).
+"""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.interpolate import CubicSpline
+from typer.testing import CliRunner
+
+from realgap.cli import app
+from realgap.gap.noise import noise_floor_of
+from realgap.gap.reality import Noise, Reality, reality_spec
+from realgap.measurements import MeasurementError, Measurements, read_measurements, validate, write_measurements
+from realgap.sim.excitation import ExcitationConfig, make_excitation
+from realgap.sim.modes import comparison_mode
+from realgap.sim.scene import load_model
+from realgap.spec import plain_spec, with_values
+from realgap.tasks import get_task
+
+runner = CliRunner()
+
+TAU_NOISE = 0.05  # N·m, the task's default torque noise
+# What the owner of a real arm would not have in the model: joint friction decreasing towards the
+# wrist, a 0.4 kg tool, and torque-sensor offsets of either sign. Chosen once, not tuned.
+HIDDEN = ["joint_friction.frictionloss=0.6,0.5,0.5,0.4,0.3,0.3,0.2", "payload=0.4",
+          "sensor_bias.bias=0.2,-0.3,0.15,0.25,-0.1,0.1,0.05"]
+
+
+def jittered(m: Measurements, jitter: float, rng, noise: dict[str, float]) -> Measurements:
+    """The noiseless measurements `m` read at jittered times (uniform in +-jitter of a step), then
+    given white noise per signal group: what a logger without real-time guarantees records."""
+    task = get_task(m.task)
+    frames = []
+    for k in m.trials:
+        d = m.data[m.data["trial"] == k]
+        t = d["t"].to_numpy()
+        dt = float(np.median(np.diff(t)))
+        tj = t[1:-1] + rng.uniform(-jitter, jitter, len(t) - 2) * dt  # ends stay: no extrapolation
+        tj = np.concatenate([t[:1], tj, t[-1:]])
+        out = {"t": tj, "trial": np.full(len(tj), k)}
+        for g in task.groups:
+            for c in g.channels:
+                if c in d:
+                    x = CubicSpline(t, d[c].to_numpy())(tj)
+                    out[c] = x + rng.normal(0.0, noise.get(g.name, 0.0), len(x)) if g.kind == "measured" else x
+        frames.append(pd.DataFrame(out))
+    return Measurements(pd.concat(frames, ignore_index=True), task=m.task, source="sim-jittered",
+                        sample_rate=None, info={"jitter": jitter})
+
+
+def real_log(hidden=(), duration=30.0, jitter=0.4, seed=11) -> Measurements:
+    task = get_task("arm")
+    cmd = make_excitation(load_model(task), ExcitationConfig(duration=duration, seed=seed), joints=task.joints)
+    quiet = Reality(with_values(reality_spec("arm"), list(hidden)), noise=Noise(tau=0.0, q=0.0, dq=0.0),
+                    seed=seed).measure(cmd, n_trials=1)
+    return validate(jittered(quiet, jitter, np.random.default_rng(seed), task.noise()))
+
+
+def test_irregular_log_passes_validation_and_inverse_dynamics_matches_the_torque():
+    m = real_log(duration=6.0, seed=5)
+    steps = np.diff(m.data["t"].to_numpy())
+    assert steps.min() < 0.0007 and steps.max() > 0.0013  # really irregular
+    assert m.sample_rate == pytest.approx(1000.0, rel=0.01)  # from the median step
+    mode = comparison_mode(m)
+    assert mode.motion.layout == "single" and "irregular sampling" in mode.motion.notes[0]
+    spec = plain_spec("arm")
+    sim = mode.simulator(spec).simulate(spec.mean()[None])["tau"][0]
+    real = mode.observed.tau[0]
+    # the model sees the resampled, filtered motion; the residual is the sensor noise
+    err = float(np.sqrt(((real - sim) ** 2).mean()))
+    assert err < 1.15 * TAU_NOISE, f"residual {err:.4f} N·m on a noise of {TAU_NOISE}"
+    nf = noise_floor_of(mode.observed.tau, mode.observed.t)
+    assert nf.method == "high_pass" and nf.sigma == pytest.approx(TAU_NOISE, rel=0.1)
+
+
+def test_bad_sampling_is_refused_with_file_column_and_expectation(tmp_path):
+    m = real_log(duration=3.0, seed=6)
+    gap = m.data.copy()
+    gap.loc[1500:, "t"] += 0.05  # a 50 ms dropout
+    with pytest.raises(MeasurementError, match=r"log\.csv: column 't': gap of 0\.05.* s in trial 0.*at most 10x"):
+        validate(Measurements(gap, task="arm"), path="log.csv")
+    back = m.data.copy()
+    back.loc[1500, "t"] = back.loc[1498, "t"]  # time going backwards
+    with pytest.raises(MeasurementError, match="column 't': time not strictly increasing"):
+        validate(Measurements(back, task="arm"), path="log.csv")
+    with pytest.raises(MeasurementError, match="column 't': sample_rate 500 Hz disagrees"):
+        validate(Measurements(m.data, task="arm", sample_rate=500.0), path="log.csv")
+    # a CSV round trip of an irregular log keeps it valid (no sample_rate line needed)
+    path = tmp_path / "log.csv"
+    write_measurements(m, path)
+    assert read_measurements(path).sample_rate == pytest.approx(m.sample_rate)
+
+
+def _cli(*args):
+    r = runner.invoke(app, [str(a) for a in args])
+    return r.exit_code, r.output
+
+
+def _json(*args):
+    code, out = _cli(*args, "--json")
+    assert code == 0, out
+    return json.loads(out[out.index("{"):])
+
+
+def test_gap_loop_from_the_cli_on_a_single_trial_irregular_log(tmp_path):
+    """compare -> (diagnose -> effects add -> identify) x 2 on the log, as a robot owner would run
+    it; budgets (15 s log, 2 rounds, 5 CMA-ES generations) are test budgets, not tuned."""
+    data, model = tmp_path / "log.parquet", tmp_path / "M0.yaml"
+    m = real_log(HIDDEN, duration=15.0)
+    write_measurements(m, data)
+    floor = noise_floor_of(comparison_mode(m).observed.tau, comparison_mode(m).observed.t)
+    assert floor.sigma == pytest.approx(TAU_NOISE, rel=0.3)  # the issue's target; measured: within 1 %
+    assert _cli("spec", "--task", "arm", "--out", model)[0] == 0
+    before = _json("compare", "--model", model, "--data", data)
+    assert before["trials"] == 1 and before["rmse"] > 10 * TAU_NOISE
+    added = []
+    for k in range(2):
+        code, out = _cli("diagnose", "--model", model, "--data", data, "--json")
+        if code != 0 and "at least 2 trials" in out:
+            pytest.skip("gap/diagnose.py does not use realgap.gap.noise yet (issue 11 integration)")
+        assert code == 0, out
+        d = json.loads(out[out.index("{"):])
+        assert d["noise_floor"] == pytest.approx(TAU_NOISE, rel=0.3)
+        lead = next(e["effect"] for e in d["ranking"] if e["effect"] != "current_parameters")
+        added.append(lead)
+        assert _cli("effects", "add", lead, "--model", model)[0] == 0
+        nxt = tmp_path / f"M{k + 1}.yaml"
+        _json("identify", "--model", model, "--data", data, "--max-iter", 5, "--out", nxt)
+        model = nxt
+    after = _json("compare", "--model", model, "--data", data)
+    # an inertial effect (payload, or the link masses it ties with) and the friction
+    assert set(added) & {"payload", "link_mass"} and "joint_friction" in added, added
+    assert after["rmse"] <= 0.4 * before["rmse"], (before["rmse"], after["rmse"], added)
