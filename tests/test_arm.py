@@ -174,5 +174,20 @@ def test_arm_compare_json_has_the_door_shape(excitation, demo_a):
         return [shape(obj[0], depth)] if isinstance(obj, list) and obj else type(obj).__name__
 
     a, b = compare(plain_spec("arm"), arm), compare(plain_spec("door"), door)
+    assert a.pop("effects") == [] and b.pop("effects")  # lists of the specs' effects: the arm's plain spec has none
     assert shape(a) == shape(b)
     assert a["mode"] == "inverse_dynamics" and b["mode"] == "replay"
+
+
+def test_a_channel_that_got_worse_is_flagged(excitation):
+    m = _measure(excitation, ["sensor_bias=0.3"], trials=2)
+    before = compare(plain_spec("arm"), m)
+    # the bias found on every joint but the third, where it is set the wrong way
+    after = compare(with_values(plain_spec("arm"), ["sensor_bias.bias=0.3,0.3,-0.2,0.3,0.3,0.3,0.3"]), m,
+                    previous=before)
+    assert after["rmse"] < before["rmse"]
+    assert [w["channel"] for w in after["worse_channels"]] == ["tau3"]
+    w = after["worse_channels"][0]
+    assert w["rise"] > 0.5 and "sensor_bias" in w["reason"] and "traded" in w["reason"]
+    assert after["per_channel_change"]["tau1"]["change"] < -0.5
+    assert compare(plain_spec("arm"), m, previous=before)["worse_channels"] == []

@@ -63,8 +63,38 @@ def context_signals(mode) -> dict[str, tuple[str, np.ndarray]]:
     return out
 
 
-def compare(spec: ModelSpec, measurements, nthread: int | None = None) -> dict:
-    """Error of the spec's mean model against every trial, and where it lies."""
+WORSE = 0.05  # a channel whose RMSE rose by more than this share against the previous revision is flagged
+
+
+def channel_changes(previous: dict, current: dict) -> tuple[dict, list[dict]]:
+    """Per-channel RMSE before (a previous compare result) and after, and the channels that got
+    worse by more than WORSE, with the likely reason: a total-error fit is free to trade error
+    between channels, and an effect that does not act on a channel cannot lower it."""
+    before, after = previous.get("rmse_per_channel", {}), current["rmse_per_channel"]
+    change = {c: {"before": before[c], "after": a, "change": a / before[c] - 1.0 if before[c] > 0 else 0.0}
+              for c, a in after.items() if c in before}
+    added = sorted(set(current.get("effects", [])) - set(previous.get("effects", [])))
+    total_fell = current["rmse"] < previous.get("rmse", np.inf)
+    worse = []
+    for c, v in change.items():
+        if v["change"] > WORSE:
+            if added and total_fell:
+                why = (f"fitting {', '.join(added)} to the total error moved error onto {c} (a parameter traded "
+                       f"between channels, e.g. a load taken off one joint's model and put on another); check "
+                       f"the fitted parameters that act on {c}")
+            elif added:
+                why = f"{', '.join(added)} did not help: the added effect may not reach {c}, or its fit is off"
+            else:
+                why = f"re-identification moved parameters that {c} shares with other channels"
+            worse.append({"channel": c, "before": v["before"], "after": v["after"], "rise": v["change"],
+                          "reason": why})
+    return change, worse
+
+
+def compare(spec: ModelSpec, measurements, nthread: int | None = None, previous: dict | None = None) -> dict:
+    """Error of the spec's mean model against every trial, and where it lies; with `previous` (an
+    earlier revision's compare result on the same data), the per-channel change and the channels
+    that got worse."""
     mode = comparison_mode(measurements)
     sim = mode.mean_signal(spec, nthread=nthread)
     obs = mode.observed
@@ -85,7 +115,7 @@ def compare(spec: ModelSpec, measurements, nthread: int | None = None) -> dict:
     for label, (_, sig) in context.items():
         for j in range(C):
             corr[names[j]][label] = _corr(resid[:, j], sig)
-    return {
+    out = {
         "rmse": float(np.sqrt((err**2).mean())),
         "rmse_per_channel": {names[j]: float(v) for j, v in enumerate(per)},
         "nrmse_per_channel": {names[j]: float(v / s) if s > 0 else float("nan") for j, (v, s) in enumerate(zip(per, scale))},
@@ -95,4 +125,9 @@ def compare(spec: ModelSpec, measurements, nthread: int | None = None) -> dict:
         "mode": mode.name,
         "trials": int(real.shape[0]),
         "samples": int(real.shape[1]),
+        "effects": sorted(spec.effects),
+        "notes": list(getattr(getattr(mode, "motion", None), "notes", [])),  # e.g. resampling of an irregular log
     }
+    if previous is not None:
+        out["per_channel_change"], out["worse_channels"] = channel_changes(previous, out)
+    return out
