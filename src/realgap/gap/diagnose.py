@@ -85,7 +85,8 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
         scr = Screen(rep, mode.fit, y.mean(axis=0), floor, mu, sd * np.where(smooth, PRIOR_SCALE, 1.0), lo, hi, 0.5 * sd)
         err = lambda s: float(((y.reshape(N, -1) - s[None]) ** 2).mean())  # noqa: E731  per-trial MSE
         s0 = simulate(rep, mu[None], mode.fit)[0]
-        mse = err(s0)
+        # the error of the spec as given (the augmented spec's candidates at nominal are not all off)
+        mse = err(mode.mean_signal(spec, nthread=nthread).reshape(-1))
         rmse = float(np.sqrt(mse))
         # 1. re-identify the own parameters (from the spec, and from the catalogue's values if they differ)
         own_idx = list(np.flatnonzero(own))
