@@ -1,0 +1,88 @@
+"""The gap loop from the command line on the real-robot-like log of tests/test_reallog.py.
+
+One 30 s excitation trial at jittered sample times (1 kHz nominal, +-0.4 ms), hidden joint
+friction, a 0.4 kg payload and torque-sensor offsets, default sensor noise (tau 0.05 N·m).
+Runs compare, then up to `--rounds` times diagnose -> effects add (the leading effect) ->
+identify, and prints/writes the RMSE per revision, the estimated noise floor against the true
+noise, the channels flagged as worse, and the wall time of each command.
+
+    python benchmarks/reallog.py [--duration 30] [--rounds 3] [--max-iter 10]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("REALGAP_MLFLOW", "0")
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+from typer.testing import CliRunner  # noqa: E402
+
+from realgap.cli import app  # noqa: E402
+from realgap.gap.compare import compare  # noqa: E402
+from realgap.measurements import read_measurements, write_measurements  # noqa: E402
+from realgap.spec import ModelSpec  # noqa: E402
+from test_reallog import HIDDEN, TAU_NOISE, real_log  # noqa: E402
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--duration", type=float, default=30.0)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--max-iter", type=int, default=10)
+    ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "reallog.json"))
+    a = ap.parse_args()
+    runner, times = CliRunner(), {}
+
+    def run(*args):
+        t0 = time.perf_counter()
+        r = runner.invoke(app, [str(x) for x in args])
+        times.setdefault(args[0], []).append(round(time.perf_counter() - t0, 2))
+        if r.exit_code:
+            raise SystemExit(f"{args[0]} failed: {r.output}")
+        return json.loads(r.output[r.output.index("{"):]) if "--json" in args else r.output
+
+    with tempfile.TemporaryDirectory() as d:
+        d = Path(d)
+        data, model = d / "log.parquet", d / "M0.yaml"
+        write_measurements(real_log(HIDDEN, duration=a.duration), data)
+        m = read_measurements(data)
+        run("spec", "--task", "arm", "--out", model)
+        c = run("compare", "--model", model, "--data", data, "--json")
+        revs = [{"effects": [], "rmse": c["rmse"], "per_channel": c["rmse_per_channel"]}]
+        prev, floor = c, None
+        for k in range(a.rounds):
+            dg = run("diagnose", "--model", model, "--data", data, "--json")
+            floor = dg.get("noise", {"sigma": dg["noise_floor"]})
+            if dg["verdict"] == "noise":
+                break
+            lead = next(e["effect"] for e in dg["ranking"] if e["effect"] != "current_parameters")
+            run("effects", "add", lead, "--model", model)
+            nxt = d / f"M{k + 1}.yaml"
+            run("identify", "--model", model, "--data", data, "--max-iter", a.max_iter, "--out", nxt, "--json")
+            model = nxt
+            cur = compare(ModelSpec.load(model), m, previous=prev)
+            revs.append({"added": lead, "rmse": cur["rmse"], "per_channel": cur["rmse_per_channel"],
+                         "worse_channels": cur["worse_channels"], "verdict_before": dg["verdict"]})
+            prev = cur
+    res = {"duration_s": a.duration, "hidden": HIDDEN, "true_noise": TAU_NOISE, "noise_floor": floor,
+           "rmse_before": revs[0]["rmse"], "rmse_after": revs[-1]["rmse"],
+           "reduction": 1 - revs[-1]["rmse"] / revs[0]["rmse"],
+           "after_over_floor": revs[-1]["rmse"] / floor["sigma"] if floor else None,
+           "revisions": revs, "wall_s": times}
+    Path(a.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(a.out).write_text(json.dumps(res, indent=1))
+    print(json.dumps({k: v for k, v in res.items() if k != "revisions"}, indent=1))
+    for r in revs:
+        print(f"{r.get('added', 'plain'):15s} rmse {r['rmse']:.4f}  worse: "
+              f"{[(w['channel'], round(w['rise'], 2)) for w in r.get('worse_channels', [])]}")
+
+
+if __name__ == "__main__":
+    main()
