@@ -46,6 +46,19 @@ def test_sparse_steps_and_gaps_do_not_inflate_the_estimate():
     assert nf.sigma == pytest.approx(0.05, rel=0.1)
 
 
+def test_coloured_noise_is_reported_as_not_white():
+    rng = np.random.default_rng(3)
+    t = np.arange(4000) * 0.005
+    clean = _band_limited(t, rng)
+    white = rng.normal(0, 0.05, clean.shape)
+    assert not noise_floor_of((clean + white)[None], t).notes
+    coloured = white.copy()
+    for k in range(1, len(t)):  # AR(1): a sensor with its own low-pass
+        coloured[k] = 0.8 * coloured[k - 1] + 0.6 * white[k]
+    nf = noise_floor_of((clean + coloured)[None], t)
+    assert nf.sigma < 0.8 * coloured.std() and "not look white" in nf.notes[0]
+
+
 def test_no_noise_gives_a_floor_far_below_the_signal():
     t = np.arange(2000) * 0.005
     nf = noise_floor_of(_band_limited(t, np.random.default_rng(1))[None], t)

@@ -30,6 +30,7 @@ from realgap.gap.sensitivity import noise_floor as spread  # the repeated-trial 
 MAX_SPAN = 6.0  # a prediction's 5 samples may span at most this many median steps (else a gap: skipped)
 CLIP = 5.0  # |e| beyond this many robust sigmas is an event, not noise
 BLOCKS = 8  # contiguous blocks for the standard error of the high-pass estimate
+WHITE_TOL = 1.25  # estimates at full and half rate further apart than this: the noise is not white
 
 
 @dataclass(frozen=True)
@@ -120,4 +121,13 @@ def noise_floor_of(y: np.ndarray, t: np.ndarray, repeated: bool = True) -> Noise
     notes = []
     if not np.isfinite(hp_sigma):
         notes.append(f"too few evenly spaced samples ({n}) for a high-pass noise estimate")
+    else:
+        # white noise reads the same at half the rate; filtered (coloured) sensor noise reads
+        # larger, and then the floor above is an underestimate of what a comparison sees
+        half = [high_pass(y[i, ::2], t[::2])[0] for i in range(N)]
+        half = [h**2 for h in half if np.all(np.isfinite(h))]
+        ratio = float(np.sqrt(np.mean(half)) / hp_sigma) if half and hp_sigma > 0 else 1.0
+        if not 1 / WHITE_TOL <= ratio <= WHITE_TOL:
+            notes.append(f"the noise does not look white: read at half the sample rate it is {ratio:.2f}x as large "
+                         "(a filtered sensor, or signal above the noise); treat the floor as approximate")
     return NoiseFloor(hp_sigma, "high_pass", hp_rel, tuple(hp.tolist()), n, notes=notes)
