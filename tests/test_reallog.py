@@ -112,9 +112,9 @@ def _json(*args):
 
 def test_gap_loop_from_the_cli_on_a_single_trial_irregular_log(tmp_path):
     """compare -> (diagnose -> effects add -> identify) x 2 on the log, as a robot owner would run
-    it; budgets (15 s log, 2 rounds, 5 CMA-ES generations) are test budgets, not tuned."""
+    it; budgets (10 s log, 2 rounds, 5 CMA-ES generations) are test budgets, not tuned."""
     data, model = tmp_path / "log.parquet", tmp_path / "M0.yaml"
-    m = real_log(HIDDEN, duration=15.0)
+    m = real_log(HIDDEN, duration=10.0)
     write_measurements(m, data)
     floor = noise_floor_of(comparison_mode(m).observed.tau, comparison_mode(m).observed.t)
     assert floor.sigma == pytest.approx(TAU_NOISE, rel=0.3)  # the issue's target; measured: within 1 %
