@@ -12,7 +12,8 @@ stages:
     cmd: python stages/droid_demo.py
     deps:
       - stages/droid_demo.py
-      - src/realgap/droid/pipeline.py
+      - src/realgap/droid/collect.py
+      - src/realgap/droid/datasets.py
       - src/realgap/sim
       - src/realgap/tasks
     params:
@@ -23,7 +24,8 @@ stages:
     cmd: python stages/droid_measure.py
     deps:
       - stages/droid_measure.py
-      - src/realgap/droid/pipeline.py
+      - src/realgap/droid/collect.py
+      - src/realgap/droid/datasets.py
       - src/realgap/gap/reality.py
       - src/realgap/measurements
       - src/realgap/sim
@@ -43,9 +45,8 @@ stages:
     cmd: python stages/droid_identify.py
     deps:
       - stages/droid_identify.py
-      - src/realgap/droid/pipeline.py
-      - src/realgap/droid/figures.py      # Fig. 5.5c's cost trace, logged per dataset
-      - src/realgap/droid/plotting.py
+      - src/realgap/droid/identification.py
+      - src/realgap/droid/datasets.py
       - src/realgap/gap
       - src/realgap/measurements
       - src/realgap/effects
@@ -69,7 +70,8 @@ stages:
     cmd: python stages/droid_evaluate.py
     deps:
       - stages/droid_evaluate.py
-      - src/realgap/droid/pipeline.py
+      - src/realgap/droid/evaluation.py
+      - src/realgap/droid/datasets.py
       - src/realgap/droid/figures.py
       - src/realgap/droid/plotting.py
       - src/realgap/droid/tables.py

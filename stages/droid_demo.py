@@ -2,7 +2,7 @@
 
 from _common import folder, params
 
-from realgap.droid.pipeline import stage_demo
+from realgap.droid.collect import stage_demo
 
 if __name__ == "__main__":
     stage_demo(params("droid-demo"), folder("data", "droid", "demo"))

@@ -2,7 +2,7 @@
 
 from _common import ROOT, folder, params
 
-from realgap.droid.pipeline import stage_evaluate
+from realgap.droid.evaluation import stage_evaluate
 
 if __name__ == "__main__":
     stage_evaluate(params("droid-evaluate"), ROOT / "data/droid/measurements", ROOT / "models/droid",

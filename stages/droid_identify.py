@@ -2,7 +2,7 @@
 
 from _common import ROOT, folder, params
 
-from realgap.droid.pipeline import stage_identify
+from realgap.droid.identification import stage_identify
 
 if __name__ == "__main__":
     stage_identify(params("droid-identify"), ROOT / "data/droid/measurements", folder("models", "droid"),

@@ -2,7 +2,7 @@
 
 from _common import ROOT, folder, params
 
-from realgap.droid.pipeline import stage_measure
+from realgap.droid.collect import stage_measure
 
 if __name__ == "__main__":
     stage_measure(params("droid-measure"), ROOT / "data/droid/demo", folder("data", "droid", "measurements"))

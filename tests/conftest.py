@@ -31,7 +31,13 @@ def committed_params() -> dict:
     return yaml.safe_load(text)
 
 
+@pytest.fixture(scope="session")
+def fresh_droid_params():
+    """A function giving a fresh copy of the committed droid section (for fixtures of any scope)."""
+    return lambda: committed_params()["droid"]
+
+
 @pytest.fixture
-def droid_params():
+def droid_params(fresh_droid_params):
     """A fresh copy of the droid section for each test: tests may edit it freely."""
-    return committed_params()["droid"]
+    return fresh_droid_params()

@@ -10,8 +10,8 @@ from realgap.droid import pipeline
 
 
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory, droid_params):
-    p = copy.deepcopy(droid_params)
+def tiny(tmp_path_factory, fresh_droid_params):
+    p = fresh_droid_params()
     p["measure"].update(n_trials=3, variants=["door", "door_2spring"])
     p["identify"].update(popsize=10, elite=3, max_iter=6, warm_iters=3, min_iter=2)
     return p, tmp_path_factory.mktemp("droid")

@@ -5,7 +5,6 @@ import json
 import gymnasium as gym
 import numpy as np
 import pytest
-import yaml
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from realgap.rl.door import DoorOpenEnv
@@ -14,17 +13,9 @@ from realgap.rl.randomisation import DomainRandomization
 from realgap.gap.reality import reality_spec
 from realgap.spec import ModelSpec
 
-ROOT = __import__("pathlib").Path(__file__).resolve().parent.parent
-
-
 @pytest.fixture(scope="module")
-def droid_params():
-    return yaml.safe_load((ROOT / "params.yaml").read_text())["droid"]
-
-
-@pytest.fixture(scope="module")
-def init_spec(droid_params):
-    return ModelSpec.from_dict(droid_params["model"], source="params.yaml:droid.model")
+def init_spec(fresh_droid_params):
+    return ModelSpec.from_dict(fresh_droid_params()["model"], source="params.yaml:droid.model")
 
 
 def test_registered_env_steps_with_thesis_spaces(init_spec):

@@ -7,7 +7,6 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import pytest
-import yaml
 from stable_baselines3.common.env_checker import check_env
 
 from realgap.rl import algorithms, envs
@@ -20,8 +19,8 @@ NOISE = {"q": 1e-4, "dq": 2e-3, "tau": 0.05, "knob_offset": 0.002}
 
 
 @pytest.fixture(scope="module")
-def init_spec():
-    p = yaml.safe_load((ROOT / "params.yaml").read_text())["droid"]
+def init_spec(fresh_droid_params):
+    p = fresh_droid_params()
     return ModelSpec.from_dict(p["model"], source="params.yaml:droid.model")
 
 

@@ -1,7 +1,6 @@
 """Every droid stage function, run the way its DVC stage runs it: with a params view of exactly
 the keys dvc.yaml declares for it (tiny budgets). A stage that reads an undeclared key fails here."""
 
-import copy
 import re
 
 import pytest
@@ -21,8 +20,9 @@ def _stages() -> dict:
 
 
 def _tiny() -> dict:
-    full = yaml.safe_load((ROOT / "params.yaml").read_text())
-    p = copy.deepcopy(full)
+    from conftest import committed_params  # the committed params: a user's `effects add` must not change tests
+
+    p = committed_params()
     d = p["droid"]
     d["measure"].update(n_trials=2, variants=["door"])
     d["identify"].update(popsize=8, elite=3, max_iter=2, min_iter=1, warm_iters=2)
@@ -65,15 +65,17 @@ def test_every_droid_stage_reads_only_what_it_declares(tmp_path, monkeypatch):
     assert set(STAGES) <= set(top["tags.stage"])
     # the inputs each run read, hashed at its start: code deps and declared params
     demo = top[top["tags.stage"] == "droid-demo"].iloc[0]
-    assert demo["tags.dvc.param:droid.demo"] and demo["tags.dvc.dep:src/realgap/droid/pipeline.py"] != "missing"
+    assert demo["tags.dvc.param:droid.demo"] and demo["tags.dvc.dep:src/realgap/droid/collect.py"] != "missing"
     assert demo["tags.dvc_inputs_md5"] != "none"
 
 
 def test_every_stage_script_builds_the_view_of_its_own_stage():
     stages = _stages()
     for name, st in stages.items():
-        script = ROOT / st["cmd"].split()[-1]
-        assert f'params("{name}")' in script.read_text(), f"{script}: expected params({name!r})"
+        cmd = st["cmd"] if "cmd" in st else st["do"]["cmd"]  # foreach/matrix stages: their template
+        script = ROOT / next(w for w in cmd.split() if w.endswith(".py"))
+        own = f'params("{name}")' if "cmd" in st else f'params("{name}'
+        assert own in script.read_text(), f"{script}: expected params({name!r})"
 
 
 def test_declared_keys_exist_in_params_yaml():

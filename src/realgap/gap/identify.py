@@ -16,7 +16,7 @@ from tqdm.auto import tqdm
 
 from realgap.gap.cost import droid_cost, grasp_phase
 from realgap.gap.leastsq import map_fit, trusted_elements
-from realgap.gap.sensitivity import noise_floor
+from realgap.gap.noise import noise_floor_of
 from realgap.spec import ModelSpec
 from realgap.sim.modes import comparison_mode
 
@@ -52,13 +52,15 @@ class IdentifyConfig:
             raise ValueError("identify.warm_starts must list at least one start (0 = mu_init)")
 
     @classmethod
-    def from_params(cls, section: dict, where: str = "params.yaml:droid", **override) -> "IdentifyConfig":
-        """From a params section holding `identify` (these fields) and `seed`, as the droid-identify
-        stage reads it; unknown fields are refused by name. `override` wins (e.g. CLI flags)."""
-        fields = dict(section.get("identify") or {})
+    def from_params(cls, section, where: str = "droid", source: str = "params.yaml", **override) -> "IdentifyConfig":
+        """From a params section `where` of file `source` holding `identify` (these fields) and `seed`,
+        as the droid-identify stage reads it; unknown fields are refused by name. `override` wins
+        (e.g. CLI flags)."""
+        fields = dict(section["identify"]) if "identify" in section else {}
         unknown = sorted(set(fields) - set(cls.__dataclass_fields__) - {"seed"})
         if unknown:
-            raise ValueError(f"{where}: field 'identify.{unknown[0]}': unknown; expected one of "
+            prefix = f"{where}.identify" if where else "identify"
+            raise ValueError(f"{source}: field '{prefix}.{unknown[0]}': unknown; expected one of "
                              f"{', '.join(k for k in cls.__dataclass_fields__ if k != 'seed')}")
         if "seed" in section:
             fields["seed"] = section["seed"]
@@ -114,6 +116,7 @@ class DroidObjective:
         self.replayer = mode.simulator(spec, nthread=cfg.nthread)
         self.fit = mode.fit
         self.tau_real = mode.observed.y  # the fitted group (joint torques for the droid tasks)
+        self.t = mode.observed.t
         # Eq. 5.1's grasp-loss term, for tasks that grasp
         self.phase = (grasp_phase(mode.command.gripper_cmd) if "grip_penalty" in mode.task.cost_terms
                       else np.zeros(self.tau_real.shape[1], bool))
@@ -143,7 +146,8 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
     t0 = time.perf_counter()
     try:
         cost_init = float(obj(spec.sample(rng, cfg.popsize))[0].mean())
-        floor = noise_floor(obj.tau_real)
+        # repeated trials: their spread; one trial (a real robot's log): the signal's own high-pass part
+        floor = noise_floor_of(obj.tau_real, obj.t).sigma
         # CMA-ES coordinates: z = (phi - centre) / scale. Without a warm start, centre and scale
         # are mu_init and sigma_init (the thesis's Phi_init). With one, the centre is the
         # least-squares estimate and each parameter's scale shrinks to 3 Laplace sigmas where the
