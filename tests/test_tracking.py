@@ -61,3 +61,31 @@ def test_stage_run_tags_inputs_hashed_at_its_start(tmp_path, monkeypatch):
     assert run["tags.dvc.dep:code.py"] == expected["dep:code.py"] == hashlib.md5(b"x = 1\n").hexdigest()
     assert run["tags.dvc_inputs_md5"] == tracking.inputs_digest(expected)
     assert run["params.a.b"] == "1"
+
+
+def _spec():
+    from realgap.spec import plain_spec
+
+    return plain_spec("door")
+
+
+def test_revisions_are_spooled_then_written_once_in_order(tmp_path, monkeypatch):
+    """Commands spool their revision and return; history writes what is pending before reading,
+    a claim left by a dead process is taken over, and nothing is written twice."""
+    from realgap import tracking
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "params.yaml").write_text("{}\n")  # a project root of its own
+    monkeypatch.setenv("REALGAP_MLFLOW", "1")
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{tmp_path / 'm.db'}")
+    tracking.log_revision(_spec(), "a.parquet", 0.5, "compare", background=False)
+    tracking.log_revision(_spec(), "a.parquet", 0.3, "identify", {"cost_final": 0.1})  # a detached writer
+    spool = tracking._spool()
+    stale = spool / "1-1.json.claimed-999999999"  # a claim whose process is gone
+    stale.write_text(json.dumps({"time_ms": 2, "command": "diagnose", "model": "x", "data": "d", "effects": "",
+                                 "git_commit": "c", "spec": {}, "metrics": {"rmse": 0.2}}))
+    revs = tracking.revisions()
+    assert sorted(r["rmse"] for r in revs) == [0.2, 0.3, 0.5]
+    assert [r["command"] for r in revs][0] == "diagnose"  # timed when the command ran
+    assert not list(spool.iterdir())
+    assert len(tracking.revisions()) == 3

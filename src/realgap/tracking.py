@@ -183,35 +183,118 @@ def _flatten(d: dict, prefix: str = "") -> dict:
 GAP_EXPERIMENT = "gap-loop"
 
 
-def log_revision(spec, data: str, rmse: float, command: str, extra: dict | None = None) -> None:
+def log_revision(spec, data: str, rmse: float, command: str, extra: dict | None = None,
+                 background: bool = True) -> None:
     """One MLflow run per model revision seen by compare/diagnose/identify: its effects and error.
 
-    Written with the client API in one batch (run, tags, metrics, the spec): a command pays the
-    MLflow import and store start-up once and no per-metric round trips.
+    Importing MLflow and opening its store costs about 2 s, more than many commands themselves, so
+    the command only spools the record (a small JSON file) and a detached process writes it;
+    `revisions()` (`realgap history`) writes whatever is still spooled before it reads.
     """
     if not enabled():
         return
-    from mlflow.entities import Metric, RunTag
+    import time
+
+    from realgap.io import atomic_write_json
+
+    record = {"time_ms": int(time.time() * 1000), "command": command, "model": spec.source, "data": str(data),
+              "effects": ",".join(sorted(spec.effects)), "git_commit": git_commit(), "spec": spec.to_dict(),
+              "metrics": {"rmse": float(rmse), **{k: float(v) for k, v in (extra or {}).items()}}}
+    spool = _spool()
+    atomic_write_json(spool / f"{time.time_ns()}-{os.getpid()}.json", record)
+    if not background:
+        flush_pending()
+        return
+    import subprocess
+    import sys
+
+    subprocess.Popen([sys.executable, "-c", "from realgap.tracking import flush_pending; flush_pending()"],
+                     env={**os.environ, "MLFLOW_TRACKING_URI": tracking_uri()}, stdin=subprocess.DEVNULL,
+                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+
+
+def _spool() -> Path:
+    """Where records wait for the store: one folder per tracking URI, beside the project."""
+    key = hashlib.md5(tracking_uri().encode()).hexdigest()[:12]
+    d = project_root() / ".realgap" / "pending" / key
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def flush_pending(wait: float = 60.0) -> int:
+    """Write every spooled revision to the MLflow store; return how many this call wrote.
+
+    A record is claimed by renaming it (atomic), so concurrent flushers never write one twice;
+    a claim whose process died is taken over. Waits (up to `wait` s) for other live claims, so
+    that a reader afterwards sees every revision recorded before it.
+    """
+    import time
+
+    spool = _spool()
+    written = 0
+    deadline = time.monotonic() + wait
+    client = exp_id = None
+    while True:
+        for f in sorted(spool.glob("*.json")) + sorted(spool.glob("*.claimed-*")):
+            if ".claimed-" in f.name:
+                if _alive(int(f.name.rsplit("-", 1)[1])):
+                    continue
+                base = f.name.split(".claimed-")[0]
+            else:
+                base = f.name
+            mine = spool / f"{base}.claimed-{os.getpid()}"
+            try:
+                os.rename(f, mine)
+            except OSError:
+                continue  # another flusher took it
+            if client is None:
+                client, exp_id = _revision_store()
+            _write_revision(client, exp_id, json.loads(mine.read_text()))
+            mine.unlink()
+            written += 1
+        others = [f for f in spool.glob("*.claimed-*") if _alive(int(f.name.rsplit("-", 1)[1]))]
+        if not others or time.monotonic() > deadline:
+            return written
+        time.sleep(0.1)
+
+
+def _revision_store():
     from mlflow.tracking import MlflowClient
-    from mlflow.utils.time import get_current_time_millis
 
     client = MlflowClient(tracking_uri())
     exp = client.get_experiment_by_name(GAP_EXPERIMENT)
-    exp_id = exp.experiment_id if exp is not None else client.create_experiment(GAP_EXPERIMENT)
-    tags = {"pipeline": "gap", "stage": command, "git_commit": git_commit(), "model": spec.source,
-            "data": str(data), "effects": ",".join(sorted(spec.effects))}
-    run = client.create_run(exp_id, run_name=f"{command}:{spec.source}")
-    now = get_current_time_millis()
-    metrics = {"rmse": float(rmse), **{k: float(v) for k, v in (extra or {}).items()}}
-    client.log_batch(run.info.run_id, metrics=[Metric(k, v, now, 0) for k, v in metrics.items()],
+    return client, exp.experiment_id if exp is not None else client.create_experiment(GAP_EXPERIMENT)
+
+
+def _write_revision(client, exp_id: str, rec: dict) -> None:
+    """One run, its tags and metrics in one batch, the spec as an artefact; timed when the command ran."""
+    from mlflow.entities import Metric, RunTag
+
+    tags = {"pipeline": "gap", "stage": rec["command"], "git_commit": rec["git_commit"], "model": rec["model"],
+            "data": rec["data"], "effects": rec["effects"]}
+    run = client.create_run(exp_id, start_time=rec["time_ms"], run_name=f"{rec['command']}:{rec['model']}")
+    t = rec["time_ms"]
+    client.log_batch(run.info.run_id, metrics=[Metric(k, v, t, 0) for k, v in rec["metrics"].items()],
                      tags=[RunTag(k, str(v)) for k, v in tags.items()])
-    client.log_dict(run.info.run_id, spec.to_dict(), "model_spec.yaml")
-    client.set_terminated(run.info.run_id)
+    client.log_dict(run.info.run_id, rec["spec"], "model_spec.yaml")
+    client.set_terminated(run.info.run_id, end_time=t)
 
 
 def revisions(model: str | None = None) -> list[dict]:
     """Model revisions in time order: when, command, effects, rmse (optionally for one model)."""
     import mlflow
+
+    flush_pending()  # what commands spooled and the background writer has not stored yet
 
     mlflow.set_tracking_uri(tracking_uri())
     exp = mlflow.get_experiment_by_name(GAP_EXPERIMENT)
