@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from realgap.io import atomic_write_text
 from realgap.rl import algorithms, evaluate as rl_evaluate
 from realgap.rl.algorithms import PPOConfig  # noqa: F401  (params.yaml droid.policy.ppo)
 from realgap.rl.door import DoorEnvConfig
@@ -53,7 +54,7 @@ def train(job: TrainJob, progress: bool = False) -> dict:
               "angle_mean": c["max_angle_deg_mean"], "wall_s": c["wall_s"]} for c in curve]
     result = {"name": job.name, "train_s": wall, "timesteps": int(model.num_timesteps), "curve": curve,
               "seed": job.seed, "env": env_cfg.as_dict(), "ppo": asdict(cfg)}
-    Path(str(job.out) + ".curve.json").write_text(json.dumps(result, indent=1))
+    atomic_write_text(str(job.out) + ".curve.json", json.dumps(result, indent=1))
     return result
 
 

@@ -7,7 +7,6 @@ pipeline trains; DQN (discrete action spaces), TD3 and SAC are there for the com
 
 from __future__ import annotations
 
-import os
 import time
 from dataclasses import dataclass, field, fields
 from pathlib import Path
@@ -15,6 +14,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from realgap.io import atomic_path
 from realgap.rl import envs
 from realgap.spec import ModelSpec
 
@@ -189,10 +189,8 @@ def train(config: TrainConfig, progress: Callable[[int], Any] | None = None, nam
 def save(model, path: str | Path) -> Path:
     """Write an SB3 zip atomically: a failed run never leaves a half-written policy in place."""
     out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.stem + ".partial.zip")
-    model.save(tmp)
-    os.replace(tmp, out)
+    with atomic_path(out) as tmp:  # removed again if save fails
+        model.save(tmp)
     return out
 
 
