@@ -33,6 +33,8 @@ SAME = 0.05  # errors within this fraction of the noise floor are the same error
 PRIOR_SCALE = 10.0  # smooth elements' prior widened as in `leastsq.map_fit`: it holds only unseen directions
 STARTS = (1.0, 3.0)  # candidate starts: nominal + k * (linear estimate - nominal), besides the nominal
 ITERS = 5  # LM iterations of the batched screen
+LAMBDAS = (0.3, 3.0)  # LM damping trials per fit and iteration, relative to its current damping
+REFRESH_MAX = 2  # candidates with at most this many elements get their columns re-differenced
 
 
 def candidates(spec: ModelSpec) -> list[str]:
@@ -59,6 +61,81 @@ def _lsq(r: np.ndarray, A: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
     return float(r @ r - (r - fit) @ (r - fit)), fit, coef
 
 
+class _Group:
+    """One augmented spec (the spec + some candidates) with its simulator and prior in element space."""
+
+    def __init__(self, spec: ModelSpec, names: list[str], mode, y, floor, nthread):
+        self.aug = aug = _augmented(spec, names)
+        self.elems = aug.free
+        self.effect_of = np.array([e.effect for e in self.elems])
+        self.own = np.isin(self.effect_of, list(spec.effects))
+        self.nom, spread, _ = reference(aug, self.elems)
+        self.lo, self.hi = aug.bounds()
+        # own elements: centred where the spec has them, at least as wide as the catalogue's prior (an
+        # identified spec's narrow sigma must not pin a value a missing effect bent)
+        self.sd = np.where(self.own, np.maximum(aug.std(), spread), spread)
+        self.smooth = np.array([e.smooth for e in self.elems])
+        self.mu = aug.mean()
+        self.rep = mode.simulator(aug, nthread=nthread)
+        self.scr = Screen(self.rep, mode.fit, y.mean(axis=0), floor, self.mu,
+                          self.sd * np.where(self.smooth, PRIOR_SCALE, 1.0), self.lo, self.hi, 0.5 * self.sd)
+        self.fit = mode.fit
+
+    def jacobian(self, x, cols):
+        return jacobian_columns(self.rep, x, list(cols), 0.5 * self.sd, self.fit, self.lo, self.hi)
+
+    def current(self) -> Fit:
+        """Re-identify the own parameters (from the spec, and from the catalogue's values if they differ)."""
+        own, mu = self.own, self.mu
+        back = np.where(own, self.nom, mu)
+        cur = Fit("current_parameters", own, [mu] + ([back] if np.any(np.abs(mu - back)[own] > self.sd[own]) else []))
+        if own.any():
+            J = np.zeros((self.scr.y.size, len(self.elems)))
+            J[:, own] = self.jacobian(mu, np.flatnonzero(own))
+            self.scr.run([cur], J, iters=4)
+        else:
+            s0 = simulate(self.rep, mu[None], self.fit)[0]
+            cur.x, cur.sim, cur.cost, cur.cov = mu, s0, self.scr.cost(s0, mu, own), np.zeros((0, 0))
+        return cur
+
+    def screen(self, names, cur: Fit, cur_x_own: np.ndarray, gone: float, mse: float, ceiling: float, lin: dict,
+               back_start: bool) -> tuple[list[Fit], list[str]]:
+        """Linear first look and nonlinear refits of `names`; also the names whose columns are all zero
+        here (an effect writing the same model field as another of this spec is shadowed by it)."""
+        own, lo, hi = self.own, self.lo, self.hi
+        base = self.mu.copy()
+        base[own] = cur_x_own
+        J = self.jacobian(base, range(len(self.elems)))
+        sim_base = cur.sim if cur is not None else simulate(self.rep, base[None], self.fit)[0]
+        r = self.scr.y - sim_base
+        back = np.where(own, self.nom, base)
+        fits, shadowed = [], []
+        for n in names:
+            mine = self.effect_of == n
+            if not np.abs(J[:, mine]).any():
+                shadowed.append(n)
+                continue
+            mask = own | mine
+            red, _, coef = _lsq(r, J[:, mask])
+            lin[n] = min(ceiling, max(0.0, (gone + red / r.size) / mse))
+            step = np.zeros(len(self.elems))
+            step[mask] = coef
+            starts = [base] + [np.clip(base + k * step, lo, hi) for k in STARTS]
+            if back_start:  # also from the catalogue's values
+                starts += [np.where(own, back, s) for s in starts]
+            # scalar effects (a spring, a delay, a payload) are the strongly nonlinear ones: their columns
+            # are re-differenced where the fit moved far; per-joint effects rely on the Broyden updates
+            f = Fit(n, mask, starts, refresh=mine & self.smooth if mine.sum() <= REFRESH_MAX else None)
+            f.group = self
+            fits.append(f)
+        run = fits + ([cur] if cur is not None and cur.mask.any() else [])
+        if cur is not None:
+            cur.starts = [cur.x]
+        if run:
+            self.scr.run(run, J, iters=ITERS, lambdas=LAMBDAS)
+        return fits, shadowed
+
+
 def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = None) -> dict:
     """Rank the candidate effects; `top` is kept for the CLI (every candidate is refitted now)."""
     mode = comparison_mode(measurements)
@@ -68,60 +145,33 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
         raise ValueError(f"diagnose needs at least 2 trials: the noise floor is the spread between repeated "
                          f"trials, and the measurements have {N}")
     floor = noise_floor(y)
-    names = candidates(spec)
-    aug = _augmented(spec, names)
-    elems = aug.free
-    effect_of = np.array([e.effect for e in elems])
-    own = np.isin(effect_of, list(spec.effects))
-    nom, spread, _ = reference(aug, elems)
-    lo, hi = aug.bounds()
-    # own elements: centred where the spec has them, at least as wide as the catalogue's prior (an
-    # identified spec's narrow sigma must not pin a value a missing effect bent)
-    sd = np.where(own, np.maximum(aug.std(), spread), spread)
-    smooth = np.array([e.smooth for e in elems])
-    mu = aug.mean()
-    rep = mode.simulator(aug, nthread=nthread)
+    err = lambda s: float(((y.reshape(N, -1) - s[None]) ** 2).mean())  # noqa: E731  per-trial MSE
+    # the error of the spec as given (the augmented spec's candidates at nominal are not all off)
+    mse = err(mode.mean_signal(spec, nthread=nthread).reshape(-1))
+    rmse = float(np.sqrt(mse))
+    ceiling = max(0.0, 1.0 - floor**2 / mse)  # a linear fit also fits noise: no prediction below the floor
+    todo, groups, fits, lin, cur, invisible = candidates(spec), [], [], {}, None, []
     try:
-        scr = Screen(rep, mode.fit, y.mean(axis=0), floor, mu, sd * np.where(smooth, PRIOR_SCALE, 1.0), lo, hi, 0.5 * sd)
-        err = lambda s: float(((y.reshape(N, -1) - s[None]) ** 2).mean())  # noqa: E731  per-trial MSE
-        s0 = simulate(rep, mu[None], mode.fit)[0]
-        # the error of the spec as given (the augmented spec's candidates at nominal are not all off)
-        mse = err(mode.mean_signal(spec, nthread=nthread).reshape(-1))
-        rmse = float(np.sqrt(mse))
-        # 1. re-identify the own parameters (from the spec, and from the catalogue's values if they differ)
-        own_idx = list(np.flatnonzero(own))
-        back = mu.copy()
-        back[own] = nom[own]
-        J = np.zeros((s0.size, len(elems)))
-        cur = Fit("current_parameters", own, [mu] + ([back] if np.any(np.abs(mu - back)[own] > sd[own]) else []))
-        if own.any():
-            J[:, own_idx] = jacobian_columns(rep, mu, own_idx, 0.5 * sd, mode.fit, lo, hi)
-            scr.run([cur], J, iters=4)
-        else:
-            cur.x, cur.sim, cur.cost, cur.cov = mu, s0, scr.cost(s0, mu, own), np.zeros((0, 0))
-        # 2. linear screen at the re-identified point
-        base = cur.x.copy()
-        J = jacobian_columns(rep, base, list(range(len(elems))), 0.5 * sd, mode.fit, lo, hi)
-        r = scr.y - cur.sim
-        gone = mse - err(cur.sim)
-        ceiling = max(0.0, 1.0 - floor**2 / mse)  # a linear fit also fits noise: no prediction below the floor
-        lin, fits = {}, [cur]
-        for n in names:
-            mask = own | (effect_of == n)
-            red, _, coef = _lsq(r, J[:, mask])
-            lin[n] = min(ceiling, max(0.0, (gone + red / r.size) / mse))
-            step = np.zeros(len(elems))
-            step[mask] = coef
-            starts = [base] + [np.clip(base + k * step, lo, hi) for k in STARTS]
-            if cur.start == 0 and np.any(np.abs(base - back)[own] > sd[own]):  # also from the catalogue's values
-                starts += [np.where(own, back, s) for s in starts]
-            fits.append(Fit(n, mask, starts, refresh=(effect_of == n) & smooth))
-        # 3. nonlinear screen: every candidate with the own parameters, one batch per iteration
-        cur.starts = [cur.x]
-        scr.run([f for f in fits if f.mask.any()], J, iters=ITERS)
+        while todo:
+            g = _Group(spec, todo, mode, y, floor, nthread)
+            groups.append(g)
+            first = cur is None
+            if first:
+                cur = g.current()
+                cur.group = g
+                x_own = cur.x[g.own]
+                gone = mse - err(cur.sim)
+                back_start = cur.start == 0 and np.any(np.abs(cur.x - g.nom)[g.own] > g.sd[g.own])
+            new, shadowed = g.screen(todo, cur if first else None, x_own, gone, mse, ceiling, lin, back_start)
+            fits += new
+            # shadowed effects get an augmented spec of their own, until none is left or none is visible
+            todo, invisible = (shadowed, []) if len(shadowed) < len(todo) else ([], shadowed)
     finally:
-        rep.close()
-    ranking = [_entry(f, err, mse, elems, own, effect_of, lin, aug) for f in fits]
+        for g in groups:
+            g.rep.close()
+    fits = [cur] + fits
+    r = cur.group.scr.y - cur.sim
+    ranking = [_entry(f, err, mse, lin) for f in fits]
     ranking.sort(key=lambda e: e["rmse_after"])
     cur_e = next(e for e in ranking if e["effect"] == "current_parameters")
     # an effect ranks above re-identification only if it removes clearly more error
@@ -133,10 +183,10 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
     _prefer_no_drift(ranking, floor)
     linear_order = sorted(lin, key=lambda n: -lin[n])
     out = {"ranking": ranking, "rmse": rmse, "noise_floor": floor, "mode": mode.name, "unit": mode.unit,
-           "drift": cur_e["drift"], "linear_first": linear_order[0] if linear_order else None}
+           "drift": cur_e["drift"], "not_visible": invisible, "linear_first": linear_order[0] if linear_order else None}
     out["disagreements"] = _disagreements(ranking, linear_order, floor, mode.unit)
     obs = mode.observed
-    resid = (scr.y - ranking[0]["_sim"] if ranking[0]["effect"] != "current_parameters" else r).reshape(T, C)
+    resid = (cur.group.scr.y - ranking[0]["_sim"] if ranking[0]["effect"] != "current_parameters" else r).reshape(T, C)
     q = obs.q.mean(axis=0) if obs.q is not None else None
     dq = obs.dq.mean(axis=0) if obs.dq is not None else None
     out["residual_text"], out["residual_patterns"] = words(resid, obs.t, cur.sim.reshape(T, C), mode.channels, q, dq)
@@ -146,8 +196,9 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
     return out
 
 
-def _entry(f: Fit, err, mse, elems, own, effect_of, lin, spec) -> dict:
+def _entry(f: Fit, err, mse, lin) -> dict:
     """A ranking entry from a finished fit: refitted error, the effect's values and sigmas, drift."""
+    elems, effect_of, spec = f.group.elems, f.group.effect_of, f.group.aug
     after = err(f.sim)
     idx = np.flatnonzero(f.mask)
     sd = np.sqrt(np.clip(np.diag(f.cov), 0, None)) if f.cov is not None and f.cov.size else np.zeros(len(idx))

@@ -59,6 +59,7 @@ class Fit:
     cov: np.ndarray | None = None  # Laplace covariance of the masked elements
     start: int = 0
     history: list[float] = field(default_factory=list)
+    group: object = None  # the caller's context (which augmented spec the fit lives in)
 
 
 class Screen:
@@ -87,6 +88,8 @@ class Screen:
             lam0: float = 1e-2) -> list[Fit]:
         """Advance every fit `iters` LM iterations; one batched rollout per iteration."""
         # 1. every start of every fit: its signal, then one LM step from it (two batched rollouts)
+        if not fits:
+            return fits
         tracks = [(f, k, s) for f in fits for k, s in enumerate(f.starts)]
         S0 = simulate(self.sim, np.array([s for _, _, s in tracks]), self.group)
         steps = [self._step(J0[:, f.mask], S0[i], s, f.mask, lam0)[0] for i, (f, _, s) in enumerate(tracks)]
