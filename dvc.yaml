@@ -192,6 +192,165 @@ stages:
       - reports/droid/generalisation.json:
           cache: true
 
+  # ---- sewing (thesis ch. 3) -------------------------------------------------------------
+  sewing-collect:
+    cmd: python stages/sewing_collect.py
+    deps:
+      - stages/sewing_collect.py
+      - src/realgap/sewing/demos.py
+      - src/realgap/sewing/pipeline.py
+      - src/realgap/tasks/sewing.py
+      - src/realgap/measurements
+    params:
+      - sewing.seed
+      - sewing.demos
+    outs:
+      - data/sewing/demos
+  sewing-smooth:
+    cmd: python stages/sewing_smooth.py
+    deps:
+      - stages/sewing_smooth.py
+      - src/realgap/sewing/trajectory.py
+      - src/realgap/sewing/kinematics.py
+      - src/realgap/sewing/evaluate.py
+      - src/realgap/sewing/pipeline.py
+      - data/sewing/demos
+    params:
+      - sewing.smooth
+    outs:
+      - data/sewing/smoothed
+  sewing-align:
+    cmd: python stages/sewing_align.py
+    deps:
+      - stages/sewing_align.py
+      - src/realgap/sewing/trajectory.py
+      - src/realgap/sewing/figures.py
+      - src/realgap/sewing/pipeline.py
+      - data/sewing/smoothed
+    params:
+      - sewing.seed
+      - sewing.align
+    outs:
+      - data/sewing/align
+      - reports/sewing/figures/fig3_4_aligned.png
+  sewing-space:
+    cmd: python stages/sewing_space.py
+    deps:
+      - stages/sewing_space.py
+      - src/realgap/sewing/space.py
+      - src/realgap/sewing/lattice.py
+      - src/realgap/sewing/kinematics.py
+      - src/realgap/sewing/pipeline.py
+      - data/sewing/smoothed
+      - data/sewing/align
+    params:
+      - sewing.space
+      - sewing.workers
+    outs:
+      - data/sewing/space
+  sewing-train:
+    cmd: python stages/sewing_train.py
+    deps:
+      - stages/sewing_train.py
+      - src/realgap/sewing/env.py
+      - src/realgap/sewing/learn.py
+      - src/realgap/sewing/pipeline.py
+      - src/realgap/rl/algorithms.py
+      - src/realgap/rl/envs.py
+      - data/sewing/space
+    params:
+      - sewing.seed
+      - sewing.workers
+      - sewing.reward
+      - sewing.dqn
+    outs:
+      - models/sewing
+      - reports/sewing/learning_curves.csv:
+          cache: true
+    metrics:
+      - reports/sewing/train.json:
+          cache: true
+  sewing-evaluate:
+    cmd: python stages/sewing_evaluate.py
+    deps:
+      - stages/sewing_evaluate.py
+      - src/realgap/sewing/evaluate.py
+      - src/realgap/sewing/report.py
+      - src/realgap/sewing/figures.py
+      - src/realgap/sewing/kinematics.py
+      - data/sewing/smoothed
+      - data/sewing/align
+      - data/sewing/space
+      - models/sewing
+    params:
+      - sewing.reward.weights
+    outs:
+      - reports/sewing/figures/fig3_6_optimised_vs_best.png
+      - reports/sewing/figures/fig3_7_lengths.png
+      - reports/sewing/lengths.csv:
+          cache: true
+      - reports/sewing/trials.csv:
+          cache: true
+    metrics:
+      - reports/sewing/metrics.json:
+          cache: true
+  # Tab. 3.2: one stage per weight setting (sewing.sensitivity.settings), then the table.
+  sewing-sensitivity:
+    foreach: ${sewing.sensitivity.settings}
+    do:
+      cmd: python stages/sewing_sensitivity.py ${key}
+      deps:
+        - stages/sewing_sensitivity.py
+        - src/realgap/sewing/env.py
+        - src/realgap/sewing/learn.py
+        - src/realgap/sewing/pipeline.py
+        - src/realgap/sewing/report.py
+        - src/realgap/rl/algorithms.py
+        - data/sewing/space
+      params:
+        - sewing.seed
+        - sewing.workers
+        - sewing.reward.bias
+        - sewing.reward.collision_penalty
+        - sewing.reward.max_steps
+        - sewing.dqn
+        - sewing.sensitivity.trials
+        - sewing.sensitivity.episodes
+        - sewing.sensitivity.settings.${key}
+      outs:
+        - reports/sewing/sensitivity/${key}.json:
+            cache: true
+  sewing-table:
+    cmd: python stages/sewing_table.py
+    deps:
+      - stages/sewing_table.py
+      - src/realgap/sewing/report.py
+      - src/realgap/sewing/figures.py
+      - reports/sewing/sensitivity/w1_10.json
+      - reports/sewing/sensitivity/w1_4.json
+      - reports/sewing/sensitivity/w1_2.json
+      - reports/sewing/sensitivity/w111.json
+      - reports/sewing/sensitivity/w1_0p5.json
+      - reports/sewing/sensitivity/w1_0.json
+      - reports/sewing/sensitivity/w2_10.json
+      - reports/sewing/sensitivity/w2_4.json
+      - reports/sewing/sensitivity/w2_2.json
+      - reports/sewing/sensitivity/w2_0p5.json
+      - reports/sewing/sensitivity/w2_0.json
+      - reports/sewing/sensitivity/w3_10.json
+      - reports/sewing/sensitivity/w3_4.json
+      - reports/sewing/sensitivity/w3_2.json
+      - reports/sewing/sensitivity/w3_0p5.json
+      - reports/sewing/sensitivity/w3_0.json
+    params:
+      - sewing.sensitivity
+    outs:
+      - reports/sewing/table_3_2.md
+      - reports/sewing/figures/tab3_2_pareto.png
+    metrics:
+      - reports/sewing/sensitivity.json:
+          cache: true
+
 plots:
   - reports/droid/torque_before_after.csv:
       x: t
@@ -209,3 +368,16 @@ plots:
       title: "PPO learning curves: training success rate"
   - reports/droid/transfer/learning_curves.png
   - reports/droid/transfer/fig5_6_angles.png
+  - reports/sewing/learning_curves.csv:
+      x: timesteps
+      y: return_mean
+      title: "sewing: DQN learning curves (return per episode, all trials)"
+  - reports/sewing/lengths.csv:
+      x: trajectory
+      y: [ctraj, qtraj]
+      template: bar_horizontal
+      title: "Fig. 3.7: trajectory lengths (Cartesian m, joint rad)"
+  - reports/sewing/figures/fig3_4_aligned.png
+  - reports/sewing/figures/fig3_6_optimised_vs_best.png
+  - reports/sewing/figures/fig3_7_lengths.png
+  - reports/sewing/figures/tab3_2_pareto.png

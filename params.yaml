@@ -58,3 +58,79 @@ droid:
       finger_friction:
         sliding: {mean: [0.5, 0.5], std: [0.25, 0.25]}
         torsional: {mean: [0.5, 0.5], std: [0.25, 0.25]}
+
+# Sewing pipeline (thesis ch. 3). Default profile sized for `dvc repro --glob 'sewing-*'` in
+# <= 15 min on 2 cores; full profile (README): sensitivity.trials 10, sensitivity.episodes 200.
+sewing:
+  seed: 1                 # the evaluated data set (DQN settings were chosen on seed 0's demonstrations)
+  workers: 2              # trainings / lattices in parallel, each its own seeded process
+  demos:                  # the novice generator (realgap.sewing.demos.NoviceConfig)
+    n_demos: 13
+    n_novices: 5
+    rate: 20.0
+    min_steps: 87
+    max_steps: 163
+    detour: [0.010, 0.035]
+    jerks: [1, 4]
+    jerk_size: 0.012
+    pauses: [0, 3]
+    pause_steps: [4, 12]
+    wander: 0.004
+    start_spread: 0.004
+    speed_unevenness: 0.5
+    marker_noise: 0.0003
+    rot_noise: 0.005
+    mandrel_offset: 0.03
+    mandrel_tilt: 0.08
+    mandrel_drift: 0.002
+  smooth:
+    window: 10            # moving average (thesis)
+    held_out: 3           # the best demonstrations, kept for testing
+  align:
+    n_trials: 10
+    per_trial: 5          # demonstrations per trial, drawn from the 10 training ones
+    sakoe_chiba_radius: null   # an integer: DTW within that band
+    dba_iter: 30
+  space:
+    voxel: 0.002          # [m]
+    sigma_floor: 0.002    # [m]: the tube is at least one voxel wide where the demonstrations agree
+    ik_iters: 10
+    ik_tol: 1.0e-4
+  reward:                 # Eq. 3.1
+    weights: [1, 10, 1]   # w1 (joint change), w2 (length), w3 (turning angle): the thesis's choice
+    bias: 10
+    collision_penalty: 20
+    max_steps: 284        # Tab. 3.1
+  dqn:                    # Tab. 3.1 where it says; SB3 DQN through realgap.rl
+    episodes: 200
+    learning_rate: 0.002  # Tab. 3.1's "step size"
+    gamma: 0.99
+    batch_size: 32
+    buffer_size: 50000
+    learning_starts: 500
+    n_envs: 4
+    train_freq: 1
+    gradient_steps: 1
+    tau: 1.0
+    target_update_interval: 500
+    net_arch: [400, 200]
+  sensitivity:            # Tab. 3.2
+    trials: 2
+    episodes: 60
+    settings:
+      w1_10: [10, 1, 1]
+      w1_4: [4, 1, 1]
+      w1_2: [2, 1, 1]
+      w111: [1, 1, 1]
+      w1_0p5: [0.5, 1, 1]
+      w1_0: [0, 1, 1]
+      w2_10: [1, 10, 1]
+      w2_4: [1, 4, 1]
+      w2_2: [1, 2, 1]
+      w2_0p5: [1, 0.5, 1]
+      w2_0: [1, 0, 1]
+      w3_10: [1, 1, 10]
+      w3_4: [1, 1, 4]
+      w3_2: [1, 1, 2]
+      w3_0p5: [1, 1, 0.5]
+      w3_0: [1, 1, 0]

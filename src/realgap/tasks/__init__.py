@@ -51,9 +51,9 @@ def variant_task(variant: str) -> Task:
 
 
 def _builtin() -> None:
-    from realgap.tasks import arm, door
+    from realgap.tasks import arm, door, sewing
 
-    for mod in (door, arm):
+    for mod in (door, arm, sewing):
         register(mod.TASK)
 
 
