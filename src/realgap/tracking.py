@@ -257,13 +257,25 @@ def flush_pending(wait: float = 60.0) -> int:
                 os.rename(f, mine)
             except OSError:
                 continue  # another flusher took it
-            if client is None:
-                client, exp_id = _revision_store()
-            _write_revision(client, exp_id, json.loads(mine.read_text()))
+            try:
+                rec = json.loads(mine.read_text())
+            except ValueError:  # not a record (a truncated file): kept aside, never retried
+                os.rename(mine, spool.parent / f"{base}.unreadable")
+                continue
+            try:
+                if client is None:
+                    client, exp_id = _revision_store()
+                _write_revision(client, exp_id, rec)
+            except Exception:  # noqa: BLE001 - e.g. two processes creating a fresh store at once
+                os.rename(mine, spool / base)  # give it back; the next pass (or flusher) retries
+                client = None
+                if time.monotonic() > deadline:
+                    raise
+                continue
             mine.unlink()
             written += 1
-        others = [f for f in spool.glob("*.claimed-*") if _alive(int(f.name.rsplit("-", 1)[1]))]
-        if not others or time.monotonic() > deadline:
+        # done when nothing is left: no record, no claim (a live writer's, or a dead one's to take over)
+        if not any(spool.iterdir()) or time.monotonic() > deadline:
             return written
         time.sleep(0.1)
 
