@@ -34,6 +34,9 @@ def test_single_hidden_effect_ranks_first_and_adding_it_closes_the_gap(demo_a, h
     d = diagnose(plain_spec("door"), m)
     top = d["ranking"][0]
     assert d["verdict"] == "explained"
+    # the ranking and the verdict rest on refits only: no unrefitted linear estimate outranks them
+    assert all(e["method"] == "refit" for e in d["ranking"])
+    assert f"{top['rmse_after']:.4f}" in d["explanation"]
     assert top["effect"] == effect or effect in top["ties"]
     # add it and identify: the error falls to the noise floor
     fixed = _identified(add_effect(plain_spec("door"), effect), m)

@@ -176,7 +176,7 @@ def compare(data: Path = typer.Option(..., help="measurements file"),
 @app.command()
 def diagnose(data: Path = typer.Option(..., help="measurements file"),
              model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
-             top: int = typer.Option(3, min=1, help="candidates refitted nonlinearly"),
+             top: int = typer.Option(3, min=1, help="kept for compatibility: every candidate is refitted now"),
              as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
     """Which catalogued effect is missing: ranked by the share of the squared error it removes."""
     from realgap.gap.diagnose import diagnose as run_diagnose
