@@ -70,8 +70,8 @@ def _spec():
 
 
 def test_revisions_are_spooled_then_written_once_in_order(tmp_path, monkeypatch):
-    """Commands spool their revision and return; history writes what is pending before reading,
-    a claim left by a dead process is taken over, and nothing is written twice."""
+    """Commands spool their revision and return; history writes what is pending before reading
+    (waiting for a writer already at work), and nothing is written twice."""
     from realgap import tracking
 
     monkeypatch.chdir(tmp_path)
@@ -81,9 +81,10 @@ def test_revisions_are_spooled_then_written_once_in_order(tmp_path, monkeypatch)
     tracking.log_revision(_spec(), "a.parquet", 0.5, "compare", background=False)
     tracking.log_revision(_spec(), "a.parquet", 0.3, "identify", {"cost_final": 0.1})  # a detached writer
     spool = tracking._spool()
-    stale = spool / "1-1.json.claimed-999999999"  # a claim whose process is gone
-    stale.write_text(json.dumps({"time_ms": 2, "command": "diagnose", "model": "x", "data": "d", "effects": "",
-                                 "git_commit": "c", "spec": {}, "metrics": {"rmse": 0.2}}))
+    (spool / "1-1.json").write_text(json.dumps({"time_ms": 2, "command": "diagnose", "model": "x", "data": "d",
+                                                "effects": "", "git_commit": "c", "spec": {},
+                                                "metrics": {"rmse": 0.2}}))
+    (spool / "2-1.json").write_text('{"time_ms": 3, "comm')  # a record cut short: set aside, not fatal
     revs = tracking.revisions()
     assert sorted(r["rmse"] for r in revs) == [0.2, 0.3, 0.5]
     assert [r["command"] for r in revs][0] == "diagnose"  # timed when the command ran

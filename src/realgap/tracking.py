@@ -208,9 +208,12 @@ def log_revision(spec, data: str, rmse: float, command: str, extra: dict | None 
     import subprocess
     import sys
 
-    subprocess.Popen([sys.executable, "-c", "from realgap.tracking import flush_pending; flush_pending()"],
-                     env={**os.environ, "MLFLOW_TRACKING_URI": tracking_uri()}, stdin=subprocess.DEVNULL,
-                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    # through a shell that returns at once: the writer is nobody's child, so it never lingers as a
+    # zombie (whose pid would look like a live claim); its errors go to a log beside the spool
+    log = spool.parent.parent / "flush.log"
+    code = "from realgap.tracking import flush_pending; flush_pending()"
+    subprocess.run(["/bin/sh", "-c", 'exec "$0" -c "$1" </dev/null >>"$2" 2>&1 &', sys.executable, code, str(log)],
+                   env={**os.environ, "MLFLOW_TRACKING_URI": tracking_uri()}, check=False)
 
 
 def _spool() -> Path:
@@ -221,63 +224,41 @@ def _spool() -> Path:
     return d
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
-def flush_pending(wait: float = 60.0) -> int:
+def flush_pending(wait: float = 120.0) -> int:
     """Write every spooled revision to the MLflow store; return how many this call wrote.
 
-    A record is claimed by renaming it (atomic), so concurrent flushers never write one twice;
-    a claim whose process died is taken over. Waits (up to `wait` s) for other live claims, so
-    that a reader afterwards sees every revision recorded before it.
+    One writer at a time, under an exclusive lock on the spool: MLflow creating a fresh SQLite
+    store from two processes at once corrupts it. The lock dies with its process, so a writer
+    that crashed blocks nobody; a reader that takes the lock after a writer sees all it wrote.
     """
+    import fcntl
     import time
 
     spool = _spool()
-    written = 0
-    deadline = time.monotonic() + wait
-    client = exp_id = None
-    while True:
-        for f in sorted(spool.glob("*.json")) + sorted(spool.glob("*.claimed-*")):
-            if ".claimed-" in f.name:
-                if _alive(int(f.name.rsplit("-", 1)[1])):
-                    continue
-                base = f.name.split(".claimed-")[0]
-            else:
-                base = f.name
-            mine = spool / f"{base}.claimed-{os.getpid()}"
+    with open(spool.parent / f"{spool.name}.lock", "w") as lock:
+        deadline = time.monotonic() + wait
+        while True:
             try:
-                os.rename(f, mine)
-            except OSError:
-                continue  # another flusher took it
-            try:
-                rec = json.loads(mine.read_text())
-            except ValueError:  # not a record (a truncated file): kept aside, never retried
-                os.rename(mine, spool.parent / f"{base}.unreadable")
-                continue
-            try:
-                if client is None:
-                    client, exp_id = _revision_store()
-                _write_revision(client, exp_id, rec)
-            except Exception:  # noqa: BLE001 - e.g. two processes creating a fresh store at once
-                os.rename(mine, spool / base)  # give it back; the next pass (or flusher) retries
-                client = None
+                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError:
                 if time.monotonic() > deadline:
-                    raise
+                    return 0
+                time.sleep(0.05)
+        client = exp_id = None
+        written = 0
+        for f in sorted(spool.glob("*.json")):
+            try:
+                rec = json.loads(f.read_text())
+            except ValueError:  # not a record (a truncated file): kept aside, never retried
+                f.rename(spool.parent / f"{f.name}.unreadable")
                 continue
-            mine.unlink()
+            if client is None:
+                client, exp_id = _revision_store()
+            _write_revision(client, exp_id, rec)
+            f.unlink()
             written += 1
-        # done when nothing is left: no record, no claim (a live writer's, or a dead one's to take over)
-        if not any(spool.iterdir()) or time.monotonic() > deadline:
-            return written
-        time.sleep(0.1)
+        return written
 
 
 def _revision_store():
