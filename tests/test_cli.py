@@ -101,3 +101,9 @@ def test_identify_with_params_section_matches_the_pipeline_stage_settings(data, 
     assert cli["mu"] == stage["mu"] and cli["sigma"] == stage["sigma"] and cli["generations"] == 2
     bad = runner.invoke(app, ["identify", "--data", str(data), "--params", f"{params}:droid.nothing"])
     assert bad.exit_code == 2 and "has no section 'droid.nothing'" in bad.output
+
+
+def test_measure_refuses_an_unknown_suffix_before_simulating(tmp_path):
+    r = runner.invoke(app, ["measure", "--out", str(tmp_path / "m.txt"), "--trials", "1"])
+    assert r.exit_code == 2 and "m.txt: unsupported file suffix '.txt'; expected one of .parquet" in r.output
+    assert not (tmp_path / "m.txt").exists()

@@ -65,6 +65,11 @@ def measure(out: Path = typer.Option(..., help="measurements file to write (.par
     from realgap.measurements import MeasurementError, write_measurements
     from realgap.spec import SpecError, with_values
 
+    from realgap.measurements.io import CSV_SUFFIXES, PARQUET_SUFFIXES
+
+    if out.suffix.lower() not in PARQUET_SUFFIXES + CSV_SUFFIXES:  # before any simulation
+        _fail(f"{out}: unsupported file suffix {out.suffix or '(none)'!r}; expected one of "
+              f"{', '.join(PARQUET_SUFFIXES + CSV_SUFFIXES)}")
     known = variants()
     if variant is not None and variant not in known:
         _fail(f"--variant {variant!r}: expected one of " + ", ".join(f"{v} (task {t})" for v, t in known.items()))
