@@ -36,7 +36,7 @@ droid:
     env: {substeps: 20, max_steps: 150, action_scale: 0.02, start_noise: 0.005}
     ppo:
       total_timesteps: 200000
-      n_envs: 4
+      n_envs: 8              # 8 episodes side by side, one gradient step per 8 transitions (speed; same greedy length on the development tube)
       n_steps: 256
       batch_size: 64
       n_epochs: 10
@@ -108,15 +108,15 @@ sewing:
     batch_size: 32
     buffer_size: 50000
     learning_starts: 500
-    n_envs: 4
+    n_envs: 8              # 8 episodes side by side, one gradient step per 8 transitions (speed; same greedy length on the development tube)
     train_freq: 1
     gradient_steps: 1
     tau: 1.0
     target_update_interval: 500
     net_arch: [400, 200]
   sensitivity:            # Tab. 3.2
-    trials: 2
-    episodes: 60
+    trials: 2              # full profile: 10
+    episodes: 100          # full profile: 200 (Tab. 3.1)
     settings:
       w1_10: [10, 1, 1]
       w1_4: [4, 1, 1]
