@@ -133,6 +133,7 @@ class _Group:
             cur.starts = [cur.x]
         if run:
             self.scr.run(run, J, iters=ITERS, lambdas=LAMBDAS)
+        self.J = J
         return fits, shadowed
 
 
@@ -166,12 +167,16 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
             fits += new
             # shadowed effects get an augmented spec of their own, until none is left or none is visible
             todo, invisible = (shadowed, []) if len(shadowed) < len(todo) else ([], shadowed)
+        pinned = _pinned_refits(groups, cur, fits)
     finally:
         for g in groups:
             g.rep.close()
     fits = [cur] + fits
     r = cur.group.scr.y - cur.sim
     ranking = [_entry(f, err, mse, lin) for f in fits]
+    for e in ranking:
+        if e["effect"] in pinned:
+            e["rmse_pinned"] = float(np.sqrt(err(pinned[e["effect"]])))
     ranking.sort(key=lambda e: e["rmse_after"])
     cur_e = next(e for e in ranking if e["effect"] == "current_parameters")
     # an effect ranks above re-identification only if it removes clearly more error
@@ -193,6 +198,25 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
     out["verdict"], out["explanation"] = _verdict(rmse, floor, ranking, out, mode.unit)
     for e in ranking:
         e.pop("_sim")
+    return out
+
+
+def _pinned_refits(groups: list[_Group], cur: Fit, fits: list[Fit]) -> dict[str, np.ndarray]:
+    """Does a candidate let drifted values return? Every fit refitted with the drifted own elements
+    held at their catalogue values (the widened prior alone pulls nothing back): name -> signal."""
+    g0 = cur.group
+    own = np.flatnonzero(g0.own)
+    names = {d["element"] for d in drifted(g0.aug, [g0.elems[i] for i in own], cur.x[own])}
+    out = {}
+    for g in groups if names else []:
+        pin = np.array([e.name in names for e in g.elems])
+        new = []
+        for f in [cur] + fits:
+            if f.group is g:
+                nf = Fit(f.name, f.mask & ~pin, [np.where(pin, g.nom, f.x)], group=g)
+                new.append(nf)
+        g.scr.run(new, g.J, iters=ITERS, lambdas=LAMBDAS)
+        out.update({f.name: f.sim for f in new})
     return out
 
 
@@ -280,8 +304,12 @@ def _verdict(rmse, floor, ranking, out, u) -> tuple[str, str]:
     cur = next(e for e in ranking if e["effect"] == "current_parameters")
     drift = cur["drift"]
     # candidates that fit as well as re-identification and bring drifted values back
-    fixers = [e for e in ranking if e is not cur and e["rmse_after"] <= cur["rmse_after"] + SAME * floor
-              and len(e["drift"]) < len(drift)]
+    # ... judged with the drifted values held at the catalogue's: only if re-identification then fits
+    # clearly worse is the drift evidence, and a candidate that fits as well with them held lets them return
+    pinned_cur = cur.get("rmse_pinned", cur["rmse_after"])
+    fixers = sorted((e for e in ranking if e is not cur and "rmse_pinned" in e
+                     and pinned_cur > cur["rmse_after"] + SAME * floor
+                     and e["rmse_pinned"] <= cur["rmse_after"] + SAME * floor), key=lambda e: e["rmse_pinned"])
     warn = ""
     if drift:
         warn = (f"; drift: re-identified, {_drift_words(drift)}"
@@ -294,8 +322,8 @@ def _verdict(rmse, floor, ranking, out, u) -> tuple[str, str]:
                          "nothing left for an effect to explain" + warn)
     if best is cur and drift and fixers and cur["rmse_after"] <= EXPLAINED_OK * floor:
         f = fixers[0]
-        return "explained", (f"adding {f['effect']} fits as well as re-identification ({f['rmse_after']:.4f} {u}, "
-                             f"noise floor {floor:.4f}) and lets drifted values return: {_drift_words(drift)}")
+        return "explained", (f"adding {f['effect']} fits as well as re-identification ({f['rmse_pinned']:.4f} {u}, "
+                             f"noise floor {floor:.4f}) with the drifted values held at the catalogue's: {_drift_words(drift)}")
     if best is not cur and after <= EXPLAINED_OK * floor:
         tie = f" (indistinguishable here from {', '.join(best['ties'])})" if best.get("ties") else ""
         return "explained", (f"adding {best['effect']}{tie} and refitting brings RMSE from {rmse:.4f} to {after:.4f} "

@@ -77,6 +77,8 @@ class Screen:
     def _step(self, J, s, x, mask, lam):
         """The damped Gauss-Newton step of the masked elements, in physical units, clipped to bounds."""
         idx = np.flatnonzero(mask)
+        if not len(idx):
+            return x.copy(), np.zeros((0, 0))
         Jw = J / self.sigma
         H = Jw.T @ Jw + np.diag(1.0 / self.sd[idx] ** 2)
         g = Jw.T @ ((s - self.y) / self.sigma) + (x[idx] - self.mu[idx]) / self.sd[idx] ** 2
@@ -148,6 +150,9 @@ class Screen:
             active = nxt
         for f in fits:
             idx = np.flatnonzero(f.mask)
+            if not len(idx):
+                f.cov = np.zeros((0, 0))
+                continue
             Jw = Js[id(f)] / self.sigma
             f.cov = np.linalg.inv(Jw.T @ Jw + np.diag(1.0 / self.sd[idx] ** 2))
         return fits
