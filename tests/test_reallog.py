@@ -124,8 +124,6 @@ def test_gap_loop_from_the_cli_on_a_single_trial_irregular_log(tmp_path):
     added = []
     for k in range(2):
         code, out = _cli("diagnose", "--model", model, "--data", data, "--json")
-        if code != 0 and "at least 2 trials" in out:
-            pytest.skip("gap/diagnose.py does not use realgap.gap.noise yet (issue 11 integration)")
         assert code == 0, out
         d = json.loads(out[out.index("{"):])
         assert d["noise_floor"] == pytest.approx(TAU_NOISE, rel=0.3)

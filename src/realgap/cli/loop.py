@@ -158,19 +158,18 @@ def compare(data: Path = typer.Option(..., help="measurements file"),
     """Current model vs measurements: torque RMSE per joint and overall (task door: replay of the
     command; task arm: inverse dynamics of the measured motion)."""
     from realgap.gap.compare import compare as run_compare
-    from realgap.gap.sensitivity import noise_floor
-    from realgap.sim.modes import comparison_mode
+    from realgap.gap.noise import NoiseFloor
 
     spec, m = _spec_and_data(model, data)
     r = run_compare(spec, m)
     _log_revision(spec, data, m, "compare", rmse=r["rmse"])
-    u = r["unit"]
-    floor = noise_floor(comparison_mode(m, where=str(data)).observed.y)
-    r = {**r, "noise_floor": floor if floor == floor else None}  # NaN (one trial) is not JSON
-    floor_text = (f"noise floor {floor:.4f} {u} (spread between trials); RMSE {r['rmse'] / floor:.2f}x it"
-                  if r["noise_floor"] else "noise floor unknown: one trial (record two or more repeats)")
+    u, floor = r["unit"], r["noise_floor"]
+    nf = r["noise"]
+    floor_text = (f"{NoiseFloor(floor, nf['method'], nf['rel_error']).text(u)}; RMSE {r['rmse'] / floor:.2f}x it"
+                  if floor else "noise floor unknown: " + "; ".join(nf["notes"]))
     text = f"RMSE {r['rmse']:.4f} {u} over {r['trials']} trials ({r['mode'].replace('_', ' ')}); {floor_text}\n" + "\n".join(
         f"  {k}: {v:.4f} {u} (NRMSE {r['nrmse_per_channel'][k]:.3f})" for k, v in r["rmse_per_channel"].items())
+    text += "".join(f"\nnote: {n}" for n in r["notes"])
     text += "\nworst segments:\n" + "\n".join(f"  {s['text']}" for s in r["worst_segments"])
     j = max(r["rmse_per_channel"], key=r["rmse_per_channel"].get)
     c = r["residual_correlation"][j]
@@ -194,7 +193,8 @@ def diagnose(data: Path = typer.Option(..., help="measurements file"),
     _log_revision(spec, data, m, "diagnose", rmse=d["rmse"])
     u = d["unit"]
     lines = [f"verdict: {d['verdict']}: {d['explanation']}",
-             f"RMSE {d['rmse']:.4f} {u}, noise floor {d['noise_floor']:.4f} {u}",
+             f"RMSE {d['rmse']:.4f} {u}, noise floor {d['noise_floor']:.4f} {u} ({d['noise']['method'].replace('_', ' ')}, "
+             f"±{d['noise']['rel_error']:.0%})",
              "ranking by refitted error (each candidate refitted with the spec's own parameters; "
              "linear = the first-look estimate):"]
     for e in d["ranking"][:8]:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from realgap.spec import ModelSpec
+from realgap.gap.noise import noise_floor_of
 from realgap.sim.modes import comparison_mode
 
 
@@ -128,6 +129,9 @@ def compare(spec: ModelSpec, measurements, nthread: int | None = None, previous:
         "effects": sorted(spec.effects),
         "notes": list(getattr(getattr(mode, "motion", None), "notes", [])),  # e.g. resampling of an irregular log
     }
+    nf = noise_floor_of(real, t)  # spread of repeated trials, else the signal's own high-pass part
+    out["noise_floor"] = nf.sigma if np.isfinite(nf.sigma) else None  # NaN is not JSON
+    out["noise"] = nf.as_dict()
     if previous is not None:
         out["per_channel_change"], out["worse_channels"] = channel_changes(previous, out)
     return out

@@ -22,7 +22,7 @@ import numpy as np
 from realgap.gap.describe import words
 from realgap.gap.drift import drifted, reference
 from realgap.gap.screen import Fit, Screen, jacobian_columns, simulate
-from realgap.gap.sensitivity import noise_floor
+from realgap.gap.noise import noise_floor_of
 from realgap.spec import ModelSpec, add_effect
 from realgap.sim.modes import comparison_mode
 
@@ -142,10 +142,11 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
     mode = comparison_mode(measurements)
     y = mode.observed.y  # the fitted group: (N trials, T, C)
     N, T, C = y.shape
-    if N < 2:
-        raise ValueError(f"diagnose needs at least 2 trials: the noise floor is the spread between repeated "
-                         f"trials, and the measurements have {N}")
-    floor = noise_floor(y)
+    # repeated trials: their spread; one trial (a real robot's log): the signal's own high-pass part
+    nf = noise_floor_of(y, mode.observed.t)
+    if not np.isfinite(nf.sigma):
+        raise ValueError(f"no noise floor for these measurements: {'; '.join(nf.notes)}")
+    floor = nf.sigma
     err = lambda s: float(((y.reshape(N, -1) - s[None]) ** 2).mean())  # noqa: E731  per-trial MSE
     # the error of the spec as given (the augmented spec's candidates at nominal are not all off)
     mse = err(mode.mean_signal(spec, nthread=nthread).reshape(-1))
@@ -187,7 +188,7 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
     _mark_ties(ranking, sims, floor)
     _prefer_no_drift(ranking, floor)
     linear_order = sorted(lin, key=lambda n: -lin[n])
-    out = {"ranking": ranking, "rmse": rmse, "noise_floor": floor, "mode": mode.name, "unit": mode.unit,
+    out = {"ranking": ranking, "rmse": rmse, "noise_floor": floor, "noise": nf.as_dict(), "mode": mode.name, "unit": mode.unit,
            "drift": cur_e["drift"], "not_visible": invisible, "linear_first": linear_order[0] if linear_order else None}
     out["disagreements"] = _disagreements(ranking, linear_order, floor, mode.unit)
     obs = mode.observed

@@ -8,7 +8,7 @@ samples outside physical bounds are resampled. The search distribution at the en
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import cma
 import numpy as np
