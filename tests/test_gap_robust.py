@@ -101,10 +101,11 @@ def test_compare_prints_the_noise_floor_and_report_takes_one_trial(demo_a, tmp_p
     r = runner.invoke(app, ["compare", "--data", str(two)])
     assert r.exit_code == 0, r.output
     assert "noise floor 0.0" in r.output
+    # one trial: the floor comes from the signal itself, and compare says which estimator it used
     r = runner.invoke(app, ["compare", "--data", str(one)])
-    assert r.exit_code == 0 and "noise floor unknown" in r.output, r.output
+    assert r.exit_code == 0 and "(no repeated trials)" in r.output, r.output
     out = tmp_path / "r.html"
     r = runner.invoke(app, ["report", "--data", str(one), "--out", str(out)])
     assert r.exit_code == 0, r.output
     page = out.read_text()
-    assert "No diagnosis" in page and "at least 2 trials" in page and "id='overlay'" in page
+    assert "id='verdict'" in page and "id='overlay'" in page

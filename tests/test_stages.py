@@ -74,8 +74,11 @@ def test_every_stage_script_builds_the_view_of_its_own_stage():
     for name, st in stages.items():
         cmd = st["cmd"] if "cmd" in st else st["do"]["cmd"]  # foreach/matrix stages: their template
         script = ROOT / next(w for w in cmd.split() if w.endswith(".py"))
-        own = f'params("{name}")' if "cmd" in st else f'params("{name}'
-        assert own in script.read_text(), f"{script}: expected params({name!r})"
+        text = script.read_text()
+        if "cmd" in st:
+            assert f'params("{name}")' in text, f"{script}: expected params({name!r})"
+        else:  # a foreach stage's script names its instances `name@key` and reads the template's params
+            assert f'params("{name}' in text or f'"{name}@' in text, f"{script}: expected the view of {name}@<key>"
 
 
 def test_declared_keys_exist_in_params_yaml():
