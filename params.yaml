@@ -36,7 +36,7 @@ droid:
     env: {substeps: 20, max_steps: 150, action_scale: 0.02, start_noise: 0.005}
     ppo:
       total_timesteps: 200000
-      n_envs: 8              # 8 episodes side by side, one gradient step per 8 transitions (speed; same greedy length on the development tube)
+      n_envs: 4
       n_steps: 256
       batch_size: 64
       n_epochs: 10
