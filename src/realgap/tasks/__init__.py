@@ -50,11 +50,17 @@ def variant_task(variant: str) -> Task:
     raise KeyError(f"unknown reality variant {variant!r}; expected one of {known}")
 
 
-def _builtin() -> None:
-    from realgap.tasks import arm, door, sewing
+# Modules of realgap.tasks that define the shipped tasks; each exposes TASK (or TASKS, a tuple).
+_BUILTIN_MODULES = ("door", "arm", "sewing")
 
-    for mod in (door, arm, sewing):
-        register(mod.TASK)
+
+def _builtin() -> None:
+    from importlib import import_module
+
+    for name in _BUILTIN_MODULES:
+        mod = import_module(f"realgap.tasks.{name}")
+        for task in getattr(mod, "TASKS", None) or (mod.TASK,):
+            register(task)
 
 
 _builtin()
