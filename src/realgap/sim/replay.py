@@ -8,15 +8,18 @@ from __future__ import annotations
 
 import copy
 import os
+import uuid
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 from mujoco import rollout as mj_rollout
 
+from realgap import exec as executor
 from realgap.sim.scene import joint_addresses, load_model, sensor_slices
 from realgap.spec import ModelSpec
-from realgap.tasks import get_task
+from realgap.tasks import get_task, names as task_names, register
 
 @dataclass
 class Command:
@@ -95,6 +98,7 @@ class Replayer:
         self._scratch = mujoco.MjData(self.base)
         self.steps = 0  # simulated steps so far, over all batches
         self._out: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._shared = None  # (executor, handle of this replayer's recipe on it)
 
     def _initial_state(self) -> np.ndarray:
         m, d = self.base, mujoco.MjData(self.base)
@@ -113,9 +117,24 @@ class Replayer:
         return spec_models(self.base, self.spec, X, self._scratch)
 
     def simulate(self, X: np.ndarray) -> dict[str, np.ndarray]:
-        """Signals per group, shape (B, T, channels), sampled at the command's times."""
+        """Signals per group, shape (B, T, channels), sampled at the command's times.
+
+        Under a distributed executor (`realgap.exec.use`) the rows go out in chunks, one task per
+        chunk; every row is simulated exactly as here, so the result is bit-identical.
+        """
         X = np.atleast_2d(np.asarray(X, float))
+        ex = executor.current()
+        if ex.distributed and len(X) > 1:
+            return self._simulate_on(ex, X)
         return self.simulate_models(self.models(X), X)
+
+    def _simulate_on(self, ex, X: np.ndarray) -> dict[str, np.ndarray]:
+        if self._shared is None or self._shared[0] is not ex:
+            recipe = (uuid.uuid4().hex, self.spec, self.command, get_task(self.spec.task), ex.threads_per_task)
+            self._shared = (ex, ex.share(recipe))
+        parts = ex.map(_simulate_rows, [X[s] for s in ex.chunks(len(X))], shared=self._shared[1])
+        self.steps += len(X) * self.nstep
+        return {g: np.concatenate([p[g] for p in parts]) for g in parts[0]}
 
     def simulate_models(self, models: list[mujoco.MjModel], X: np.ndarray | None = None) -> dict[str, np.ndarray]:
         state, sens = self._buffers(len(models))
@@ -139,6 +158,23 @@ class Replayer:
 
     def close(self):
         self._pool.close()
+
+
+_WORKER_REPLAYERS: OrderedDict = OrderedDict()  # a worker process's replayers, newest last
+
+
+def _simulate_rows(recipe, X: np.ndarray) -> dict[str, np.ndarray]:
+    """A chunk of rows simulated in a worker process (the replayer is built once per recipe)."""
+    key, spec, command, task, nthread = recipe
+    rep = _WORKER_REPLAYERS.get(key)
+    if rep is None:
+        if task.name not in task_names():  # a task the user registered in the driver only
+            register(task)
+        rep = _WORKER_REPLAYERS[key] = Replayer(spec, command, nthread=nthread)
+        while len(_WORKER_REPLAYERS) > 4:
+            _WORKER_REPLAYERS.popitem(last=False)[1].close()
+    with executor.use(executor.LocalExecutor(nthread)):
+        return rep.simulate(X)
 
 
 def spec_models(base: mujoco.MjModel, spec: ModelSpec, X: np.ndarray, scratch: mujoco.MjData) -> list[mujoco.MjModel]:
