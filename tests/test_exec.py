@@ -19,6 +19,8 @@ SPEC = {"task": "door", "effects": {
     "hinge_damping": {"damping": {"mean": 2.0, "std": 1.0}},
 }}
 CFG = IdentifyConfig(popsize=8, elite=3, max_iter=3, warm_start=False, seed=3)
+FLEET_SPEC = {"task": "door", "effects": {"hinge_friction": {"frictionloss": {"mean": 0.1, "std": 0.05}}}}
+FLEET_CFG = IdentifyConfig(popsize=6, elite=2, max_iter=2, seed=3)
 
 
 @pytest.fixture(scope="module")
@@ -108,3 +110,43 @@ def test_bad_executor_config_is_refused_by_field():
     with pytest.raises(ValueError, match=r"unknown keys \['adress'\]"):
         executor.from_config({"kind": "ray", "adress": "auto"})
     assert isinstance(executor.current(), executor.LocalExecutor)
+
+
+@pytest.fixture(scope="module")
+def fleet_files(demo_a, tmp_path_factory):
+    """Three robots' logs: two doors alike, one with four times the hinge friction (the rest of the
+    scene as the identified spec has it, so the hinge is all there is to find)."""
+    from realgap.measurements import write_measurements
+
+    d = tmp_path_factory.mktemp("fleet")
+    for name, friction, seed in (("a", 0.08, 1), ("b", 0.08, 2), ("c", 0.3, 3)):
+        spec = ModelSpec.from_dict({"task": "door", "effects": {"hinge_friction": {"frictionloss": {"value": friction}}}})
+        write_measurements(Reality(spec, seed=seed).measure(demo_a, n_trials=2), d / f"{name}.parquet")
+    return d
+
+
+def test_fleet_identifies_each_dataset_alone_and_names_the_odd_one(fleet_files, ray_ex):
+    from realgap.gap import fleet
+
+    spec = ModelSpec.from_dict(FLEET_SPEC)
+    with executor.use(ray_ex):
+        report = fleet.identify_each(spec, [str(fleet_files / "*.parquet")], FLEET_CFG)
+    rows = report["datasets"]
+    assert [r["data"].rsplit("/", 1)[-1] for r in rows] == ["a.parquet", "b.parquet", "c.parquet"]
+    from realgap.measurements import read_measurements
+
+    alone = identify(spec, read_measurements(fleet_files / "c.parquet"), FLEET_CFG, progress=False)
+    assert rows[2]["mu"] == alone.summary()["mu"]  # the same as identifying it on its own, locally
+    assert abs(rows[2]["mu"]["hinge_friction.frictionloss"] - 0.3) < 0.03
+    z = {tuple(sorted((d["a"].rsplit("/", 1)[-1][0], d["b"].rsplit("/", 1)[-1][0]))): d["z"]
+         for d in report["disagreements"]}
+    # the odd door disagrees with both others, and more than the two alike disagree with each other
+    assert {("a", "c"), ("b", "c")} <= set(z) and min(z[("a", "c")], z[("b", "c")]) > z.get(("a", "b"), 0.0)
+    assert "c.parquet" in fleet.table(report)
+
+
+def test_fleet_refuses_a_pattern_that_matches_nothing(tmp_path):
+    from realgap.gap import fleet
+
+    with pytest.raises(FileNotFoundError, match=r"nothing\*\.parquet: no file matches"):
+        fleet.expand([str(tmp_path / "nothing*.parquet")])
