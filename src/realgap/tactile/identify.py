@@ -1,0 +1,216 @@
+"""Per-taxel dynamics identification (thesis §6.2.2): Ω*_i = N(μ*_i, Σ*_i) by CMA-ES, cost Eq. 6.1.
+
+Every taxel runs its own CMA-ES (pycma), but all of them advance together: generation g asks
+each taxel's strategy for P candidates, and one `mujoco.rollout` call simulates P cells models
+(one per population member), each holding one cell per calibration trial with that trial's
+taxel set to the member's candidate. So one call covers all taxels × trials × the population.
+
+CMA-ES searches z with θ = exp(log μ_init + s_init · z) (all five parameters are positive and
+spread over decades), starting from Ω_init: z ~ N(0, I). Cost Eq. 6.1 per taxel: the mean
+absolute difference between simulated and real responses over the taxel's trials, each
+normalised by its maximum over those trials, plus w2 Σ f(p_n) with f = exp(2 p/p_max) above the
+upper bound and its mirror exp(2 p_min/p) below the lower one (MuJoCo clamps contact time
+constants below two timesteps silently, so the lower bound matters as much as the upper).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import cma
+import numpy as np
+
+from realgap.tactile import indentation as ind
+from realgap.tactile import sensor as S
+
+
+@dataclass(frozen=True)
+class Config:
+    popsize: int = 10
+    elite: int = 5
+    generations: int = 25
+    sigma0: float = 1.0
+    w1: float = 1.0
+    w2: float = 1.0
+    seed: int = 0
+    refine: int = 6  # Levenberg–Marquardt iterations after CMA-ES (0: the CMA-ES mean)
+    threads: int = 2
+
+    @classmethod
+    def from_params(cls, p, threads: int = 1) -> "Config":
+        c = cls(**{k: type(getattr(cls, k))(p[k]) for k in
+                   ("popsize", "elite", "generations", "sigma0", "w1", "w2", "seed", "refine")}, threads=int(threads))
+        if not 1 <= c.elite <= c.popsize:
+            raise ValueError(f"tactile.identify.elite = {c.elite}: expected 1..popsize ({c.popsize})")
+        return c
+
+
+@dataclass(frozen=True)
+class Prior:
+    """Ω_init in the coded space: log-mean and log-std per parameter, and physical bounds."""
+
+    mean: np.ndarray  # (5,) physical μ_init
+    log_std: np.ndarray  # (5,)
+    lower: np.ndarray
+    upper: np.ndarray
+
+    @classmethod
+    def from_params(cls, p) -> "Prior":
+        get = lambda key: np.array([float(p[key][k]) for k in S.PARAMS])  # noqa: E731
+        prior = cls(get("mean"), get("log_std"), get("lower"), get("upper"))
+        if np.any(prior.lower >= prior.upper) or np.any(prior.lower <= 0):
+            raise ValueError("tactile.prior: expected 0 < lower < upper for every parameter")
+        return prior
+
+    def decode(self, z: np.ndarray) -> np.ndarray:
+        return self.mean * np.exp(self.log_std * np.asarray(z))
+
+    def encode(self, x: np.ndarray) -> np.ndarray:
+        return np.log(np.asarray(x) / self.mean) / self.log_std
+
+    def penalty(self, x: np.ndarray) -> np.ndarray:
+        """Σ_n f(p_n) of Eq. 6.1 (with the lower-bound mirror), over the last axis."""
+        up = np.where(x > self.upper, np.exp(np.minimum(2 * x / self.upper, 50.0)), 0.0)
+        lo = np.where(x < self.lower, np.exp(np.minimum(2 * self.lower / np.maximum(x, 1e-30), 50.0)), 0.0)
+        return (up + lo).sum(axis=-1)
+
+
+def normalise(x: np.ndarray, groups: np.ndarray, n_groups: int) -> np.ndarray:
+    """Divide responses (..., n_trials, T) by the maximum over each group's trials (a taxel's)."""
+    peak = np.zeros(x.shape[:-2] + (n_groups,))
+    per_trial = x.max(axis=-1)
+    for g in range(n_groups):  # groups are taxels: a loop over 72, not over samples
+        sel = groups == g
+        if sel.any():
+            peak[..., g] = per_trial[..., sel].max(axis=-1)
+    return x / np.maximum(peak[..., groups], 1e-12)[..., None]
+
+
+def cost(sim: np.ndarray, real_norm: np.ndarray, taxel: np.ndarray, n_taxels: int, x: np.ndarray,
+         prior: Prior, cfg: Config) -> np.ndarray:
+    """Eq. 6.1 per population member and taxel: sim (P, n_trials, T) touch forces, real_norm
+    (n_trials, T) normalised, x (P, n_taxels, 5) -> (P, n_taxels)."""
+    err = np.abs(normalise(sim, taxel, n_taxels) - real_norm).mean(axis=-1)  # (P, n_trials)
+    per_taxel = np.zeros(err.shape[:-1] + (n_taxels,))
+    np.add.at(per_taxel, (slice(None), taxel), err)
+    counts = np.bincount(taxel, minlength=n_taxels)
+    return cfg.w1 * per_taxel / np.maximum(counts, 1) + cfg.w2 * prior.penalty(x)
+
+
+@dataclass
+class Result:
+    taxels: np.ndarray  # (k,) identified taxel indices
+    mean_z: np.ndarray  # (k, 5) μ*, coded: the CMA-ES mean refined (see refine)
+    cov_z: np.ndarray  # (k, 5, 5) CMA-ES covariance σ² C, coded (the thesis's Σ*)
+    cov_laplace: np.ndarray  # (k, 5, 5) Laplace posterior at μ*, coded: the per-taxel uncertainty
+    cost_init: np.ndarray  # (k,) Eq. 6.1 at μ_init
+    cost_final: np.ndarray  # (k,) at μ*
+    trace: list  # per generation: mean of the taxels' best costs
+    wall: float
+    rollout_calls: int
+
+    def mean(self, prior: Prior) -> np.ndarray:
+        """μ* in physical units (k, 5)."""
+        return prior.decode(self.mean_z)
+
+    def std_z(self) -> np.ndarray:
+        """Posterior standard deviations of z (k, 5)."""
+        return np.sqrt(np.einsum("kii->ki", self.cov_laplace))
+
+    def log_std(self, prior: Prior) -> np.ndarray:
+        """Σ* as standard deviations of log θ (k, 5)."""
+        return self.std_z() * prior.log_std
+
+
+def identify(tips: np.ndarray, real: np.ndarray, taxel: np.ndarray, uv: np.ndarray, prior: Prior,
+             cfg: Config, profile: ind.Profile, geo: S.Geometry = S.Geometry(), progress=None) -> Result:
+    """Identify the taxels that the trials target.
+
+    tips (n_trials, T, 3), real (n_trials, T) baseline-free response of each trial's own taxel,
+    taxel (n_trials,) target taxel index, uv calibrated sheet coordinates.
+    """
+    t0 = time.perf_counter()
+    ids, local = np.unique(taxel, return_inverse=True)
+    k = len(ids)
+    cells = ind.Cells(tips, ids[local], uv, profile, geo, cfg.threads)
+    real_norm = normalise(real[None], local, k)[0]
+    opts = {"popsize": cfg.popsize, "CMA_mu": cfg.elite, "maxiter": cfg.generations, "verbose": -9}
+    es = [cma.CMAEvolutionStrategy(np.zeros(len(S.PARAMS)), cfg.sigma0, {**opts, "seed": cfg.seed + 1 + i})
+          for i in range(k)]
+
+    def simulate(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # z (P, k, 5) -> sim (P, n_trials, T), x
+        x = prior.decode(z)
+        return cells.simulate(x[:, local, :]).transpose(0, 2, 1), x
+
+    def run(z: np.ndarray) -> np.ndarray:  # -> costs (P, k)
+        sim, x = simulate(z)
+        return cost(sim, real_norm, local, k, x, prior, cfg)
+
+    calls = 0
+    cost_init = run(np.zeros((1, k, len(S.PARAMS))))[0]
+    calls += 1
+    trace = []
+    for g in range(cfg.generations):
+        Z = np.stack([np.asarray(e.ask()) for e in es], axis=1)  # (P, k, 5)
+        J = run(Z)
+        calls += 1
+        for i, e in enumerate(es):
+            e.tell(list(Z[:, i]), J[:, i].tolist())
+        trace.append({"generation": g, "best": float(J.min(axis=0).mean()), "mean": float(J.mean())})
+        if progress:
+            progress(trace[-1])
+    cma_z = np.stack([e.mean for e in es])
+    cov_z = np.stack([e.sigma ** 2 * e.C for e in es])
+    mean_z, cov_post = refine(simulate, cma_z, real_norm, local, k, cfg.refine)
+    cost_final = run(mean_z[None])[0]
+    calls += 3 + cfg.refine
+    return Result(ids, mean_z, cov_z, cov_post, cost_init, cost_final, trace, time.perf_counter() - t0, calls)
+
+
+def _stencil(simulate, z: np.ndarray, real_norm: np.ndarray, local: np.ndarray, k: int, h):
+    """Residuals at z and their central-difference Jacobian (steps h, scalar or (k, 5)), every
+    taxel at once: one rollout of 1 + 2·5 population members. -> r (k, n), J (k, n, 5)."""
+    d = z.shape[1]
+    h = np.broadcast_to(np.asarray(h, float), z.shape)
+    dz = np.eye(d)[:, None, :] * h[None]  # (d, k, d)
+    sim, _ = simulate(np.concatenate([z[None], z[None] + dz, z[None] - dz]))
+    res = normalise(sim, local, k) - real_norm  # (1 + 2d, n_trials, T)
+    r = np.stack([res[0, local == i].ravel() for i in range(k)])
+    J = np.stack([((res[1:1 + d, local == i] - res[1 + d:, local == i]) / (2 * h[i][:, None, None]))
+                  .reshape(d, -1).T for i in range(k)])
+    return r, J
+
+
+def refine(simulate, mean_z: np.ndarray, real_norm: np.ndarray, local: np.ndarray, k: int, iters: int,
+           h: float = 0.05) -> tuple[np.ndarray, np.ndarray]:
+    """Levenberg–Marquardt from the CMA-ES mean on the normalised residuals with the prior
+    N(0, I) of Ω_init, then the Laplace posterior there: (JᵀJ / s² + I)⁻¹, s² the residuals' mean
+    square at the CMA-ES mean (noise and misfit together). Each iteration is one rollout.
+
+    CMA-ES's own σ²C measures its step size, not what the data pin down, and its mean stops
+    short of the precision the data allow; this gives both Ω*'s mean and its covariance.
+    -> (z (k, 5), cov (k, 5, 5)).
+    """
+    d = mean_z.shape[1]
+    eye = np.eye(d)
+    z = mean_z.copy()
+    r, J = _stencil(simulate, z, real_norm, local, k, h)
+    s2 = np.maximum((r ** 2).mean(axis=1), 1e-12)[:, None, None]
+    F = (r ** 2).sum(axis=1) / s2[:, 0, 0] + (z ** 2).sum(axis=1)
+    lam = np.full(k, 1e-2)
+    for _ in range(iters):
+        H = np.einsum("kni,knj->kij", J, J) / s2 + eye
+        g = np.einsum("kni,kn->ki", J, r) / s2[:, :, 0] + z
+        step = -np.linalg.solve(H + lam[:, None, None] * np.einsum("kii->ki", H)[:, :, None] * eye, g[..., None])[..., 0]
+        r_try, J_try = _stencil(simulate, z + step, real_norm, local, k, h)
+        F_try = (r_try ** 2).sum(axis=1) / s2[:, 0, 0] + ((z + step) ** 2).sum(axis=1)
+        ok = F_try < F
+        z[ok], r[ok], J[ok], F[ok] = z[ok] + step[ok], r_try[ok], J_try[ok], F_try[ok]
+        lam = np.where(ok, lam / 3, lam * 4)
+    # The responses are not smooth at the scale of a fixed step (contact onsets fall between
+    # timesteps), so the final Jacobian is taken again with each parameter's step at its own
+    # posterior spread: a secant over the range the posterior claims, not a local slope.
+    cov = np.linalg.inv(np.einsum("kni,knj->kij", J, J) / s2 + eye)
+    _, J = _stencil(simulate, z, real_norm, local, k, np.clip(np.sqrt(np.einsum("kii->ki", cov)), 1e-3, 0.5))
+    return z, np.linalg.inv(np.einsum("kni,knj->kij", J, J) / s2 + eye)

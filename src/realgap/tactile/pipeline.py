@@ -1,0 +1,190 @@
+"""Stage functions of the tactile pipeline: pure functions of the `tactile` params section and paths.
+
+probe (reality: touches of the measured rows) -> calibrate (kinematic) -> indent (reality:
+small-sphere indentations of every taxel, held-out indenters elsewhere) -> identify (per-taxel
+Ω* by CMA-ES) -> evaluate (NRMSE before/after, held-out, Fig. 6.3). DVC stages
+(stages/tactile_*.py) and the Prefect flow (flows/tactile.py) both call these with the params
+view their dvc.yaml entry declares.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from realgap import tracking
+from realgap.io import atomic_path, atomic_write_json
+from realgap.tactile import calibration as cal
+from realgap.tactile import evaluate as ev
+from realgap.tactile import files
+from realgap.tactile import identify as idf
+from realgap.tactile import indentation as ind
+from realgap.tactile import reality
+from realgap.tactile import sensor as S
+
+PIPELINE = "tactile"
+GEO = S.Geometry()
+
+
+def _plain(p) -> dict:
+    return json.loads(json.dumps(dict(p), default=lambda o: dict(o) if hasattr(o, "keys") else list(o)))
+
+
+# ---- tactile-probe ---------------------------------------------------------------------------
+def stage_probe(p, out_dir: Path) -> Path:
+    """Reality: the measured rows touched `repeats` times each; the hidden sheet for checks."""
+    sheet = reality.make_sheet(p["reality"], GEO)
+    q = p["probe"]
+    with tracking.stage_run(PIPELINE, "tactile-probe", {"rows": list(q["rows"]), "repeats": q["repeats"]}) as run:
+        df = reality.probe(sheet, q["rows"], int(q["repeats"]), float(q["noise"]), int(q["seed"]), GEO)
+        files.write_probes(df, Path(out_dir) / "probes.csv")
+        atomic_write_json(Path(out_dir) / "truth.json", sheet.info())
+        run.log_metrics({"touches": len(df)})
+    return Path(out_dir) / "probes.csv"
+
+
+# ---- tactile-calibrate -----------------------------------------------------------------------
+def stage_calibrate(p, probe_file: Path, out_dir: Path) -> np.ndarray:
+    with tracking.stage_run(PIPELINE, "tactile-calibrate") as run:
+        uv = cal.calibrate(files.read_probes(probe_file), GEO)
+        atomic_write_json(Path(out_dir) / "taxels.json", {"uv": uv.tolist(), "unit": "m",
+                                                          "note": "sheet coordinates: arc length, axial"})
+        run.log_metrics({"taxels": len(uv)})
+    return uv
+
+
+def load_uv(folder: Path) -> np.ndarray:
+    return np.array(json.loads((Path(folder) / "taxels.json").read_text())["uv"])
+
+
+# ---- tactile-indent --------------------------------------------------------------------------
+def plan(p, uv: np.ndarray) -> dict[str, tuple[np.ndarray, list[str]]]:
+    """Trials at the calibrated positions: the calibration set (every taxel `per_taxel` times with
+    the small sphere) and the held-out set (other indenters at random points of the sheet);
+    depths 1 mm ± tolerance. -> {set: (uv targets (n, 2), depths (n,), indenters)}."""
+    q = p["indent"]
+    rng = np.random.default_rng(int(q["seed"]))
+    depth, tol = float(q["depth"]), float(q["depth_tol"])
+    n_cal = S.N_TAXELS * int(q["per_taxel"])
+    cal_uv = np.repeat(uv, int(q["per_taxel"]), axis=0)
+    held = [k for k in q["heldout"]["indenters"]]
+    m = int(q["heldout"]["per_indenter"])
+    lo, hi = uv.min(axis=0), uv.max(axis=0)
+    inner = lo + 0.15 * (hi - lo), hi - 0.15 * (hi - lo)  # patterns that stay on the sheet
+    held_uv = rng.uniform(inner[0], inner[1], (m * len(held), 2))
+    return {"calibration": (cal_uv, rng.uniform(depth - tol, depth + tol, n_cal), ["small_sphere"] * n_cal),
+            "heldout": (held_uv, rng.uniform(depth - tol, depth + tol, len(held_uv)), [k for k in held for _ in range(m)])}
+
+
+def stage_indent(p, calib_dir: Path, out_dir: Path) -> dict[str, Path]:
+    """Reality: the planned indentations of the hidden sheet, one indentation file per set."""
+    uv = load_uv(calib_dir)
+    prof = ind.Profile.from_params(p["profile"])
+    sheet = reality.make_sheet(p["reality"], GEO)
+    out = {}
+    with tracking.stage_run(PIPELINE, "tactile-indent", _plain(p["indent"])) as run:
+        for k, (name, (targets, depth, inds)) in enumerate(plan(p, uv).items()):
+            tips = ind.tip_paths(prof, targets, depth, GEO)
+            counts = reality.indent(sheet, tips, inds, prof, int(p["indent"]["seed"]) + 1 + k, GEO, int(p["workers"]))
+            out[name] = files.write_indentations(Path(out_dir) / f"{name}.parquet", tips, counts, inds, prof.rate,
+                                                 "reality stand-in", {"set": name})
+            run.log_metrics({f"{name}_trials": len(tips)})
+    return out
+
+
+# ---- tactile-identify ------------------------------------------------------------------------
+def stage_identify(p, calib_dir: Path, indent_dir: Path, out_dir: Path) -> idf.Result:
+    """Ω* of every taxel from the calibration indentations (small sphere only)."""
+    uv = load_uv(calib_dir)
+    data = files.read_indentations(Path(indent_dir) / "calibration.parquet")
+    data = data.select([k == "small_sphere" for k in data.indenters])
+    prof = ind.Profile.from_params(p["profile"])
+    if abs(prof.rate - data.rate) > 1e-6 * prof.rate:
+        raise ValueError(f"{indent_dir}/calibration.parquet: sample rate {data.rate:g} Hz, but tactile.profile.rate "
+                         f"is {prof.rate:g} Hz; expected the same rate")
+    resp = ev.baseline_free(data.responses, int(p["evaluate"]["baseline_samples"]))
+    tax = ev.targets(data.tips, uv, GEO)
+    real = resp[np.arange(len(tax)), :, tax]
+    prior, cfg = idf.Prior.from_params(p["prior"]), idf.Config.from_params(p["identify"], p["workers"])
+    with tracking.stage_run(PIPELINE, "tactile-identify", _plain(p["identify"])) as run:
+        res = idf.identify(data.tips, real, tax, uv, prior, cfg, prof, GEO,
+                           progress=lambda r: run.log_metric("cost_best", r["best"], step=r["generation"]))
+        save_result(res, prior, Path(out_dir) / "omega.npz")
+        summary = {"taxels": len(res.taxels), "cost_init_mean": float(res.cost_init.mean()),
+                   "cost_final_mean": float(res.cost_final.mean()), "wall_s": res.wall,
+                   "rollout_calls": res.rollout_calls, "trace": res.trace}
+        atomic_write_json(Path(out_dir) / "identify.json", summary)
+        run.log_metrics({k: v for k, v in summary.items() if k != "trace"})
+    return res
+
+
+def save_result(res: idf.Result, prior: idf.Prior, path: Path) -> None:
+    with atomic_path(path) as tmp:
+        np.savez_compressed(tmp, taxels=res.taxels, mean_z=res.mean_z, cov_z=res.cov_z, cov_laplace=res.cov_laplace,
+                            mean=res.mean(prior), log_std=res.log_std(prior), params=np.array(S.PARAMS),
+                            cost_init=res.cost_init, cost_final=res.cost_final)
+
+
+def load_omega(path: Path) -> dict:
+    with np.load(path) as d:
+        return {k: d[k] for k in d.files}
+
+
+# ---- tactile-evaluate ------------------------------------------------------------------------
+def stage_evaluate(p, probe_dir: Path, calib_dir: Path, indent_dir: Path, omega_file: Path, report_dir: Path) -> dict:
+    """NRMSE of the uncalibrated model (drawing's grid, μ_init) and of the calibrated one
+    (calibrated positions, μ*), on the calibration set and on the held-out indenters; Fig. 6.3."""
+    from realgap.tactile import figures
+
+    uv = load_uv(calib_dir)
+    prof = ind.Profile.from_params(p["profile"])
+    prior = idf.Prior.from_params(p["prior"])
+    omega = load_omega(omega_file)
+    n_base = int(p["evaluate"]["baseline_samples"])
+    sets = {k: files.read_indentations(Path(indent_dir) / f"{k}.parquet") for k in ("calibration", "heldout")}
+    after_dyn = np.tile(prior.mean, (S.N_TAXELS, 1))
+    after_dyn[omega["taxels"]] = omega["mean"]
+    models = {"before": (S.grid_uv(GEO), np.tile(prior.mean, (S.N_TAXELS, 1))), "after": (uv, after_dyn)}
+    threads = int(p["workers"])
+    with tracking.stage_run(PIPELINE, "tactile-evaluate") as run:
+        real = {k: ev.baseline_free(d.responses, n_base) for k, d in sets.items()}
+        sim = {m: {k: ev.simulate(u, dyn, d.tips, d.indenters, prof, GEO, threads) for k, d in sets.items()}
+               for m, (u, dyn) in models.items()}
+        r_scale = ev.scales(real["calibration"])
+        s_scale = {m: ev.scales(sim[m]["calibration"]) for m in models}
+        score = {m: {k: ev.nrmse(sim[m][k], real[k], s_scale[m], r_scale) for k in sets} for m in models}
+        held = sets["heldout"]
+        per_indenter = {m: {name: ev.nrmse(sim[m]["heldout"][mask], real["heldout"][mask], s_scale[m], r_scale)
+                            for name in dict.fromkeys(held.indenters)
+                            for mask in [np.array([i == name for i in held.indenters])]} for m in models}
+        truth = json.loads((Path(probe_dir) / "truth.json").read_text())
+        metrics = {"calibration": {"nrmse_before": score["before"]["calibration"],
+                                   "nrmse_after": score["after"]["calibration"],
+                                   "heldout_nrmse_before": score["before"]["heldout"],
+                                   "heldout_nrmse_after": score["after"]["heldout"],
+                                   "heldout_ratio": score["after"]["heldout"] / score["before"]["heldout"],
+                                   "position_error_mm_before": 1e3 * cal.position_error(S.grid_uv(GEO), truth["uv"])["mean"],
+                                   "position_error_mm_after": 1e3 * cal.position_error(uv, truth["uv"])["mean"]},
+                   "heldout_per_indenter": per_indenter,
+                   "identification": _check(omega, prior, truth)}
+        atomic_write_json(Path(report_dir) / "metrics.json", metrics)
+        trial = [int(np.flatnonzero(ev.targets(sets["calibration"].tips, uv, GEO) == i)[0]) for i in range(2 * S.COLS)]
+        norm = lambda x, s: x / s  # noqa: E731
+        fig = figures.fig_6_3(prof.sample_times(), norm(real["calibration"], r_scale),
+                              norm(sim["before"]["calibration"], s_scale["before"]),
+                              norm(sim["after"]["calibration"], s_scale["after"]), np.array(trial),
+                              Path(report_dir) / "fig6_3_responses.png")
+        run.log_metrics({f"{m}_{k}": v for m, d in score.items() for k, v in d.items()})
+        run.log_artifact(fig)
+    return metrics
+
+
+def _check(omega: dict, prior: idf.Prior, truth: dict) -> dict:
+    """How the hidden dynamics sit in Ω*: share of parameters within 2σ, median |error| in σ."""
+    true = np.stack([np.asarray(truth["dynamics"][k]) for k in S.PARAMS], axis=1)[omega["taxels"]]
+    z = (np.log(true) - np.log(omega["mean"])) / omega["log_std"]
+    return {"within_2sigma": {k: float(np.mean(np.abs(z[:, i]) <= 2)) for i, k in enumerate(S.PARAMS)},
+            "median_abs_error_sigma": {k: float(np.median(np.abs(z[:, i]))) for i, k in enumerate(S.PARAMS)},
+            "posterior_log_std_median": {k: float(np.median(omega["log_std"][:, i])) for i, k in enumerate(S.PARAMS)}}
