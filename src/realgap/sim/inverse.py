@@ -32,7 +32,9 @@ import mujoco
 import numpy as np
 from scipy import signal
 
+from realgap.effects.inertia import pi_from_model
 from realgap.measurements import MeasurementError
+from realgap.sim.regressor import regressor
 from realgap.sim.replay import apply_sensor_effects, spec_models
 from realgap.sim.scene import joint_addresses, load_model
 from realgap.spec import ModelSpec
@@ -76,6 +78,7 @@ class ArmMotion:
     layout: str = "repeated"  # "repeated" (N trials of one motion), "single", "separate" (motions end to end)
     trial: np.ndarray | None = None  # (T,) trial of each sample when trials are laid end to end
     notes: list[str] = field(default_factory=list)  # what was done to the log, for the output
+    cache: dict = field(default_factory=dict, repr=False)  # regressors by kinematic signature
 
 
 def arm_motion(m, cfg: FilterConfig = FilterConfig(), where: str = "<measurements>") -> ArmMotion:
@@ -118,11 +121,19 @@ def arm_motion(m, cfg: FilterConfig = FilterConfig(), where: str = "<measurement
     # Near a velocity reversal a joint with Coulomb friction sticks: friction then holds whatever
     # the controller leaves over, a torque no function of (q, dq, ddq) gives. Friction
     # identification leaves those samples out; so does this comparison.
-    moving = np.all(np.abs(dq_f.mean(0)) >= cfg.stiction_velocity, axis=1)
+    moving = not_stuck(dq_f.mean(0), cfg.stiction_velocity)
     keep, (q_f, dq_f, ddq_f, coulomb, tau) = keep[moving], (a[:, moving] for a in (q_f, dq_f, ddq_f, coulomb, tau))
     return ArmMotion(t=m.time()[keep], q=q_f.mean(0), dq=dq_f.mean(0), ddq=ddq_f.mean(0), coulomb=coulomb.mean(0),
                      tau=tau, q_trials=q_f, dq_trials=dq_f, cfg=cfg,
                      layout="repeated" if len(q_f) > 1 else "single")
+
+
+def not_stuck(dq: np.ndarray, v: float) -> np.ndarray:
+    """(T,) samples where every joint that moves at all moves faster than v. A joint held still
+    through the whole trial (slower than v throughout) never sticks and unsticks, so it does not
+    mask the others' samples."""
+    held = np.all(np.abs(dq) < v, axis=0)
+    return np.all((np.abs(dq) >= v) | held, axis=1)
 
 
 _SEPARATE = ("trials that are different motions: inverse dynamics of each trial at its own motion, concatenated "
@@ -169,7 +180,7 @@ def _independent(parts, cfg: FilterConfig, notes: list[str]) -> ArmMotion:
     """Per-trial motions (t, q, dq, ddq, coulomb, tau), each without its stuck samples, end to end."""
     out, shift_end, trial = [], -np.inf, []
     for i, (t, *arrays) in enumerate(parts):
-        moving = np.all(np.abs(arrays[1]) >= cfg.stiction_velocity, axis=1)
+        moving = not_stuck(arrays[1], cfg.stiction_velocity)
         t = t[moving]
         if len(t) and t[0] < shift_end + TRIAL_GAP:  # keep the file's own times where they already follow
             t = t + (shift_end + TRIAL_GAP - t[0])
@@ -192,20 +203,32 @@ def _repeats(q: np.ndarray, tol: float) -> bool:
     return bool(dev.max() <= tol * swing)
 
 
+# Model fields the regressor path does not read: a model differing from the base in any of them
+# (a spring, a moved joint) gets the plain mj_inverse pass.
+KINEMATIC_FIELDS = ("body_pos", "body_quat", "body_parentid", "jnt_axis", "jnt_pos", "jnt_stiffness", "qpos_spring",
+                    "body_gravcomp")
+
+
 class InverseDynamics:
     """Model torques at a measured arm motion for batches of free-parameter vectors.
 
     The same role as `Replayer` for compare, diagnose and identify: `simulate(X)` returns signal
     groups (B, T, channels) on the motion's time grid. Physics effects act through the MjModel
-    (link and payload masses, armature, joint damping as a passive force in mj_inverse); Coulomb
-    friction is added explicitly because MuJoCo's friction loss is a constraint force, found by
-    the forward solver and not a function of the motion: constraints are off in the inverse
-    model, and each joint gets frictionloss * tanh(dq / friction_velocity). Sensor effects
-    transform the model torque as they do in replay.
+    (link and payload masses, link inertia, armature, joint damping as a passive force in
+    mj_inverse); Coulomb friction is added explicitly because MuJoCo's friction loss is a
+    constraint force, found by the forward solver and not a function of the motion: constraints
+    are off in the inverse model, and each joint gets frictionloss * tanh(dq / friction_velocity).
+    Sensor effects transform the model torque as they do in replay.
+
+    The torque is linear in every body's inertial parameters (`realgap.sim.regressor`): the
+    regressor Y is built once per motion and kinematic tree, and a model is then one matrix
+    product, tau = Y pi(model) + armature ddq + damping dq + friction. Models whose kinematics or
+    other fields differ from the base take the plain per-sample mj_inverse pass (and the base
+    itself is checked against it on a few samples).
     """
 
     def __init__(self, spec: ModelSpec, motion: ArmMotion, nthread: int | None = None):
-        # nthread is accepted for the Replayer interface; the loop below holds the GIL anyway
+        # nthread is accepted for the Replayer interface; the work is one matrix product per batch
         self.spec, self.motion = spec, motion
         self.task = get_task(spec.task)
         self.base = load_model(self.task)
@@ -216,14 +239,39 @@ class InverseDynamics:
         self._data = mujoco.MjData(self.base)
         self._scratch = mujoco.MjData(self.base)
         self._qpos, self._dofs = joint_addresses(self.base, self.task.joints)
+        self.bodies = np.arange(1, self.base.nbody)  # the regressor's bodies, in model order
         self.steps = 0  # inverse-dynamics evaluations so far
+        self._kin = {f: np.array(getattr(self.base, f)) for f in KINEMATIC_FIELDS}
+        self._fast = self._check_regressor()
+
+    @property
+    def Y(self) -> np.ndarray:
+        """(T, joints, bodies, 10) inverse-dynamics regressor at the motion (cached on it)."""
+        key = b"".join(self._kin[f].tobytes() for f in KINEMATIC_FIELDS[:5]) + self.base.opt.gravity.tobytes()
+        if key not in self.motion.cache:
+            mo = self.motion
+            self.motion.cache[key] = regressor(self.base, self._qpos, self._dofs, mo.q, mo.dq, mo.ddq, self.task.joints)
+        return self.motion.cache[key]
+
+    def _check_regressor(self, n: int = 16) -> bool:
+        """Whether the regressor reproduces mj_inverse for the base model (n samples spread over the motion)."""
+        idx = np.linspace(0, len(self.t) - 1, min(n, len(self.t))).astype(int)
+        ref = self._loop(self.base, idx)
+        fast = self._linear([self.base])[0, idx]
+        return bool(np.abs(fast - ref).max() <= 1e-8 * max(1.0, float(np.abs(ref).max())))
 
     def models(self, X: np.ndarray) -> list[mujoco.MjModel]:
         return spec_models(self.base, self.spec, X, self._scratch)
 
     def simulate(self, X: np.ndarray) -> dict[str, np.ndarray]:
         X = np.atleast_2d(np.asarray(X, float))
-        tau = np.stack([self._torque(m) for m in self.models(X)])
+        models = self.models(X)
+        fast = [self._fast and all(np.array_equal(getattr(m, f), v) for f, v in self._kin.items()) for m in models]
+        tau = np.empty((len(X), *self.motion.q.shape))
+        if any(fast):
+            tau[np.flatnonzero(fast)] = self._linear([m for m, f in zip(models, fast) if f])
+        for k in np.flatnonzero(~np.array(fast)):
+            tau[k] = self._loop(models[k])
         self.steps += len(X) * len(self.t)
         B = len(X)
         sig = {"tau": tau, "q": np.broadcast_to(self.motion.q, (B, *self.motion.q.shape)),
@@ -232,17 +280,28 @@ class InverseDynamics:
             sig = apply_sensor_effects(self.spec, sig, X, self.dt)
         return sig
 
-    def _torque(self, model: mujoco.MjModel) -> np.ndarray:
+    def _linear(self, models: list[mujoco.MjModel]) -> np.ndarray:
+        """(B, T, joints) torques of models that share the base's kinematics: one matrix product."""
+        mo, da = self.motion, self._dofs
+        Y = self.Y
+        pi = np.stack([pi_from_model(m, self.bodies).reshape(-1) for m in models])  # (B, bodies * 10)
+        tau = (Y.reshape(-1, pi.shape[1]) @ pi.T).T.reshape(len(models), *Y.shape[:2])
+        field = lambda name: np.stack([getattr(m, name)[da] for m in models])[:, None]  # noqa: E731
+        return tau + field("dof_armature") * mo.ddq + field("dof_damping") * mo.dq + field("dof_frictionloss") * mo.coulomb
+
+    def _loop(self, model: mujoco.MjModel, idx: np.ndarray | None = None) -> np.ndarray:
+        """mj_inverse sample by sample (at `idx`, default all): the reference the regressor is checked against."""
         d, mo = self._data, self.motion
-        out = np.empty_like(mo.q)
+        idx = np.arange(len(mo.q)) if idx is None else idx
+        out = np.empty((len(idx), mo.q.shape[1]))
         qa, da = self._qpos, self._dofs
-        for k in range(len(out)):
+        for i, k in enumerate(idx):
             d.qpos[qa] = mo.q[k]
             d.qvel[da] = mo.dq[k]
             d.qacc[da] = mo.ddq[k]
             mujoco.mj_inverse(model, d)
-            out[k] = d.qfrc_inverse[da]
-        return out + model.dof_frictionloss[self._dofs] * mo.coulomb
+            out[i] = d.qfrc_inverse[da]
+        return out + model.dof_frictionloss[self._dofs] * mo.coulomb[idx]
 
     def close(self):
         pass
