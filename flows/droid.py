@@ -8,6 +8,8 @@ Run once, offline (Prefect starts a temporary local API, ~15 s; outputs under th
     .venv/bin/python flows/droid.py
 Serve on a schedule (nightly at 02:00; needs `prefect server start` and PREFECT_API_URL):
     .venv/bin/python flows/droid.py --serve --cron "0 2 * * *"
+On a Ray cluster (one Ray task per Prefect task; see flows/_runner.py):
+    .venv/bin/python flows/droid.py --runner ray --address auto
 Paths, not MjModel objects, pass between tasks. Each task hands its stage function the same
 params view as `dvc repro` does (dvc.yaml's `params:` list of that stage), so the flow cannot read
 what the DVC stage does not declare.
@@ -15,7 +17,6 @@ what the DVC stage does not declare.
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import yaml
@@ -105,11 +106,6 @@ def droid_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = str
 
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--serve", action="store_true", help="serve the flow on a cron schedule")
-    ap.add_argument("--cron", default="0 2 * * *", help="cron schedule for --serve")
-    args = ap.parse_args()
-    if args.serve:
-        droid_flow.serve(name="droid-nightly", cron=args.cron)
-    else:
-        droid_flow()
+    import _runner
+
+    _runner.main(droid_flow, "droid-nightly", _runner.parser(__doc__, "0 2 * * *").parse_args())
