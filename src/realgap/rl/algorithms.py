@@ -7,14 +7,16 @@ pipeline trains; DQN (discrete action spaces), TD3 and SAC are there for the com
 
 from __future__ import annotations
 
+import hashlib
+import json
 import time
-from dataclasses import dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
 
-from realgap.io import atomic_path
+from realgap.io import atomic_path, atomic_write_text
 from realgap.rl import envs
 from realgap.spec import ModelSpec
 
@@ -141,12 +143,18 @@ def _check_action_space(name: str, space) -> None:
         raise ValueError(f"algorithm {name!r} needs a {want} action space; the environment's is {space}")
 
 
-def train(config: TrainConfig, progress: Callable[[int], Any] | None = None, name: str = "policy"):
+def train(config: TrainConfig, progress: Callable[[int], Any] | None = None, name: str = "policy",
+          checkpoint: str | Path | None = None, checkpoint_every: int = 0):
     """Train one policy; return (SB3 model, learning curve).
 
     The curve has one entry per rollout (for off-policy algorithms: per `train_freq` collection), over
     the recent episodes: timesteps, return_mean, length_mean, success_rate, `<key>_mean` for each
     numeric info key the env declares, wall_s. `progress(n)` is called with the number of steps taken at each step.
+
+    With `checkpoint`, the model and its curve are saved there (atomically) every `checkpoint_every`
+    steps, and a training that finds one resumes from it instead of starting from zero (a worker
+    killed mid-training loses at most `checkpoint_every` steps). A resumed policy is a valid
+    training of the same budget but not bitwise the uninterrupted one: the environments restart.
     """
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
@@ -179,11 +187,46 @@ def train(config: TrainConfig, progress: Callable[[int], Any] | None = None, nam
                             if isinstance(eps[0][k], (int, float, np.number))})
                 curve.append({**row, "wall_s": time.perf_counter() - t0})
 
-    model = algo.cls()("MlpPolicy", venv, seed=config.seed, device="cpu", verbose=0, **cfg.kwargs(torch))
+    ckpt = Path(checkpoint) if checkpoint else None
+    saved = {"timesteps": 0}
+    done = 0
+    digest = hashlib.md5(json.dumps(asdict(config), sort_keys=True, default=str).encode()).hexdigest()
+    state = _checkpoint_state(ckpt, digest)
+    if state is not None:  # a checkpoint of this very training: resume it
+        model = algo.cls().load(str(ckpt), env=venv, device="cpu")
+        curve[:] = state["curve"]
+        done = saved["timesteps"] = int(model.num_timesteps)
+    else:
+        model = algo.cls()("MlpPolicy", venv, seed=config.seed, device="cpu", verbose=0, **cfg.kwargs(torch))
+
+    class Checkpoint(BaseCallback):
+        def _on_rollout_end(self) -> None:
+            if self.num_timesteps - saved["timesteps"] >= checkpoint_every:
+                save(self.model, ckpt)
+                atomic_write_text(ckpt.with_suffix(".json"), json.dumps({"config_md5": digest, "curve": curve}))
+                saved["timesteps"] = self.num_timesteps
+
+        def _on_step(self) -> bool:
+            return True
+
+    callbacks = [Curve()] + ([Checkpoint()] if ckpt is not None and checkpoint_every > 0 else [])
     t0 = time.perf_counter()
-    model.learn(total_timesteps=cfg.total_timesteps, callback=Curve())
+    if cfg.total_timesteps > done:
+        model.learn(total_timesteps=cfg.total_timesteps - done, callback=callbacks, reset_num_timesteps=done == 0)
     venv.close()
     return model, curve
+
+
+def _checkpoint_state(ckpt: Path | None, digest: str) -> dict | None:
+    """The saved curve of a checkpoint of the training with this config digest (else None: a
+    checkpoint of other settings, e.g. left by an interrupted run before params changed, is ignored)."""
+    if ckpt is None or not ckpt.exists() or not ckpt.with_suffix(".json").exists():
+        return None
+    try:
+        state = json.loads(ckpt.with_suffix(".json").read_text())
+    except ValueError:
+        return None
+    return state if state.get("config_md5") == digest else None
 
 
 def save(model, path: str | Path) -> Path:
