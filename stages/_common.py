@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
 from pathlib import Path
 
+from realgap import exec as executor
 from realgap.params import ParamsView, stage_params
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -19,3 +22,16 @@ def folder(*parts: str) -> Path:
     p = ROOT.joinpath(*parts)
     p.mkdir(parents=True, exist_ok=True)
     return p
+
+
+@contextlib.contextmanager
+def executing(stage: str):
+    """Run the enclosed stage on the executor params.yaml's `executor:` names (local by default;
+    REALGAP_RAY_ADDRESS overrides it with a Ray cluster). Execution-only: results are the same."""
+    cfg = stage_params(stage, ROOT).get("executor")
+    ex = executor.from_config(dict(cfg) if cfg else None, os.environ.get("REALGAP_RAY_ADDRESS"))
+    try:
+        with executor.use(ex):
+            yield ex
+    finally:
+        ex.close()

@@ -23,6 +23,7 @@ PARAMS_FILE = "params.yaml"
 EXECUTION_ONLY = (
     "droid.policy.workers",   # trainings in parallel: each is its own seeded single-threaded process
     "droid.identify.nthread",  # threads of a batched mujoco rollout: each simulation is independent
+    "executor",  # local threads/processes or a Ray cluster: results are bit-identical on both (realgap.exec)
 )
 
 _MISSING = object()

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from realgap import exec as executor
 from realgap.io import atomic_write_text
 from realgap.rl import algorithms, evaluate as rl_evaluate
 from realgap.rl.algorithms import PPOConfig  # noqa: F401  (params.yaml droid.policy.ppo)
@@ -44,12 +45,17 @@ def train(job: TrainJob, progress: bool = False) -> dict:
         from tqdm import tqdm
         bar = tqdm(total=cfg.total_timesteps, desc=f"train {job.name}", unit="step")
     t0 = time.perf_counter()
+    # a training killed midway (a lost Ray worker, an interrupted run) resumes from its last tenth
+    ckpt = Path(str(job.out) + ".ckpt.zip")
     model, curve = algorithms.train(algorithms.TrainConfig(DOOR_ID, job.spec, job.env, "ppo", job.ppo, job.seed),
-                                    progress=None if bar is None else bar.update, name=job.name)
+                                    progress=None if bar is None else bar.update, name=job.name,
+                                    checkpoint=ckpt, checkpoint_every=max(1, cfg.total_timesteps // 10))
     wall = time.perf_counter() - t0
     if bar is not None:
         bar.close()
     algorithms.save(model, job.out)
+    for leftover in (ckpt, ckpt.with_suffix(".json")):
+        leftover.unlink(missing_ok=True)
     curve = [{"timesteps": c["timesteps"], "return_mean": c["return_mean"], "success_rate": c["success_rate"],
               "angle_mean": c["max_angle_deg_mean"], "wall_s": c["wall_s"]} for c in curve]
     result = {"name": job.name, "train_s": wall, "timesteps": int(model.num_timesteps), "curve": curve,
@@ -59,11 +65,15 @@ def train(job: TrainJob, progress: bool = False) -> dict:
 
 
 def train_many(jobs: list[TrainJob], workers: int = 1, progress: bool = False, isolate: bool = False) -> list[dict]:
-    """Train jobs in `workers` processes (each PPO is single-threaded).
+    """Train jobs in `workers` processes (each PPO is single-threaded), or one Ray task each
+    under a distributed executor (`realgap.exec.use`), results in job order either way.
 
     `isolate` runs even a single job in its own process, so callers in threads (Prefect tasks)
     train in parallel instead of sharing one interpreter lock.
     """
+    ex = executor.current()
+    if ex.distributed:
+        return ex.map(train, jobs, num_cpus=1)
     if not isolate and (workers <= 1 or len(jobs) <= 1):
         return [train(j, progress=progress) for j in jobs]
     with ProcessPoolExecutor(max_workers=max(1, workers), mp_context=get_context("spawn")) as pool:
