@@ -1,6 +1,11 @@
 # realgap pipeline parameters: one section per stage; dvc.yaml makes each stage depend on its section.
 # Profile: default (2 cores). Paper-scale: see README "Profiles".
 
+# Where batches of independent work run (realgap.exec): populations, trainings, datasets. Results
+# are bit-identical on every back end, so no stage declares this and changing it re-runs nothing.
+executor:
+  kind: local                # or ray, with address: auto | HOST:PORT | local, threads_per_task: 1
+
 droid:
   seed: 0
   demo:
