@@ -6,4 +6,5 @@ from realgap.tactile.pipeline import stage_evaluate
 
 if __name__ == "__main__":
     stage_evaluate(params("tactile-evaluate"), ROOT / "data/tactile/probe", ROOT / "data/tactile/calibration",
-                   ROOT / "data/tactile/indent", ROOT / "models/tactile/omega.npz", folder("reports", "tactile"))
+                   ROOT / "data/tactile/indent", ROOT / "models/tactile/omega.npz", folder("reports", "tactile"),
+                   ROOT / "reports/tactile/latent.json")

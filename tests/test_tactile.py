@@ -179,8 +179,8 @@ def test_bad_probe_files_are_refused_clearly(params, tmp_path, edit, match):
 # ---- identification ---------------------------------------------------------------------------
 def test_identification_recovers_a_hidden_taxel_within_2_sigma(params):
     """A hidden taxel (gap, contact time constant and damping away from μ_init) under three small-sphere
-    indentations, linear read-out with a gain and low noise: every parameter lies within 2σ of Ω*,
-    and the gap, which the normalised responses pin down, within 10 %."""
+    indentations, linear read-out with a gain and the stand-in's read-out noise: every parameter lies
+    within 2σ of Ω*, and the gap, which the normalised responses pin down, within 10 %."""
     prior = idf.Prior.from_params(params["tactile"]["prior"])
     truth = prior.decode(np.array([0.0, 0.0, -0.6, -0.8, -0.6]))
     uv = S.grid_uv(GEO)
@@ -188,7 +188,8 @@ def test_identification_recovers_a_hidden_taxel_within_2_sigma(params):
     tips = indentation.tip_paths(PROFILE, uv[tax], np.array([0.92e-3, 1.0e-3, 1.08e-3]), GEO)
     cells = indentation.Cells(tips, tax, uv, PROFILE, GEO)
     force = cells.simulate(np.tile(truth, (1, 3, 1)))[0].T  # (3 trials, T)
-    real = 800.0 * force + np.random.default_rng(1).normal(0, 0.05, force.shape)
+    noise = float(params["tactile"]["reality"]["readout"]["noise"])
+    real = 800.0 * force + np.random.default_rng(1).normal(0, noise, force.shape)
     cfg = idf.Config(popsize=10, elite=5, generations=25, seed=0, threads=2)
     res = idf.identify(tips, real, tax, uv, prior, cfg, PROFILE, GEO)
     assert res.cost_final[0] < 0.3 * res.cost_init[0]
@@ -197,6 +198,38 @@ def test_identification_recovers_a_hidden_taxel_within_2_sigma(params):
     gap = res.mean(prior)[0, S.PARAMS.index("gap")]
     assert abs(gap / truth[S.PARAMS.index("gap")] - 1) < 0.1
     assert res.rollout_calls == cfg.generations + cfg.refine + 4  # one batched call per generation or step
+
+
+# ---- encoders ---------------------------------------------------------------------------------
+def test_encoders_round_trip_and_map_reality_onto_the_sim_latent(tmp_path):
+    """The autoencoder reconstructs frames it was not trained on; the real encoder, trained on pairs
+    whose real frames are a distorted copy of the simulated ones, lands in the sim latent; saved and
+    loaded encoders give the same latents."""
+    from realgap.tactile import encoders as enc
+
+    rng = np.random.default_rng(0)
+    # frames: Gaussian blobs on the 12 x 6 grid (what an indenter leaves), centre and width random
+    r, c = np.meshgrid(np.arange(S.ROWS), np.arange(S.COLS), indexing="ij")
+
+    def blobs(n):
+        cr, cc, w, a = rng.uniform(0, 11, n), rng.uniform(0, 5, n), rng.uniform(0.6, 2.0, n), rng.uniform(0.2, 1, n)
+        g = np.exp(-((r.ravel() - cr[:, None]) ** 2 + (c.ravel() - cc[:, None]) ** 2) / (2 * w[:, None] ** 2))
+        return a[:, None] * g
+
+    cfg = enc.Config(epochs=25, seed=0)
+    train, test = blobs(1500), blobs(300)
+    s_enc, s_dec, losses = enc.train_sim(train, cfg)
+    assert losses[-1] < 0.2 * losses[0]
+    rec = enc.encode(s_dec, enc.encode(s_enc, test))
+    assert np.mean((rec - test) ** 2) < 0.1 * np.var(test)
+    distort = lambda x: 1.6 * x ** 0.7 + 0.02  # noqa: E731  (a saturating read-out with an offset)
+    r_enc, _ = enc.train_real(distort(train), train, s_enc, cfg)
+    zs, zr = enc.encode(s_enc, test), enc.encode(r_enc, distort(test))
+    assert enc.minmax_mse(zs, zr, zs) < enc.minmax_mse(zs, enc.encode(s_enc, distort(test)), zs) / 3
+    path = enc.save(tmp_path / "e.pt", cfg, S.N_TAXELS, sim_encoder=s_enc, sim_decoder=s_dec, real_encoder=r_enc)
+    back = enc.load(path)
+    np.testing.assert_array_equal(enc.encode(back["real_encoder"], test), enc.encode(r_enc, test))
+    np.testing.assert_array_equal(enc.encode(back["sim_decoder"], zs), enc.encode(s_dec, zs))
 
 
 # ---- end to end -------------------------------------------------------------------------------
@@ -208,8 +241,10 @@ def test_pipeline_end_to_end_tiny(params, tmp_path):
 
     p = json.loads(json.dumps(params))
     t = p["tactile"]
-    t["indent"].update(per_taxel=1, heldout={"indenters": ["cross"], "per_indenter": 2})
-    t["identify"].update(popsize=4, elite=2, generations=2)
+    t["indent"].update(per_taxel=1, heldout={"indenters": ["cross"], "per_indenter": 2},
+                       encoder={"indenters": ["flat_head"], "per_indenter": 2})
+    t["identify"].update(popsize=4, elite=2, generations=2, refine=1)
+    t["encode"].update(epochs=2, sheets=1)
 
     def v(stage):
         return view(p, declared_params(stage, ROOT / "dvc.yaml"), stage)["tactile"]
@@ -218,17 +253,20 @@ def test_pipeline_end_to_end_tiny(params, tmp_path):
     for x in d.values():
         x.mkdir()
     pipeline.stage_probe(v("tactile-probe"), d["probe"])
-    pipeline.stage_calibrate(v("tactile-calibrate"), d["probe"] / "probes.csv", d["cal"])
+    pipeline.stage_calibrate(d["probe"] / "probes.csv", d["cal"])
     pipeline.stage_indent(v("tactile-indent"), d["cal"], d["ind"])
     pipeline.stage_identify(v("tactile-identify"), d["cal"], d["ind"], d["model"])
+    pipeline.stage_encode(v("tactile-encode"), d["cal"], d["ind"], d["model"] / "omega.npz", d["model"], d["rep"])
     m = pipeline.stage_evaluate(v("tactile-evaluate"), d["probe"], d["cal"], d["ind"], d["model"] / "omega.npz",
-                                d["rep"])
+                                d["rep"], d["rep"] / "latent.json")
     on_disk = json.loads((d["rep"] / "metrics.json").read_text())
     assert on_disk["calibration"] == pytest.approx(m["calibration"])
     c = m["calibration"]
     assert set(c) >= {"nrmse_before", "nrmse_after", "heldout_nrmse_after"}
     assert c["position_error_mm_after"] < 0.5 * c["position_error_mm_before"]
     assert c["nrmse_after"] < c["nrmse_before"]
-    assert (d["rep"] / "fig6_3_responses.png").stat().st_size > 10_000
+    assert set(m["latent"]) >= {"mse_raw", "mse_encoded"}
+    for fig in ("fig6_3_responses.png", "fig6_4_latents.png"):
+        assert (d["rep"] / fig).stat().st_size > 10_000
     omega = pipeline.load_omega(d["model"] / "omega.npz")
     assert omega["mean"].shape == (S.N_TAXELS, len(S.PARAMS)) and np.all(np.isfinite(omega["log_std"]))

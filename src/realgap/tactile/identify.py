@@ -168,6 +168,19 @@ def identify(tips: np.ndarray, real: np.ndarray, taxel: np.ndarray, uv: np.ndarr
     return Result(ids, mean_z, cov_z, cov_post, cost_init, cost_final, trace, time.perf_counter() - t0, calls)
 
 
+def _scaled(sim_norm: np.ndarray, real_norm: np.ndarray, local: np.ndarray, k: int) -> np.ndarray:
+    """sim_norm times, per taxel, the least-squares factor onto real_norm: the real maximum is
+    one noisy sample, so dividing by it scales a taxel's responses by a random factor that no
+    dynamics parameter should chase (the L1 cost of Eq. 6.1 keeps the plain normalisation)."""
+    num = np.zeros(sim_norm.shape[:-2] + (k,))
+    den = np.zeros_like(num)
+    for i in range(k):  # per taxel: sums over its trials and samples
+        sel = local == i
+        num[..., i] = (sim_norm[..., sel, :] * real_norm[sel]).sum(axis=(-1, -2))
+        den[..., i] = (sim_norm[..., sel, :] ** 2).sum(axis=(-1, -2))
+    return sim_norm * (num / np.maximum(den, 1e-12))[..., local, None]
+
+
 def _stencil(simulate, z: np.ndarray, real_norm: np.ndarray, local: np.ndarray, k: int, h):
     """Residuals at z and their central-difference Jacobian (steps h, scalar or (k, 5)), every
     taxel at once: one rollout of 1 + 2·5 population members. -> r (k, n), J (k, n, 5)."""
@@ -175,7 +188,7 @@ def _stencil(simulate, z: np.ndarray, real_norm: np.ndarray, local: np.ndarray, 
     h = np.broadcast_to(np.asarray(h, float), z.shape)
     dz = np.eye(d)[:, None, :] * h[None]  # (d, k, d)
     sim, _ = simulate(np.concatenate([z[None], z[None] + dz, z[None] - dz]))
-    res = normalise(sim, local, k) - real_norm  # (1 + 2d, n_trials, T)
+    res = _scaled(normalise(sim, local, k), real_norm, local, k) - real_norm  # (1 + 2d, n_trials, T)
     r = np.stack([res[0, local == i].ravel() for i in range(k)])
     J = np.stack([((res[1:1 + d, local == i] - res[1 + d:, local == i]) / (2 * h[i][:, None, None]))
                   .reshape(d, -1).T for i in range(k)])

@@ -46,7 +46,8 @@ def stage_probe(p, out_dir: Path) -> Path:
 
 
 # ---- tactile-calibrate -----------------------------------------------------------------------
-def stage_calibrate(p, probe_file: Path, out_dir: Path) -> np.ndarray:
+def stage_calibrate(probe_file: Path, out_dir: Path) -> np.ndarray:
+    """Calibrated sheet coordinates of every taxel from the probe file (no parameters)."""
     with tracking.stage_run(PIPELINE, "tactile-calibrate") as run:
         uv = cal.calibrate(files.read_probes(probe_file), GEO)
         atomic_write_json(Path(out_dir) / "taxels.json", {"uv": uv.tolist(), "unit": "m",
@@ -60,22 +61,24 @@ def load_uv(folder: Path) -> np.ndarray:
 
 
 # ---- tactile-indent --------------------------------------------------------------------------
-def plan(p, uv: np.ndarray) -> dict[str, tuple[np.ndarray, list[str]]]:
-    """Trials at the calibrated positions: the calibration set (every taxel `per_taxel` times with
-    the small sphere) and the held-out set (other indenters at random points of the sheet);
-    depths 1 mm ± tolerance. -> {set: (uv targets (n, 2), depths (n,), indenters)}."""
+def plan(p, uv: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray, list[str]]]:
+    """Trials at the calibrated positions, depths 1 mm ± tolerance: the calibration set (every
+    taxel `per_taxel` times with the small sphere), the encoder set (paired indentations that
+    train the real encoder) and the held-out set (other points; its indenters never identify a
+    taxel nor train an encoder). -> {set: (uv targets (n, 2), depths (n,), indenters)}."""
     q = p["indent"]
     rng = np.random.default_rng(int(q["seed"]))
     depth, tol = float(q["depth"]), float(q["depth_tol"])
-    n_cal = S.N_TAXELS * int(q["per_taxel"])
-    cal_uv = np.repeat(uv, int(q["per_taxel"]), axis=0)
-    held = [k for k in q["heldout"]["indenters"]]
-    m = int(q["heldout"]["per_indenter"])
     lo, hi = uv.min(axis=0), uv.max(axis=0)
     inner = lo + 0.15 * (hi - lo), hi - 0.15 * (hi - lo)  # patterns that stay on the sheet
-    held_uv = rng.uniform(inner[0], inner[1], (m * len(held), 2))
-    return {"calibration": (cal_uv, rng.uniform(depth - tol, depth + tol, n_cal), ["small_sphere"] * n_cal),
-            "heldout": (held_uv, rng.uniform(depth - tol, depth + tol, len(held_uv)), [k for k in held for _ in range(m)])}
+    n_cal = S.N_TAXELS * int(q["per_taxel"])
+    out = {"calibration": (np.repeat(uv, int(q["per_taxel"]), axis=0), rng.uniform(depth - tol, depth + tol, n_cal),
+                           ["small_sphere"] * n_cal)}
+    for name in ("encoder", "heldout"):
+        kinds, m = list(q[name]["indenters"]), int(q[name]["per_indenter"])
+        out[name] = (rng.uniform(inner[0], inner[1], (m * len(kinds), 2)),
+                     rng.uniform(depth - tol, depth + tol, m * len(kinds)), [k for k in kinds for _ in range(m)])
+    return out
 
 
 def stage_indent(p, calib_dir: Path, out_dir: Path) -> dict[str, Path]:
@@ -133,9 +136,11 @@ def load_omega(path: Path) -> dict:
 
 
 # ---- tactile-evaluate ------------------------------------------------------------------------
-def stage_evaluate(p, probe_dir: Path, calib_dir: Path, indent_dir: Path, omega_file: Path, report_dir: Path) -> dict:
+def stage_evaluate(p, probe_dir: Path, calib_dir: Path, indent_dir: Path, omega_file: Path, report_dir: Path,
+                   latent_file: Path | None = None) -> dict:
     """NRMSE of the uncalibrated model (drawing's grid, μ_init) and of the calibrated one
-    (calibrated positions, μ*), on the calibration set and on the held-out indenters; Fig. 6.3."""
+    (calibrated positions, μ*), on the calibration set and on the held-out indenters; Fig. 6.3.
+    metrics.json also carries the encoders' latent MSEs (tactile-encode's latent.json)."""
     from realgap.tactile import figures
 
     uv = load_uv(calib_dir)
@@ -167,6 +172,7 @@ def stage_evaluate(p, probe_dir: Path, calib_dir: Path, indent_dir: Path, omega_
                                    "heldout_ratio": score["after"]["heldout"] / score["before"]["heldout"],
                                    "position_error_mm_before": 1e3 * cal.position_error(S.grid_uv(GEO), truth["uv"])["mean"],
                                    "position_error_mm_after": 1e3 * cal.position_error(uv, truth["uv"])["mean"]},
+                   "latent": _latent(latent_file),
                    "heldout_per_indenter": per_indenter,
                    "identification": _check(omega, prior, truth)}
         atomic_write_json(Path(report_dir) / "metrics.json", metrics)
@@ -181,6 +187,13 @@ def stage_evaluate(p, probe_dir: Path, calib_dir: Path, indent_dir: Path, omega_
     return metrics
 
 
+def _latent(path: Path | None) -> dict:
+    if path is None:
+        return {}
+    d = json.loads(Path(path).read_text())
+    return {k: d[k] for k in ("mse_raw", "mse_encoded", "ratio", "mse_encoded_sim_encoder_only")}
+
+
 def _check(omega: dict, prior: idf.Prior, truth: dict) -> dict:
     """How the hidden dynamics sit in Ω*: share of parameters within 2σ, median |error| in σ."""
     true = np.stack([np.asarray(truth["dynamics"][k]) for k in S.PARAMS], axis=1)[omega["taxels"]]
@@ -188,3 +201,65 @@ def _check(omega: dict, prior: idf.Prior, truth: dict) -> dict:
     return {"within_2sigma": {k: float(np.mean(np.abs(z[:, i]) <= 2)) for i, k in enumerate(S.PARAMS)},
             "median_abs_error_sigma": {k: float(np.median(np.abs(z[:, i]))) for i, k in enumerate(S.PARAMS)},
             "posterior_log_std_median": {k: float(np.median(omega["log_std"][:, i])) for i, k in enumerate(S.PARAMS)}}
+
+
+# ---- tactile-encode --------------------------------------------------------------------------
+def sample_dynamics(omega: dict, prior: idf.Prior, n: int, rng: np.random.Generator) -> np.ndarray:
+    """n sheets' per-taxel dynamics (n, 72, 5) drawn from Ω* (log-normal; μ_init where unidentified)."""
+    mean = np.tile(np.log(prior.mean), (S.N_TAXELS, 1))
+    cov = np.tile(np.diag(prior.log_std ** 2), (S.N_TAXELS, 1, 1))
+    mean[omega["taxels"]] = np.log(omega["mean"])
+    cov[omega["taxels"]] = omega["cov_laplace"] * np.outer(prior.log_std, prior.log_std)
+    L = np.linalg.cholesky(cov + 1e-12 * np.eye(len(S.PARAMS)))
+    return np.exp(mean + np.einsum("kij,nkj->nki", L, rng.standard_normal((n, S.N_TAXELS, len(S.PARAMS)))))
+
+
+def _frames(x: np.ndarray, *others: np.ndarray, threshold: float) -> np.ndarray:
+    """Mask of the samples (trial, t) where any of the given normalised responses exceeds the threshold."""
+    return np.max([a.max(axis=2) for a in (x, *others)], axis=0) > threshold
+
+
+def stage_encode(p, calib_dir: Path, indent_dir: Path, omega_file: Path, model_dir: Path, report_dir: Path) -> dict:
+    """Sim autoencoder on frames randomised over Ω*, real encoder on the encoder set's pairs,
+    latent sim–real MSE against the raw one on the held-out set; Fig. 6.4."""
+    from realgap.tactile import encoders as enc
+    from realgap.tactile import figures
+
+    e = p["encode"]
+    cfg = enc.Config.from_params(e)
+    uv, prof, prior = load_uv(calib_dir), ind.Profile.from_params(p["profile"]), idf.Prior.from_params(p["prior"])
+    omega, threads = load_omega(omega_file), int(p["workers"])
+    n_base, thr = int(p["evaluate"]["baseline_samples"]), float(e["threshold"])
+    sets = {k: files.read_indentations(Path(indent_dir) / f"{k}.parquet") for k in ("calibration", "encoder", "heldout")}
+    mu = np.tile(prior.mean, (S.N_TAXELS, 1))
+    mu[omega["taxels"]] = omega["mean"]
+    rng = np.random.default_rng(int(e["seed"]))
+    with tracking.stage_run(PIPELINE, "tactile-encode", _plain(e)) as run:
+        real = {k: ev.baseline_free(d.responses, n_base) for k, d in sets.items()}
+        paired = {k: ev.simulate(uv, mu, d.tips, d.indenters, prof, GEO, threads) for k, d in sets.items()}
+        s_scale, r_scale = ev.scales(paired["calibration"]), ev.scales(real["calibration"])
+        train = sets["encoder"]
+        randomised = [ev.simulate(uv, dyn, train.tips, train.indenters, prof, GEO, threads) / s_scale
+                      for dyn in sample_dynamics(omega, prior, int(e["sheets"]), rng)]
+        sim_frames = np.concatenate([x[_frames(x, threshold=thr)] for x in randomised])
+        s_enc, s_dec, ae_loss = enc.train_sim(sim_frames, cfg)
+        ps, pr = paired["encoder"] / s_scale, real["encoder"] / r_scale
+        pair = _frames(ps, pr, threshold=thr)
+        r_enc, real_loss = enc.train_real(pr[pair], ps[pair], s_enc, cfg)
+        enc.save(Path(model_dir) / "encoders.pt", cfg, S.N_TAXELS, sim_encoder=s_enc, sim_decoder=s_dec,
+                 real_encoder=r_enc)
+        hs, hr = paired["heldout"] / s_scale, real["heldout"] / r_scale
+        act = _frames(hs, hr, threshold=thr)
+        zs, zr, zshared = enc.encode(s_enc, hs[act]), enc.encode(r_enc, hr[act]), enc.encode(s_enc, hr[act])
+        metrics = {"mse_raw": enc.minmax_mse(hs[act], hr[act], hs[act]),
+                   "mse_encoded": enc.minmax_mse(zs, zr, zs),
+                   "mse_encoded_sim_encoder_only": enc.minmax_mse(zs, zshared, zs),
+                   "reconstruction_mse_heldout": float(np.mean((enc.encode(s_dec, zs) - hs[act]) ** 2)),
+                   "frames": {"sim_train": int(len(sim_frames)), "paired_train": int(pair.sum()),
+                              "heldout": int(act.sum())}}
+        metrics["ratio"] = metrics["mse_encoded"] / metrics["mse_raw"]
+        atomic_write_json(Path(report_dir) / "latent.json", {**metrics, "ae_loss": ae_loss, "real_loss": real_loss})
+        fig = figures.fig_6_4(sets["heldout"], hs, hr, s_enc, r_enc, Path(report_dir) / "fig6_4_latents.png")
+        run.log_metrics({k: v for k, v in metrics.items() if not isinstance(v, dict)})
+        run.log_artifact(fig)
+    return metrics
