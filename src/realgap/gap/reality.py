@@ -36,6 +36,12 @@ def reality_spec(variant: str) -> ModelSpec:
     return ModelSpec(task.name, copy.deepcopy(task.variants[variant]), source=f"reality:{variant}")
 
 
+def sampled_reality_spec(task, seed: int) -> ModelSpec:
+    """Held-out reality `seed` of a task's documented distribution (`Task.realities`)."""
+    t = get_task(task)
+    return ModelSpec(t.name, t.sample_reality(seed), source=f"reality:sample/{t.name}/{seed}")
+
+
 class Noise(dict):
     """Gaussian sensor noise, one standard deviation per measured signal group (its unit); groups
     not given get the task's default (e.g. tau 0.05 N·m, q 1e-4 rad, dq 2e-3 rad/s)."""

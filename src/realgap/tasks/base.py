@@ -67,6 +67,10 @@ class Task:
     start_qpos: Callable | None = None  # (command, measured groups or None) -> {joint: initial position}
     summary: Callable | None = None  # (measurements) -> {key: value} printed by `realgap measure`
     unavailable: dict = field(default_factory=dict)  # effect name -> why this task cannot have it
+    # held-out realities: `base` (a variant) with parameters drawn per seed from `ranges`:
+    # {"base": variant, "ranges": {effect: {param: {"low", "high", "scale": "uniform"|"log"|"relative"}}}}
+    # (`relative`: a factor in [low, high] on the base's value; `low`/`high` may be per-element lists)
+    realities: dict = field(default_factory=dict)
 
     def __post_init__(self):
         names = [g.name for g in self.groups]
@@ -77,12 +81,44 @@ class Task:
         eff = [e.name for e in self.effects]
         if len(set(eff)) != len(eff):
             raise ValueError(f"task {self.name}: effect names repeat: {eff}")
+        if self.realities:
+            base, ranges = self.realities.get("base"), self.realities.get("ranges", {})
+            if base not in self.variants:
+                raise ValueError(f"task {self.name}: realities.base {base!r} is not one of its variants")
+            for e, params in ranges.items():
+                for param, r in params.items():
+                    if param not in self.variants[base].get(e, {}):
+                        raise ValueError(f"task {self.name}: realities.ranges.{e}.{param}: not set in variant {base}")
+                    if r.get("scale", "uniform") not in ("uniform", "log", "relative") or not {"low", "high"} <= set(r):
+                        raise ValueError(f"task {self.name}: realities.ranges.{e}.{param}: expected low, high and "
+                                         "scale uniform|log|relative")
         for what, d in (("plain spec", self.plain), *((f"variant {k}", v) for k, v in self.variants.items())):
             unknown = set(d) - set(eff)
             if unknown:
                 raise ValueError(f"task {self.name}: {what} names effect {sorted(unknown)[0]!r}, not in its catalogue")
 
     # ---- look-ups -----------------------------------------------------------------------
+    def sample_reality(self, seed: int) -> dict:
+        """Hidden effects of held-out reality number `seed`: the same seed, the same reality."""
+        import copy
+
+        import numpy as np
+
+        if not self.realities:
+            raise ValueError(f"task {self.name} has no distribution of held-out realities")
+        effects = copy.deepcopy(self.variants[self.realities["base"]])
+        rng = np.random.default_rng([int(seed), 0x5EA1])  # the stand-in's own stream, apart from noise seeds
+        for eff, params in self.realities["ranges"].items():
+            for param, r in params.items():
+                base = np.asarray(effects[eff][param]["value"], float)
+                lo, hi = (np.broadcast_to(np.asarray(r[k], float), base.shape) for k in ("low", "high"))
+                u = rng.random(base.shape)
+                scale = r.get("scale", "uniform")
+                v = (lo * (hi / lo) ** u if scale == "log" else lo + (hi - lo) * u)
+                v = v * base if scale == "relative" else v
+                effects[eff][param] = {"value": v.tolist() if v.ndim else float(v)}
+        return effects
+
     @property
     def catalogue(self) -> dict[str, Effect]:
         return {e.name: e for e in self.effects}

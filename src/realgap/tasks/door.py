@@ -27,6 +27,24 @@ def _springs(n: int) -> dict:
     return effects
 
 
+# Held-out realities (`realgap measure --reality sample --seed K`): doors like DoorGym's randomised
+# ones (Urakami et al. 2019: hinge damping, friction, closer springs, door and knob masses) and a
+# robot whose joint damping and finger pads differ from the book values. Ranges are physical
+# plausibility, not tuned: from light cabinet doors to heavy ones with a 2-spring closer (Fig. 5.2d).
+REALITIES = {
+    "base": "door",
+    "ranges": {
+        "door_mass": {"mass": {"low": 0.5, "high": 5.0, "scale": "log"}},
+        "knob_mass": {"mass": {"low": 0.1, "high": 2.0, "scale": "log"}},
+        "hinge_damping": {"damping": {"low": 0.05, "high": 2.0, "scale": "log"}},
+        "hinge_friction": {"frictionloss": {"low": 0.02, "high": 0.4, "scale": "log"}},
+        "hinge_spring": {"stiffness": {"low": 0.0, "high": 2.0}, "rest_angle": {"low": -0.1, "high": 0.1}},
+        "joint_damping": {"damping": {"low": 0.9, "high": 1.1, "scale": "relative"}},
+        "finger_friction": {"sliding": {"low": 0.4, "high": 2.0}, "torsional": {"low": 0.5, "high": 2.5}},
+    },
+}
+
+
 def _start_qpos(command, measured) -> dict[str, float]:
     """Fingers at their first command; the door at rest where the camera saw it (0 without data)."""
     g0 = float(command.gripper_cmd[0])
@@ -95,6 +113,7 @@ TASK = Task(
     command="realgap.sim.demo:stand_in_command",
     command_options=("start_pose", "demo_file"),
     cost_terms=("grip_penalty",),
+    realities=REALITIES,
     start_qpos=_start_qpos,
     summary=_summary,
 )
