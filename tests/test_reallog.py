@@ -1,12 +1,17 @@
-"""A real-robot-like log made here: one long excitation trial, irregular sample times, friction,
-a payload and torque-sensor offsets, and the gap loop on it from the command line.
+"""A real-robot-like log made here: one long excitation trial, irregular sample times, Stribeck-
+shaped friction, centre-of-mass offsets and inertia errors, torque-sensor offsets, and the gap
+loop on it from the command line.
 
 The log is the arm stand-in (`realgap.gap.reality.Reality` executing `realgap.sim.excitation`)
 simulated without noise at 1 kHz, read at jittered times (each sample up to 0.4 ms early or late,
 as a non-real-time logger records), and only then given white sensor noise, so the noise that
-the floor must recover is exactly the task's default (tau 0.05 N·m).
+the floor must recover is exactly the task's default (tau 0.05 N·m). Its friction is MuJoCo's
+soft friction constraint (`joint_stribeck`: rising smoothly over a velocity scale to its Coulomb
+level), which the arm's inverse-dynamics catalogue does not have: reality holds an effect the
+model can only approximate (by Coulomb friction), as a real arm's does.
 """
 
+import dataclasses
 import json
 
 import numpy as np
@@ -16,22 +21,41 @@ from scipy.interpolate import CubicSpline
 from typer.testing import CliRunner
 
 from realgap.cli import app
+from realgap.effects import library as lib
 from realgap.gap.noise import noise_floor_of
-from realgap.gap.reality import Noise, Reality, reality_spec
+from realgap.gap.reality import Noise, Reality
 from realgap.measurements import MeasurementError, Measurements, read_measurements, validate, write_measurements
 from realgap.sim.excitation import ExcitationConfig, make_excitation
 from realgap.sim.modes import comparison_mode
 from realgap.sim.scene import load_model
-from realgap.spec import plain_spec, with_values
-from realgap.tasks import get_task
+from realgap.gap.identify import IdentifyConfig, identify
+from realgap.spec import ModelSpec, add_effect, plain_spec, with_values
+from realgap.tasks import get_task, register, unregister
 
 runner = CliRunner()
 
 TAU_NOISE = 0.05  # N·m, the task's default torque noise
-# What the owner of a real arm would not have in the model: joint friction decreasing towards the
-# wrist, a 0.4 kg tool, and torque-sensor offsets of either sign. Chosen once, not tuned.
-HIDDEN = ["joint_friction.frictionloss=0.6,0.5,0.5,0.4,0.3,0.3,0.2", "payload=0.4",
+ARM = get_task("arm")
+
+
+def _link_values(param: str, offsets: dict[int, float]) -> str:
+    """`link_inertia.PARAM=...`: the published value of every link, offset on the links given (1 = link1)."""
+    v = np.array(ARM.effect("link_inertia").param(param).nominal)
+    for link, d in offsets.items():
+        v[link - 1] += d
+    return f"link_inertia.{param}=" + ",".join(f"{x:.9g}" for x in v)
+
+
+# What the owner of a real arm would not have in the model: friction decreasing towards the wrist
+# (soft, Stribeck-like), the centres of mass of links 3 and 6 off by 3 and 2 cm, the second moments
+# of links 2 and 4 off by a factor e^(+-0.4) along one axis, and torque-sensor offsets of either
+# sign. Chosen once, before the loop was run on it; not tuned.
+HIDDEN = ["joint_stribeck.frictionloss=0.6,0.5,0.5,0.4,0.3,0.3,0.2", "joint_stribeck.timeconst=0.02",
+          _link_values("com_x", {3: 0.03, 6: -0.02}), _link_values("d1", {4: 0.2}), _link_values("d3", {2: -0.2}),
           "sensor_bias.bias=0.2,-0.3,0.15,0.25,-0.1,0.1,0.05"]
+# reality's arm: the arm task's catalogue plus the forward-simulation friction it lacks
+REALITY = dataclasses.replace(ARM, name="arm_reality", variants={}, unavailable={},
+                              effects=ARM.effects + (lib.stribeck("joint_stribeck", ARM.joints),))
 
 
 def jittered(m: Measurements, jitter: float, rng, noise: dict[str, float]) -> Measurements:
@@ -56,12 +80,22 @@ def jittered(m: Measurements, jitter: float, rng, noise: dict[str, float]) -> Me
                         sample_rate=None, info={"jitter": jitter})
 
 
-def real_log(hidden=(), duration=30.0, jitter=0.4, seed=11) -> Measurements:
-    task = get_task("arm")
-    cmd = make_excitation(load_model(task), ExcitationConfig(duration=duration, seed=seed), joints=task.joints)
-    quiet = Reality(with_values(reality_spec("arm"), list(hidden)), noise=Noise(tau=0.0, q=0.0, dq=0.0),
-                    seed=seed).measure(cmd, n_trials=1)
-    return validate(jittered(quiet, jitter, np.random.default_rng(seed), task.noise()))
+def real_log(hidden=(), duration=30.0, jitter=0.4, seed=11, excitation_seeds=None, durations=None) -> Measurements:
+    """One trial per excitation seed (default: `seed`), each its own motion of its own duration
+    (default: `duration` each), all in one log."""
+    register(REALITY, replace=True)
+    try:
+        spec = with_values(ModelSpec(REALITY.name, {}), list(hidden))
+        trials = []
+        seeds = excitation_seeds or [seed]
+        for k, (ex, dur) in enumerate(zip(seeds, durations or [duration] * len(seeds))):
+            cmd = make_excitation(load_model(ARM), ExcitationConfig(duration=dur, seed=ex), joints=ARM.joints)
+            m = Reality(spec, noise=Noise(tau=0.0, q=0.0, dq=0.0), seed=seed).measure(cmd, n_trials=1)
+            trials.append(m.data.assign(trial=k))
+    finally:
+        unregister(REALITY.name)
+    quiet = Measurements(pd.concat(trials, ignore_index=True), task=ARM.name, source="sim-reality")
+    return validate(jittered(quiet, jitter, np.random.default_rng(seed), ARM.noise()))
 
 
 def test_irregular_log_passes_validation_and_inverse_dynamics_matches_the_torque():
@@ -110,9 +144,11 @@ def _json(*args):
     return json.loads(out[out.index("{"):])
 
 
+@pytest.mark.slow
 def test_gap_loop_from_the_cli_on_a_single_trial_irregular_log(tmp_path):
-    """compare -> (diagnose -> effects add -> identify) x 2 on the log, as a robot owner would run
-    it; budgets (10 s log, 2 rounds, 5 CMA-ES generations) are test budgets, not tuned."""
+    """compare -> (diagnose -> effects add -> identify) at most 3 times on the log, as a robot
+    owner would run it, until diagnose finds only noise left. The log (10 s) and the CMA-ES
+    budget (5 generations, used only where something nonlinear is left) are test budgets."""
     data, model = tmp_path / "log.parquet", tmp_path / "M0.yaml"
     m = real_log(HIDDEN, duration=10.0)
     write_measurements(m, data)
@@ -121,12 +157,12 @@ def test_gap_loop_from_the_cli_on_a_single_trial_irregular_log(tmp_path):
     assert _cli("spec", "--task", "arm", "--out", model)[0] == 0
     before = _json("compare", "--model", model, "--data", data)
     assert before["trials"] == 1 and before["rmse"] > 10 * TAU_NOISE
-    added = []
-    for k in range(2):
-        code, out = _cli("diagnose", "--model", model, "--data", data, "--json")
-        assert code == 0, out
-        d = json.loads(out[out.index("{"):])
+    added, prev = [], before
+    for k in range(3):
+        d = _json("diagnose", "--model", model, "--data", data)
         assert d["noise_floor"] == pytest.approx(TAU_NOISE, rel=0.3)
+        if d["verdict"] == "noise":
+            break
         lead = next(e["effect"] for e in d["ranking"] if e["effect"] != "current_parameters")
         added.append(lead)
         assert _cli("effects", "add", lead, "--model", model)[0] == 0
@@ -134,6 +170,27 @@ def test_gap_loop_from_the_cli_on_a_single_trial_irregular_log(tmp_path):
         _json("identify", "--model", model, "--data", data, "--max-iter", 5, "--out", nxt)
         model = nxt
     after = _json("compare", "--model", model, "--data", data)
-    # an inertial effect (payload, or the link masses it ties with) and the friction
-    assert set(added) & {"payload", "link_mass"} and "joint_friction" in added, added
+    # the inertial errors, the friction (Coulomb: the catalogue's stand-in for the soft friction) and
+    # the sensor offsets: the three effects that are there, and nothing else
+    assert sorted(added) == ["joint_friction", "link_inertia", "sensor_bias"], added
     assert after["rmse"] <= 0.4 * before["rmse"], (before["rmse"], after["rmse"], added)
+    assert after["rmse"] <= 1.3 * floor.sigma, (after["rmse"], floor.sigma, added)
+
+
+def test_different_excitations_in_one_file_identify_one_model_together():
+    """Three trials, each a different excitation, in one file: each trial is its own motion (no
+    mean motion), and one spec fits them all to the noise. (Trials of unequal length are still
+    refused by the file validation.)"""
+    m = real_log(HIDDEN, excitation_seeds=[1, 2, 3], duration=4.0)
+    mode = comparison_mode(m)
+    assert mode.motion.layout == "separate" and sorted(np.unique(mode.motion.trial)) == [0, 1, 2]
+    spec = plain_spec("arm")
+    for name in ("link_inertia", "joint_friction", "sensor_bias"):
+        spec = add_effect(spec, name)
+    res = identify(spec, m, IdentifyConfig(max_iter=5), progress=False)
+    floor = noise_floor_of(mode.observed.tau, mode.observed.t).sigma
+    assert res.linear and res.trace == []  # every element linear: no CMA-ES
+    resid = mode.observed.tau[0] - mode.mean_signal(res.spec)
+    per_trial = [float(np.sqrt((resid[mode.motion.trial == k] ** 2).mean())) for k in range(3)]
+    assert float(np.sqrt((resid**2).mean())) <= 1.3 * floor, (per_trial, floor)
+    assert max(per_trial) <= 1.3 * floor, (per_trial, floor)
