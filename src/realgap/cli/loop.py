@@ -56,12 +56,14 @@ def measure(out: Path = typer.Option(..., help="measurements file to write (.par
             noise_tau: Optional[float] = typer.Option(None, min=0.0, help="torque sensor noise std [N·m] "
                                                       "(default: the task's, 0.05 for the arm's sensors)"),
             effect: list[str] = typer.Option([], "--effect", help="hidden effect NAME=VALUE or NAME.PARAM=VALUE (repeatable)"),
-            seed: int = typer.Option(0),
+            seed: int = typer.Option(0, help="noise seed; with --reality sample also the reality drawn"),
+            reality: Optional[str] = typer.Option(None, "--reality", help="sample: a held-out reality drawn by "
+                                                  "--seed from the task's documented distribution (README)"),
             as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
     """Run the task's command (door: the demonstration; arm: an excitation trajectory) in the
     reality stand-in (hidden parameters, hidden effects, noise)."""
     from realgap import tasks
-    from realgap.gap.reality import Noise, Reality, reality_spec, variants
+    from realgap.gap.reality import Noise, Reality, reality_spec, sampled_reality_spec, variants
     from realgap.measurements import MeasurementError, write_measurements
     from realgap.spec import SpecError, with_values
 
@@ -78,6 +80,8 @@ def measure(out: Path = typer.Option(..., help="measurements file to write (.par
         t = tasks.get_task(name)
     except KeyError as exc:
         _fail(f"--task: {exc.args[0]}")
+    if reality is not None and variant is not None:
+        _fail("--reality sample and --variant both choose the hidden model: give one")
     variant = variant or next(iter(t.variants), None)
     if variant is None:
         _fail(f"task {t.name} has no reality stand-in variant")
@@ -86,8 +90,11 @@ def measure(out: Path = typer.Option(..., help="measurements file to write (.par
     if noise_tau is not None and "tau" not in t.noise():
         _fail(f"--noise-tau: task {t.name} measures no torque group 'tau'")
     noise = Noise() if noise_tau is None else Noise(tau=noise_tau)
+    if reality not in (None, "sample"):
+        _fail(f"--reality {reality!r}: expected 'sample' (or give --variant)")
     try:
-        spec = with_values(reality_spec(variant), effect)
+        hidden = sampled_reality_spec(t, seed) if reality == "sample" else reality_spec(variant)
+        spec = with_values(hidden, effect)
         cmd = _reality_command(t, {"start_pose": start_pose, "demo_file": demo_file})
     except (ValueError, KeyError, SpecError) as exc:
         _fail(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc))
@@ -96,7 +103,8 @@ def measure(out: Path = typer.Option(..., help="measurements file to write (.par
         write_measurements(m, out)
     except MeasurementError as exc:
         _fail(str(exc))
-    summary = {"out": str(out), "task": t.name, "variant": variant, "trials": trials, "samples": len(cmd.t)}
+    summary = {"out": str(out), "task": t.name, "variant": f"sample/{seed}" if reality else variant,
+               "trials": trials, "samples": len(cmd.t)}
     text = f"wrote {out}: {trials} trials x {len(cmd.t)} samples"
     if t.summary is not None:
         extra = t.summary(m)
