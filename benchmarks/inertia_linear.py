@@ -67,9 +67,8 @@ def main() -> None:
     before = rmse(mode, spec)
 
     t0 = time.perf_counter()
-    sim = mode.simulator(spec)
-    _ = sim.Y  # the regressor
-    t_reg = time.perf_counter() - t0
+    sim = comparison_mode(m).simulator(spec)  # a fresh mode: its regressor is not cached yet
+    t_reg = time.perf_counter() - t0  # filtering the log, the regressor, its check against mj_inverse
     fit = linear_fit(sim, mode.observed.tau, nf)
     t_lin = time.perf_counter() - t0
     lin_rmse = rmse(mode, spec.with_distribution(fit.x, fit.cov))
@@ -85,7 +84,7 @@ def main() -> None:
                 "true_noise": TAU_NOISE, "noise_floor": nf},
         "samples": int(len(mode.observed.t)), "channels": 7, "free_elements": len(spec.free),
         "rmse_plain": before,
-        "linear": {"time_s": t_lin, "regressor_s": t_reg, "fit_s": fit.wall_time, "rmse": lin_rmse,
+        "linear": {"time_s": t_lin, "motion_and_regressor_s": t_reg, "fit_s": fit.wall_time, "rmse": lin_rmse,
                    "rmse_over_floor": lin_rmse / nf, "rank": fit.base["rank"], "parameters": fit.base["parameters"],
                    "projected": fit.projected},
         "cma_es": {"time_s": t_cma, "generations": len(res.trace), "popsize": cfg.popsize, "rmse": cma_rmse,

@@ -34,6 +34,7 @@ from realgap.spec import ModelSpec
 
 AFFINE_TOL = 1e-6  # relative departure from additivity that still counts as linear
 MIN_MASS = 1e-6  # kg: lower bound of a body's mass in the solve
+REFINE_EVALS = 50  # trust-region steps of the refinement in log-Cholesky coordinates
 
 
 @dataclass
@@ -102,19 +103,20 @@ def _affine_columns(sim, group: str, x0: np.ndarray, sd: np.ndarray, lo, hi, oth
     return (d1 / step[:, None]).T, ok
 
 
-def base_parameters(A: np.ndarray, scale: np.ndarray, names: list[str], post_ratio: np.ndarray) -> dict:
+def base_parameters(A: np.ndarray, norm: np.ndarray, scale: np.ndarray, names: list[str],
+                    post_ratio: np.ndarray) -> dict:
     """What this log identifies: the rank of the regressor and the base parameters.
 
-    `A` is the regressor in units of the noise per prior std of each parameter (column k scaled
-    by `scale`[k] = s_k / sigma), so a singular value s means the data alone pin that direction to 1/s prior
+    `A` is the regressor, or any R with R^T R = A^T A (the Gram matrix's Cholesky factor), in units
+    of the noise per prior std of each parameter (column k scaled by `scale`[k] = s_k / sigma;
+    `norm` its column norms, exactly zero where a parameter never reaches a torque), so a singular value s means the data alone pin that direction to 1/s prior
     stds. A direction counts as identified when s >= sqrt(3) (with the prior: the posterior is at
     most half the prior's width), the same test as for single parameters (`post_ratio`, posterior
     over prior std, < 0.5). QR with column pivoting orders the columns; the first `rank` are
     independent, and every other column is reported as the combination it enters the torques in."""
-    norm = np.linalg.norm(A, axis=0)
     seen = norm > 1e-12 * max(float(norm.max()), 1e-300)
     cols = np.flatnonzero(seen)
-    # a thin QR of the tall matrix first; pivoting on its small triangle finds the same column relations
+    # a thin QR first; pivoting on its small triangle finds the same column relations as on A
     R, piv = linalg.qr(np.linalg.qr(A[:, seen], mode="r"), mode="r", pivoting=True)
     sv = np.linalg.svd(R, compute_uv=False) if len(cols) else np.zeros(0)
     rank = int((sv >= np.sqrt(3.0)).sum())
@@ -158,7 +160,8 @@ def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", seed: int =
                           np.diag(sd[aff] ** 2))
     s_z = np.sqrt(np.diag(P))
     Pw = np.linalg.inv(P / np.outer(s_z, s_z))
-    Aw = A * s_z
+    Aw = A
+    Aw *= s_z  # in place: A can be large
     b = y.mean(axis=0).reshape(-1) - s0
     gram, atb = Aw.T @ Aw, Aw.T @ b  # the only pass over the data
     H = gram / sigma**2 + Pw
@@ -204,17 +207,17 @@ def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", seed: int =
     res = lambda v: np.concatenate([(Rd @ z_of(v) - cd) / sigma, (v - x0[v_idx]) / sd_v])  # noqa: E731
     jac = lambda v: np.vstack([Rd @ dz_dv(v) / sigma, np.diag(1.0 / sd_v)])  # noqa: E731
     span = hi[v_idx] - lo[v_idx]
-    start = np.clip(x[v_idx], lo[v_idx] + 1e-9 * span, hi[v_idx] - 1e-9 * span)
-    sol = least_squares(res, start, jac=jac, bounds=(lo[v_idx], hi[v_idx]), method="trf", x_scale=sd_v,
-                        max_nfev=50)
-    x[v_idx] = sol.x
-    Jv = jac(sol.x)
+    v = least_squares(res, np.clip(x[v_idx], lo[v_idx] + 1e-9 * span, hi[v_idx] - 1e-9 * span), jac=jac,
+                      bounds=(lo[v_idx], hi[v_idx]), method="trf", x_scale=sd_v, max_nfev=REFINE_EVALS).x
+    x[v_idx] = v
+    Jv = jac(v)
     cov = np.diag(sd**2)
     cov[np.ix_(v_idx, v_idx)] = np.linalg.pinv(Jv.T @ Jv)  # Laplace posterior in the spec's coordinates
     w_, V_ = np.linalg.eigh(0.5 * (cov + cov.T))  # symmetric positive semi-definite to the last digit
     cov = (V_ * np.clip(w_, 0.0, None)) @ V_.T
     names = [f"{body}.{p}" for body, _, _ in blocks for p in inr.PI] + [spec.free[k].name for k in aff]
-    base = base_parameters(Aw / sigma, s_z / sigma, names, np.sqrt(np.diag(np.linalg.inv(H))))
+    base = base_parameters(Rd / sigma, np.sqrt(np.diag(gram)) / sigma, s_z / sigma, names,  # Rd^T Rd = Aw^T Aw
+                           np.sqrt(np.diag(np.linalg.inv(H))))
     post_sd = np.sqrt(np.diag(cov))
     base["prior_held"] = [e.name for e, f, ps, s in zip(spec.free, linear, post_sd, sd) if f and ps > 0.5 * s]
     yv = y.mean(axis=0).reshape(-1)

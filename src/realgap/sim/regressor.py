@@ -82,14 +82,22 @@ def regressor(model: mujoco.MjModel, qpos_adr, dof_adr, q, dq, ddq, joints) -> n
     if np.any(model.jnt_type[[model.joint(j).id for j in joints]] != mujoco.mjtJoint.mjJNT_HINGE):
         raise ValueError("inverse-dynamics regressor: every joint must be a hinge")
     kin = kinematics(model, qpos_adr, dof_adr, q, dq, ddq, joints)
-    A = body_wrench_regressor(kin)
-    z = np.broadcast_to(kin["axis"][:, :, None, :], kin["pos"][:, None].shape[:1] + (len(joints),) + kin["pos"].shape[1:])
-    r = kin["pos"][:, None] - kin["anchor"][:, :, None]  # (T, J, B, 3): O - p
-    Rt = np.swapaxes(kin["R"], -1, -2)[:, None]  # (T, 1, B, 3, 3)
-    # wrench moved to the anchor, projected on the axis: (R^T (z x r)) . f + (R^T z) . n
-    u = np.concatenate([Rt @ np.cross(z, r)[..., None], Rt @ z[..., None]], -2)[..., 0]  # (T, J, B, 6)
-    Y = (u[..., None, :] @ A[:, None])[..., 0, :]
-    return np.ascontiguousarray(Y * subtree_mask(model, joints)[None, :, :, None])
+    mask = subtree_mask(model, joints)[None, :, :, None]
+    T, B = kin["pos"].shape[:2]
+    Y = np.empty((T, len(joints), B, 10))
+    for s in range(0, T, CHUNK):  # in chunks: the intermediates are 10x the size of Y's rows
+        k = {name: v[s:s + CHUNK] for name, v in kin.items()}
+        A = body_wrench_regressor(k)
+        r = k["pos"][:, None] - k["anchor"][:, :, None]  # (t, J, B, 3): O - p
+        z = np.broadcast_to(k["axis"][:, :, None, :], r.shape)
+        Rt = np.swapaxes(k["R"], -1, -2)[:, None]  # (t, 1, B, 3, 3)
+        # wrench moved to the anchor, projected on the axis: (R^T (z x r)) . f + (R^T z) . n
+        u = np.concatenate([Rt @ np.cross(z, r)[..., None], Rt @ z[..., None]], -2)[..., 0]  # (t, J, B, 6)
+        Y[s:s + CHUNK] = np.swapaxes(np.swapaxes(u, 1, 2) @ A, 1, 2) * mask  # (t, B, J, 6) @ (t, B, 6, 10)
+    return Y
+
+
+CHUNK = 2000  # time samples per block of the regressor's algebra
 
 
 def subtree_mask(model: mujoco.MjModel, joints) -> np.ndarray:
