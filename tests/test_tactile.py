@@ -178,23 +178,23 @@ def test_bad_probe_files_are_refused_clearly(params, tmp_path, edit, match):
 
 # ---- identification ---------------------------------------------------------------------------
 def test_identification_recovers_a_hidden_taxel_within_2_sigma(params):
-    """A hidden taxel (gap, contact time constant and damping away from μ_init) under three small-sphere
-    indentations, linear read-out with a gain and the stand-in's read-out noise: every parameter lies
-    within 2σ of Ω*, and the gap, which the normalised responses pin down, within 10 %."""
+    """A hidden taxel (damping, gap, contact time constant and read-out saturation away from μ_init)
+    under three small-sphere indentations, a gain and the stand-in's read-out noise: every parameter
+    lies within 2σ of Ω*, and the gap, which the normalised responses pin down, within 10 %."""
     prior = idf.Prior.from_params(params["tactile"]["prior"])
-    truth = prior.decode(np.array([0.0, 0.0, -0.6, -0.8, -0.6]))
+    truth = prior.decode(np.array([0.0, 0.0, -0.6, -0.8, -0.6, -1.2]))
     uv = S.grid_uv(GEO)
     tax = np.array([20, 20, 20])
     tips = indentation.tip_paths(PROFILE, uv[tax], np.array([0.92e-3, 1.0e-3, 1.08e-3]), GEO)
     cells = indentation.Cells(tips, tax, uv, PROFILE, GEO)
-    force = cells.simulate(np.tile(truth, (1, 3, 1)))[0].T  # (3 trials, T)
+    force = cells.simulate(np.tile(truth[:5], (1, 3, 1)))[0].T  # (3 trials, T)
     noise = float(params["tactile"]["reality"]["readout"]["noise"])
-    real = 800.0 * force + np.random.default_rng(1).normal(0, noise, force.shape)
+    real = 800.0 * S.saturating(force, truth[5]) + np.random.default_rng(1).normal(0, noise, force.shape)
     cfg = idf.Config(popsize=10, elite=5, generations=25, seed=0, threads=2)
     res = idf.identify(tips, real, tax, uv, prior, cfg, PROFILE, GEO)
     assert res.cost_final[0] < 0.3 * res.cost_init[0]
     err = (prior.encode(truth) - res.mean_z[0]) / res.std_z()[0]
-    assert np.all(np.abs(err) <= 2.0), dict(zip(S.PARAMS, err.round(2)))
+    assert np.all(np.abs(err) <= 2.0), dict(zip(idf.IDENTIFIED, err.round(2)))
     gap = res.mean(prior)[0, S.PARAMS.index("gap")]
     assert abs(gap / truth[S.PARAMS.index("gap")] - 1) < 0.1
     assert res.rollout_calls == cfg.generations + cfg.refine + 4  # one batched call per generation or step
@@ -245,6 +245,7 @@ def test_pipeline_end_to_end_tiny(params, tmp_path):
                        encoder={"indenters": ["flat_head"], "per_indenter": 2})
     t["identify"].update(popsize=4, elite=2, generations=2, refine=1)
     t["encode"].update(epochs=2, sheets=1)
+    t["profile"].update(duration=0.12, speed=0.04, hold=0.02)  # a faster press: fewer steps
 
     def v(stage):
         return view(p, declared_params(stage, ROOT / "dvc.yaml"), stage)["tactile"]
@@ -269,4 +270,4 @@ def test_pipeline_end_to_end_tiny(params, tmp_path):
     for fig in ("fig6_3_responses.png", "fig6_4_latents.png"):
         assert (d["rep"] / fig).stat().st_size > 10_000
     omega = pipeline.load_omega(d["model"] / "omega.npz")
-    assert omega["mean"].shape == (S.N_TAXELS, len(S.PARAMS)) and np.all(np.isfinite(omega["log_std"]))
+    assert omega["mean"].shape == (S.N_TAXELS, len(idf.IDENTIFIED)) and np.all(np.isfinite(omega["log_std"]))

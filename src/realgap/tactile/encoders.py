@@ -70,7 +70,7 @@ def _fit(model: nn.Module, x: np.ndarray, y: np.ndarray, cfg: Config, forward) -
             opt.zero_grad()
             loss.backward()
             opt.step()
-            total += float(loss) * len(idx)
+            total += float(loss.detach()) * len(idx)
         losses.append(total / len(X))
     return losses
 

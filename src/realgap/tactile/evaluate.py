@@ -4,7 +4,9 @@ Real and simulated responses have different units (counts vs newtons) and every 
 own gain, so each channel is divided by its own maximum over the calibration indentations (the
 normalisation of Eq. 6.1), for reality and for each model separately; the same divisors then
 normalise any other indentation of the sheet (the held-out indenters). NRMSE over a set of
-trials = ‖ŝ − r̂‖ / ‖r̂‖ over all trials, samples and the 72 channels.
+trials = ‖ŝ − r̂‖ / ‖r̂‖ over the samples of the channels a trial activates (in reality or in the
+model: normalised peak above `active`). Channels no indenter touches hold only read-out noise,
+the same for every model: counting them would dilute every difference between models.
 """
 
 from __future__ import annotations
@@ -36,9 +38,11 @@ def scales(calibration: np.ndarray) -> np.ndarray:
     return np.maximum(calibration.max(axis=(0, 1)), 1e-12)
 
 
-def nrmse(sim: np.ndarray, real: np.ndarray, sim_scale: np.ndarray, real_scale: np.ndarray) -> float:
+def nrmse(sim: np.ndarray, real: np.ndarray, sim_scale: np.ndarray, real_scale: np.ndarray,
+          active: float = 0.05) -> float:
     s, r = sim / sim_scale, real / real_scale
-    return float(np.linalg.norm(s - r) / max(np.linalg.norm(r), 1e-12))
+    on = (np.maximum(s.max(axis=1), r.max(axis=1)) > active)[:, None, :]  # (trial, 1, channel)
+    return float(np.linalg.norm((s - r) * on) / max(np.linalg.norm(r * on), 1e-12))
 
 
 def simulate(uv: np.ndarray, dynamics: np.ndarray, tips: np.ndarray, indenters: list[str], profile: ind.Profile,

@@ -1,5 +1,11 @@
 """Per-taxel dynamics identification (thesis §6.2.2): Ω*_i = N(μ*_i, Σ*_i) by CMA-ES, cost Eq. 6.1.
 
+Beyond the thesis's four (mass, stiffness, damping, gap), each taxel has the base contact's time
+constant (MuJoCo's contact stiffness is an acceleration) and its read-out saturation F_s: the
+model reports F_s (1 - exp(-F/F_s)) of the touch force, so a piezoresistive skin's compression
+of large forces is not forced into the dynamics parameters (where it would not extrapolate from
+the calibration indenter to others).
+
 Every taxel runs its own CMA-ES (pycma), but all of them advance together: generation g asks
 each taxel's strategy for P candidates, and one `mujoco.rollout` call simulates P cells models
 (one per population member), each holding one cell per calibration trial with that trial's
@@ -23,6 +29,9 @@ import numpy as np
 
 from realgap.tactile import indentation as ind
 from realgap.tactile import sensor as S
+
+IDENTIFIED = S.PARAMS + S.READOUT  # the coded vector: dynamics, then read-out
+N_PHYS = len(S.PARAMS)
 
 
 @dataclass(frozen=True)
@@ -57,7 +66,7 @@ class Prior:
 
     @classmethod
     def from_params(cls, p) -> "Prior":
-        get = lambda key: np.array([float(p[key][k]) for k in S.PARAMS])  # noqa: E731
+        get = lambda key: np.array([float(p[key][k]) for k in IDENTIFIED])  # noqa: E731
         prior = cls(get("mean"), get("log_std"), get("lower"), get("upper"))
         if np.any(prior.lower >= prior.upper) or np.any(prior.lower <= 0):
             raise ValueError("tactile.prior: expected 0 < lower < upper for every parameter")
@@ -101,9 +110,9 @@ def cost(sim: np.ndarray, real_norm: np.ndarray, taxel: np.ndarray, n_taxels: in
 @dataclass
 class Result:
     taxels: np.ndarray  # (k,) identified taxel indices
-    mean_z: np.ndarray  # (k, 5) μ*, coded: the CMA-ES mean refined (see refine)
-    cov_z: np.ndarray  # (k, 5, 5) CMA-ES covariance σ² C, coded (the thesis's Σ*)
-    cov_laplace: np.ndarray  # (k, 5, 5) Laplace posterior at μ*, coded: the per-taxel uncertainty
+    mean_z: np.ndarray  # (k, 6) μ*, coded: the CMA-ES mean refined (see refine)
+    cov_z: np.ndarray  # (k, 6, 6) CMA-ES covariance σ² C, coded (the thesis's Σ*)
+    cov_laplace: np.ndarray  # (k, 6, 6) Laplace posterior at μ*, coded: the per-taxel uncertainty
     cost_init: np.ndarray  # (k,) Eq. 6.1 at μ_init
     cost_final: np.ndarray  # (k,) at μ*
     trace: list  # per generation: mean of the taxels' best costs
@@ -111,15 +120,15 @@ class Result:
     rollout_calls: int
 
     def mean(self, prior: Prior) -> np.ndarray:
-        """μ* in physical units (k, 5)."""
+        """μ* in physical units (k, 6)."""
         return prior.decode(self.mean_z)
 
     def std_z(self) -> np.ndarray:
-        """Posterior standard deviations of z (k, 5)."""
+        """Posterior standard deviations of z (k, 6)."""
         return np.sqrt(np.einsum("kii->ki", self.cov_laplace))
 
     def log_std(self, prior: Prior) -> np.ndarray:
-        """Σ* as standard deviations of log θ (k, 5)."""
+        """Σ* as standard deviations of log θ (k, 6)."""
         return self.std_z() * prior.log_std
 
 
@@ -136,19 +145,20 @@ def identify(tips: np.ndarray, real: np.ndarray, taxel: np.ndarray, uv: np.ndarr
     cells = ind.Cells(tips, ids[local], uv, profile, geo, cfg.threads)
     real_norm = normalise(real[None], local, k)[0]
     opts = {"popsize": cfg.popsize, "CMA_mu": cfg.elite, "maxiter": cfg.generations, "verbose": -9}
-    es = [cma.CMAEvolutionStrategy(np.zeros(len(S.PARAMS)), cfg.sigma0, {**opts, "seed": cfg.seed + 1 + i})
+    es = [cma.CMAEvolutionStrategy(np.zeros(len(IDENTIFIED)), cfg.sigma0, {**opts, "seed": cfg.seed + 1 + i})
           for i in range(k)]
 
     def simulate(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # z (P, k, 5) -> sim (P, n_trials, T), x
         x = prior.decode(z)
-        return cells.simulate(x[:, local, :]).transpose(0, 2, 1), x
+        force = cells.simulate(x[:, local, :N_PHYS]).transpose(0, 2, 1)  # (P, n_trials, T)
+        return S.saturating(force, x[:, local, N_PHYS:]), x
 
     def run(z: np.ndarray) -> np.ndarray:  # -> costs (P, k)
         sim, x = simulate(z)
         return cost(sim, real_norm, local, k, x, prior, cfg)
 
     calls = 0
-    cost_init = run(np.zeros((1, k, len(S.PARAMS))))[0]
+    cost_init = run(np.zeros((1, k, len(IDENTIFIED))))[0]
     calls += 1
     trace = []
     for g in range(cfg.generations):
@@ -182,7 +192,7 @@ def _scaled(sim_norm: np.ndarray, real_norm: np.ndarray, local: np.ndarray, k: i
 
 
 def _stencil(simulate, z: np.ndarray, real_norm: np.ndarray, local: np.ndarray, k: int, h):
-    """Residuals at z and their central-difference Jacobian (steps h, scalar or (k, 5)), every
+    """Residuals at z and their central-difference Jacobian (steps h, scalar or (k, 6)), every
     taxel at once: one rollout of 1 + 2·5 population members. -> r (k, n), J (k, n, 5)."""
     d = z.shape[1]
     h = np.broadcast_to(np.asarray(h, float), z.shape)
@@ -203,7 +213,7 @@ def refine(simulate, mean_z: np.ndarray, real_norm: np.ndarray, local: np.ndarra
 
     CMA-ES's own σ²C measures its step size, not what the data pin down, and its mean stops
     short of the precision the data allow; this gives both Ω*'s mean and its covariance.
-    -> (z (k, 5), cov (k, 5, 5)).
+    -> (z (k, 6), cov (k, 6, 6)).
     """
     d = mean_z.shape[1]
     eye = np.eye(d)

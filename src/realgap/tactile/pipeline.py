@@ -126,7 +126,7 @@ def stage_identify(p, calib_dir: Path, indent_dir: Path, out_dir: Path) -> idf.R
 def save_result(res: idf.Result, prior: idf.Prior, path: Path) -> None:
     with atomic_path(path) as tmp:
         np.savez_compressed(tmp, taxels=res.taxels, mean_z=res.mean_z, cov_z=res.cov_z, cov_laplace=res.cov_laplace,
-                            mean=res.mean(prior), log_std=res.log_std(prior), params=np.array(S.PARAMS),
+                            mean=res.mean(prior), log_std=res.log_std(prior), params=np.array(idf.IDENTIFIED),
                             cost_init=res.cost_init, cost_final=res.cost_final)
 
 
@@ -149,19 +149,20 @@ def stage_evaluate(p, probe_dir: Path, calib_dir: Path, indent_dir: Path, omega_
     omega = load_omega(omega_file)
     n_base = int(p["evaluate"]["baseline_samples"])
     sets = {k: files.read_indentations(Path(indent_dir) / f"{k}.parquet") for k in ("calibration", "heldout")}
-    after_dyn = np.tile(prior.mean, (S.N_TAXELS, 1))
-    after_dyn[omega["taxels"]] = omega["mean"]
-    models = {"before": (S.grid_uv(GEO), np.tile(prior.mean, (S.N_TAXELS, 1))), "after": (uv, after_dyn)}
+    # before: the drawing's grid, μ_init, the touch force as it is; after: calibrated positions, μ*
+    # and each taxel's identified read-out saturation
+    models = {"before": (S.grid_uv(GEO), np.tile(prior.mean, (S.N_TAXELS, 1)), np.inf),
+              "after": (uv, calibrated(omega, prior), None)}
     threads = int(p["workers"])
     with tracking.stage_run(PIPELINE, "tactile-evaluate") as run:
         real = {k: ev.baseline_free(d.responses, n_base) for k, d in sets.items()}
-        sim = {m: {k: ev.simulate(u, dyn, d.tips, d.indenters, prof, GEO, threads) for k, d in sets.items()}
-               for m, (u, dyn) in models.items()}
+        sim = {m: {k: _respond(u, x, fs, d, prof, threads) for k, d in sets.items()} for m, (u, x, fs) in models.items()}
         r_scale = ev.scales(real["calibration"])
         s_scale = {m: ev.scales(sim[m]["calibration"]) for m in models}
-        score = {m: {k: ev.nrmse(sim[m][k], real[k], s_scale[m], r_scale) for k in sets} for m in models}
+        act = float(p["evaluate"]["active"])
+        score = {m: {k: ev.nrmse(sim[m][k], real[k], s_scale[m], r_scale, act) for k in sets} for m in models}
         held = sets["heldout"]
-        per_indenter = {m: {name: ev.nrmse(sim[m]["heldout"][mask], real["heldout"][mask], s_scale[m], r_scale)
+        per_indenter = {m: {name: ev.nrmse(sim[m]["heldout"][mask], real["heldout"][mask], s_scale[m], r_scale, act)
                             for name in dict.fromkeys(held.indenters)
                             for mask in [np.array([i == name for i in held.indenters])]} for m in models}
         truth = json.loads((Path(probe_dir) / "truth.json").read_text())
@@ -187,6 +188,22 @@ def stage_evaluate(p, probe_dir: Path, calib_dir: Path, indent_dir: Path, omega_
     return metrics
 
 
+def calibrated(omega: dict, prior: idf.Prior) -> np.ndarray:
+    """μ* of every taxel (72, 6): identified where identified, μ_init elsewhere."""
+    x = np.tile(prior.mean, (S.N_TAXELS, 1))
+    x[omega["taxels"]] = omega["mean"]
+    return x
+
+
+def _respond(uv: np.ndarray, x: np.ndarray, saturation, data: files.Indentations, prof: ind.Profile,
+             threads: int) -> np.ndarray:
+    """Model responses: touch forces of the pad (dynamics x[:, :5]) through the read-out
+    (saturation per taxel: x[:, 5] when `saturation` is None; np.inf for the bare touch force)."""
+    force = ev.simulate(uv, x[:, :idf.N_PHYS], data.tips, data.indenters, prof, GEO, threads)
+    fs = x[:, idf.N_PHYS] if saturation is None else saturation
+    return force if np.all(np.isinf(fs)) else S.saturating(force, fs)
+
+
 def _latent(path: Path | None) -> dict:
     if path is None:
         return {}
@@ -196,22 +213,25 @@ def _latent(path: Path | None) -> dict:
 
 def _check(omega: dict, prior: idf.Prior, truth: dict) -> dict:
     """How the hidden dynamics sit in Ω*: share of parameters within 2σ, median |error| in σ."""
-    true = np.stack([np.asarray(truth["dynamics"][k]) for k in S.PARAMS], axis=1)[omega["taxels"]]
+    true = np.stack([np.asarray(truth["dynamics"][k]) for k in idf.IDENTIFIED], axis=1)[omega["taxels"]]
     z = (np.log(true) - np.log(omega["mean"])) / omega["log_std"]
-    return {"within_2sigma": {k: float(np.mean(np.abs(z[:, i]) <= 2)) for i, k in enumerate(S.PARAMS)},
-            "median_abs_error_sigma": {k: float(np.median(np.abs(z[:, i]))) for i, k in enumerate(S.PARAMS)},
-            "posterior_log_std_median": {k: float(np.median(omega["log_std"][:, i])) for i, k in enumerate(S.PARAMS)}}
+    names = enumerate(idf.IDENTIFIED)
+    return {"within_2sigma": {k: float(np.mean(np.abs(z[:, i]) <= 2)) for i, k in names},
+            "median_abs_error_sigma": {k: float(np.median(np.abs(z[:, i]))) for i, k in enumerate(idf.IDENTIFIED)},
+            "posterior_log_std_median": {k: float(np.median(omega["log_std"][:, i]))
+                                         for i, k in enumerate(idf.IDENTIFIED)}}
 
 
 # ---- tactile-encode --------------------------------------------------------------------------
 def sample_dynamics(omega: dict, prior: idf.Prior, n: int, rng: np.random.Generator) -> np.ndarray:
-    """n sheets' per-taxel dynamics (n, 72, 5) drawn from Ω* (log-normal; μ_init where unidentified)."""
+    """n sheets' per-taxel parameters (n, 72, 6) drawn from Ω* (log-normal; Ω_init where unidentified)."""
     mean = np.tile(np.log(prior.mean), (S.N_TAXELS, 1))
     cov = np.tile(np.diag(prior.log_std ** 2), (S.N_TAXELS, 1, 1))
     mean[omega["taxels"]] = np.log(omega["mean"])
     cov[omega["taxels"]] = omega["cov_laplace"] * np.outer(prior.log_std, prior.log_std)
-    L = np.linalg.cholesky(cov + 1e-12 * np.eye(len(S.PARAMS)))
-    return np.exp(mean + np.einsum("kij,nkj->nki", L, rng.standard_normal((n, S.N_TAXELS, len(S.PARAMS)))))
+    d = len(idf.IDENTIFIED)
+    L = np.linalg.cholesky(cov + 1e-12 * np.eye(d))
+    return np.exp(mean + np.einsum("kij,nkj->nki", L, rng.standard_normal((n, S.N_TAXELS, d))))
 
 
 def _frames(x: np.ndarray, *others: np.ndarray, threshold: float) -> np.ndarray:
@@ -231,16 +251,15 @@ def stage_encode(p, calib_dir: Path, indent_dir: Path, omega_file: Path, model_d
     omega, threads = load_omega(omega_file), int(p["workers"])
     n_base, thr = int(p["evaluate"]["baseline_samples"]), float(e["threshold"])
     sets = {k: files.read_indentations(Path(indent_dir) / f"{k}.parquet") for k in ("calibration", "encoder", "heldout")}
-    mu = np.tile(prior.mean, (S.N_TAXELS, 1))
-    mu[omega["taxels"]] = omega["mean"]
+    mu = calibrated(omega, prior)
     rng = np.random.default_rng(int(e["seed"]))
     with tracking.stage_run(PIPELINE, "tactile-encode", _plain(e)) as run:
         real = {k: ev.baseline_free(d.responses, n_base) for k, d in sets.items()}
-        paired = {k: ev.simulate(uv, mu, d.tips, d.indenters, prof, GEO, threads) for k, d in sets.items()}
+        paired = {k: _respond(uv, mu, None, d, prof, threads) for k, d in sets.items()}
         s_scale, r_scale = ev.scales(paired["calibration"]), ev.scales(real["calibration"])
         train = sets["encoder"]
-        randomised = [ev.simulate(uv, dyn, train.tips, train.indenters, prof, GEO, threads) / s_scale
-                      for dyn in sample_dynamics(omega, prior, int(e["sheets"]), rng)]
+        randomised = [_respond(uv, x, None, train, prof, threads) / s_scale
+                      for x in sample_dynamics(omega, prior, int(e["sheets"]), rng)]
         sim_frames = np.concatenate([x[_frames(x, threshold=thr)] for x in randomised])
         s_enc, s_dec, ae_loss = enc.train_sim(sim_frames, cfg)
         ps, pr = paired["encoder"] / s_scale, real["encoder"] / r_scale

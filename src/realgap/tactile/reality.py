@@ -38,13 +38,14 @@ class Sheet:
 
     def read_out(self, force: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """Touch forces (..., 72) [N] -> acquisition counts."""
-        current = self.gain * self.saturation * (1.0 - np.exp(-np.maximum(force, 0.0) / self.saturation))
+        current = self.gain * S.saturating(force, self.saturation)
         return current + self.baseline + rng.normal(0.0, self.noise, force.shape)
 
     def info(self) -> dict:
         """The hidden truth, for checks (stored in the files' metadata like droid's stand-in)."""
-        return {"uv": self.uv.round(7).tolist(), "dynamics": {p: self.dynamics[:, i].tolist()
-                                                              for i, p in enumerate(S.PARAMS)}}
+        return {"uv": self.uv.round(7).tolist(),
+                "dynamics": {**{p: self.dynamics[:, i].tolist() for i, p in enumerate(S.PARAMS)},
+                             "saturation": [self.saturation] * len(self.dynamics)}}
 
 
 def misaligned_uv(p, geo: S.Geometry = S.Geometry()) -> np.ndarray:

@@ -28,7 +28,8 @@ import numpy as np
 ROWS, COLS = 12, 6
 N_TAXELS = ROWS * COLS
 PARAMS = ("mass", "stiffness", "damping", "gap", "tc")  # per-taxel dynamics, in this order
-UNITS = {"mass": "kg", "stiffness": "N/m", "damping": "N·s/m", "gap": "m", "tc": "s"}
+READOUT = ("saturation",)  # per-taxel read-out, applied to the touch force after the simulation
+UNITS = {"mass": "kg", "stiffness": "N/m", "damping": "N·s/m", "gap": "m", "tc": "s", "saturation": "N"}
 INDENTERS = ("small_sphere", "large_sphere", "flat_head", "cross")
 PARK = 0.05  # m above the pad: where unused indenters wait
 
@@ -72,6 +73,13 @@ class Dynamics:
 
 NOMINAL = Dynamics(mass=np.float64(2e-3), stiffness=np.float64(150.0), damping=np.float64(0.5),
                    gap=np.float64(3e-4), tc=np.float64(3e-3))
+
+
+def saturating(force: np.ndarray, saturation) -> np.ndarray:
+    """Piezoresistive read-out up to its gain: F_s (1 - exp(-F / F_s)); linear (= F) for F << F_s.
+    A taxel's resistance falls with force until the sheet's conduction paths are all closed."""
+    fs = np.asarray(saturation, dtype=float)
+    return fs * -np.expm1(-np.maximum(force, 0.0) / fs)
 
 
 # ---- geometry of the sheet -------------------------------------------------------------------

@@ -1,0 +1,97 @@
+"""Prefect flow over the tactile stage functions (the same ones `dvc repro --glob 'tactile-*'` runs).
+
+probe -> calibrate -> indent -> identify -> encode -> evaluate.
+
+Run once, offline (Prefect starts a temporary local API, ~15 s; outputs under the project):
+    .venv/bin/python flows/tactile.py
+Serve on a schedule (needs `prefect server start` and PREFECT_API_URL):
+    .venv/bin/python flows/tactile.py --serve --cron "0 4 * * *"
+Each task hands its stage function the params view dvc.yaml declares for that stage.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import yaml
+from prefect import flow, task
+
+from realgap import params as params_view
+from realgap.tactile import pipeline
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _view(p: dict, stage: str):
+    return params_view.view(p, params_view.declared_params(stage, ROOT / "dvc.yaml"), stage)["tactile"]
+
+
+def _dir(root: str, *parts) -> Path:
+    d = Path(root).joinpath(*parts)
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+@task
+def probe(p, root):
+    out = _dir(root, "data", "tactile", "probe")
+    pipeline.stage_probe(_view(p, "tactile-probe"), out)
+    return str(out)
+
+
+@task
+def calibrate(root, probe_dir):
+    out = _dir(root, "data", "tactile", "calibration")
+    pipeline.stage_calibrate(Path(probe_dir) / "probes.csv", out)
+    return str(out)
+
+
+@task
+def indent(p, root, calib):
+    out = _dir(root, "data", "tactile", "indent")
+    pipeline.stage_indent(_view(p, "tactile-indent"), Path(calib), out)
+    return str(out)
+
+
+@task
+def identify(p, root, calib, ind):
+    out = _dir(root, "models", "tactile")
+    pipeline.stage_identify(_view(p, "tactile-identify"), Path(calib), Path(ind), out)
+    return str(out / "omega.npz")
+
+
+@task
+def encode(p, root, calib, ind, omega):
+    report = _dir(root, "reports", "tactile")
+    pipeline.stage_encode(_view(p, "tactile-encode"), Path(calib), Path(ind), Path(omega),
+                          _dir(root, "models", "tactile_encoders"), report)
+    return str(report / "latent.json")
+
+
+@task
+def evaluate(p, root, probe_dir, calib, ind, omega, latent):
+    return pipeline.stage_evaluate(_view(p, "tactile-evaluate"), Path(probe_dir), Path(calib), Path(ind), Path(omega),
+                                   _dir(root, "reports", "tactile"), Path(latent))
+
+
+@flow(name="tactile")
+def tactile_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = str(ROOT)) -> dict:
+    """The tactile pipeline, writing under `out_root` (default: the project)."""
+    p = yaml.safe_load(Path(params_file).read_text())
+    pr = probe(p, out_root)
+    cal = calibrate(out_root, pr)
+    ind = indent(p, out_root, cal)
+    omega = identify(p, out_root, cal, ind)
+    return evaluate(p, out_root, pr, cal, ind, omega, encode(p, out_root, cal, ind, omega))
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--serve", action="store_true", help="serve the flow on a cron schedule")
+    ap.add_argument("--cron", default="0 4 * * *", help="cron schedule for --serve")
+    args = ap.parse_args()
+    if args.serve:
+        tactile_flow.serve(name="tactile-nightly", cron=args.cron)
+    else:
+        tactile_flow()
