@@ -85,7 +85,7 @@ def main():
     print(f"(b) 2 workers / 1 worker: {thr['ratio_2_over_1']:.2f}x; 1 Ray worker / 1 local thread: "
           f"{thr['ratio_1_worker_over_local_thread']:.2f}x; load average {os.getloadavg()[0]:.1f}")
     res["throughput"] = {str(k): v for k, v in thr.items()}
-    write_json("ray_scaling.json", res)
+    write_json("ray_scaling", res)
 
 
 if __name__ == "__main__":
