@@ -1,0 +1,160 @@
+"""The bottleneck pipeline: GP estimator, Eq. 4.4, the impedance controller, files, end to end."""
+
+from __future__ import annotations
+
+import copy
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from realgap.bottleneck import data, episodes as ep
+from realgap.bottleneck import estimators as es
+from realgap.bottleneck.sim import Motion, Scene
+from realgap.measurements import MeasurementError
+from realgap.params import declared_params, view
+from realgap.tracking import project_root
+
+ROOT = project_root()
+
+
+@pytest.fixture(scope="module")
+def params():
+    return yaml.safe_load((ROOT / "params.yaml").read_text())
+
+
+@pytest.fixture(scope="module")
+def peg_cfg(params):
+    return ep.TaskConfig.from_params({k: v for k, v in params["bottleneck"]["tasks"]["peg"].items() if k != "reality"})
+
+
+def test_gp_recovers_a_known_function_with_calibrated_variance():
+    rng = np.random.default_rng(0)
+    f = lambda x: np.c_[np.sin(3 * x[:, 0]), np.cos(2 * x[:, 1]), x[:, 0] * x[:, 1]]  # noqa: E731
+    x, xt = rng.uniform(-1, 1, (200, 2)), rng.uniform(-1, 1, (400, 2))
+    noise = np.array([0.05, 0.1, 0.02])
+    y = f(x) + rng.normal(size=(200, 3)) * noise
+    yt = f(xt) + rng.normal(size=(400, 3)) * noise
+    gp = es.GPEstimator(steps=1)
+    curve = gp.fit(x, y, iters=150, lr=0.1, subset=200)
+    assert curve[-1] < curve[0]
+    mu, sd = gp.predict(xt)
+    rmse = np.sqrt(((mu - f(xt)) ** 2).mean(0))
+    assert (rmse < 2 * noise + 0.02).all(), rmse
+    inside = (np.abs(mu - yt) < 2 * sd).mean()
+    assert 0.9 <= inside <= 0.99, inside
+
+
+def test_eq_4_4_against_a_hand_computed_case():
+    mean = np.array([[[1.0, 2.0, 3.0], [3.0, 4.0, 5.0]]])
+    std = np.array([[[0.5, 0.5, 0.5], [0.0, 0.5, 1.0]]])
+    # x: weights 0.5, 1.0 -> (0.5 + 3) / 1.5; y: equal weights -> 3; z: weights 0.5, 0 -> 3
+    np.testing.assert_allclose(es.eq_4_4(mean, std), [[7 / 3, 3.0, 3.0]])
+    agg, sd = es.inverse_variance(mean[:, :, 1:], std[:, :, 1:])  # y, z: 1/0.25 each; 1/0.25 and 1/1
+    np.testing.assert_allclose(agg, [[3.0, (3 * 4 + 5 * 1) / 5]])
+    np.testing.assert_allclose(sd, [[np.sqrt(1 / 8), np.sqrt(1 / 5)]])
+    run_mu, run_sd = es.running_inverse_variance(mean[:, :, 1:], std[:, :, 1:])
+    np.testing.assert_allclose(run_mu[:, -1], agg)
+    np.testing.assert_allclose(run_mu[:, 0], mean[:, 0, 1:])
+
+
+def test_history_stacks_the_last_steps_oldest_first():
+    x = np.arange(2 * 4 * 1, dtype=float).reshape(2, 4, 1)
+    h = es.history(x, 2)
+    assert h.shape == (2, 3, 2)
+    np.testing.assert_array_equal(h[0], [[0, 1], [1, 2], [2, 3]])
+    with pytest.raises(ValueError, match="at least 3"):
+        es.history(x[:, :2], 3)
+
+
+def test_impedance_keeps_contact_force_bounded_at_the_set_stiffness(peg_cfg):
+    """The peg pressed onto the flat plate (away from the hole) 1 cm below the surface: once the
+    contact's impact (a few ms) has passed, the wrist force stays near K * 1 cm at each set stiffness
+    (compliant, not a hard collision), and the peg rests on the surface instead of pushing through."""
+    obj = np.array([[0.46, 0.04, 0.30]])  # hole 4 cm away: the whole Ø 29 mm peg face is on the plate
+    above = np.array([[0.46, 0.0, 0.31]])
+    for k in (500.0, 1500.0):
+        scene = Scene("peg")
+        for axis in ("x", "y", "z"):  # the same critically damped law at another stiffness
+            a = scene.model.actuator(f"imp_{axis}")
+            scale = k / a.gainprm[0]
+            a.gainprm[0], a.biasprm[1], a.biasprm[2] = k, -k, a.biasprm[2] * np.sqrt(scale)
+        batch = ep.begin(scene, Motion(), peg_cfg, obj, above)
+        sens = ep.go(scene, Motion(), batch, np.array([[[0.46, 0.0, 0.29, 0.0]] * 8]))
+        fz = (scene.wrench(sens) - batch.tare[:, None])[0, :, 2]
+        # the plate carries K * 1 cm and the peg's own weight (the arm's gravity compensation
+        # covers the arm and hand; the tare was taken with the impedance holding the peg)
+        expected = k * 0.01 + scene.model.body("peg").mass[0] * 9.81
+        onset = int(np.argmax(fz > 0.2 * expected))
+        after = fz[onset + 5:]  # 10 ms after the impact
+        assert abs(fz[-40:].mean() - expected) < 0.1 * expected, (fz[-40:].mean(), expected)
+        assert after.max() < 1.3 * expected, (after.max(), expected)
+        assert abs(scene.tcp(sens)[0, -1, 2] - 0.30) < 0.001
+
+
+def _explore_file(tmp_path, task="peg", label=True, **changes):
+    obs = {"pose": np.zeros((2, 5, 3)), "rot": np.zeros((2, 5, 3)), "wrench": np.ones((2, 5, 6))}
+    lab = np.array([[0.001, 0.002, -0.01], [0.0, -0.003, -0.012]])
+    df = data.to_frame(task, obs, 0.5, lab if label else None)
+    for col, (row, value) in changes.items():
+        df.loc[row, col] = value
+    from realgap.measurements import Measurements, write_measurements
+
+    path = tmp_path / "explore.csv"
+    write_measurements(Measurements(df, task=task, source="test", sample_rate=2.0), path) if not changes else \
+        df.to_csv(path, index=False)
+    return path
+
+
+def test_exploration_file_round_trip_and_bad_files_refused(tmp_path):
+    obs, label, _ = data.read(_explore_file(tmp_path), "peg", need_label=True)
+    assert obs["wrench"].shape == (2, 5, 6)
+    np.testing.assert_allclose(label[1], [0.0, -0.003, -0.012])
+    with pytest.raises(MeasurementError, match=r"column 'b_x'.*no bottleneck label"):
+        data.read(_explore_file(tmp_path, label=False), "peg", need_label=True)
+    with pytest.raises(MeasurementError, match=r"explore.csv: column 'ft_fz': 1 NaN"):
+        data.read(_explore_file(tmp_path, ft_fz=(3, np.nan)), "peg", need_label=False)
+    with pytest.raises(MeasurementError, match=r"bottleneck label changes within an episode"):
+        data.read(_explore_file(tmp_path, b_x=(2, 0.5)), "peg", need_label=True)
+
+
+def _tiny(params: dict) -> dict:
+    p = copy.deepcopy(params)
+    b = p["bottleneck"]
+    b["explore"] = {"steps": 40, "per_episode": 20}
+    b["train"]["gp"].update(iters=5, subset=60)
+    b["train"]["mlp"].update(epochs=20)
+    b["ppo"] = {"episode_steps": 3, "hyper": {"total_timesteps": 12, "n_envs": 1, "n_steps": 6, "batch_size": 6,
+                                               "n_epochs": 1}}
+    b["execute"].update(trials=1, repetitions=3, steps=6, adaptive_min_steps=3, reality={"tests": 2, "steps": 4})
+    return p
+
+
+@pytest.mark.slow
+def test_tiny_end_to_end(tmp_path, params):
+    from realgap.bottleneck import pipeline, report
+
+    p = _tiny(params)
+
+    def v(stage):
+        return view(p, declared_params(stage, ROOT / "dvc.yaml"), stage)["bottleneck"]
+
+    d = {k: tmp_path / k for k in ("demo", "explore", "est", "ppo", "execute", "reports")}
+    for path in d.values():
+        path.mkdir()
+    demo = pipeline.stage_demo(v("bottleneck-demo"), d["demo"])
+    assert all(x["success"] for x in demo.values())  # the demonstration itself succeeds
+    pipeline.stage_explore(v("bottleneck-explore"), d["explore"])
+    train = pipeline.stage_train(v("bottleneck-train"), d["explore"], d["est"], d["reports"])
+    assert all(t["mlp_mse_last"] < t["mlp_mse_first"] for t in train.values())
+    pipeline.stage_ppo(v("bottleneck-ppo"), d["ppo"], d["reports"])
+    pipeline.stage_execute(v("bottleneck-execute"), d["demo"], d["est"], d["ppo"], d["execute"])
+    m = report.stage_evaluate(v("bottleneck-evaluate"), d["execute"], d["reports"])
+    saved = json.loads((d["reports"] / "metrics.json").read_text())
+    assert saved == json.loads(json.dumps(m))
+    assert set(saved) == {"peg", "door", "reality", "adaptive", "calibration"}
+    assert set(saved["peg"]) == set(report.METHODS)
+    assert set(saved["door"]["HD+GP"]) == {"success", "distance_mean", "angle_mean"}
+    assert (d["reports"] / "table4_1.md").read_text().count("\n") == len(report.METHODS + report.EXTRA) + 3
+    assert (d["reports"] / "figures" / "fig4_4_estimate.png").stat().st_size > 0
