@@ -13,7 +13,7 @@ with `link_inertia`, `joint_friction` and `sensor_bias` (84 free elements).
 
 Prints and writes time, final torque RMSE and their ratios, with the load average.
 
-    python benchmarks/inertia_linear.py [--samples 20000] [--max-iter 60]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/inertia_linear.py [--samples 20000] [--max-iter 60]
 """
 
 from __future__ import annotations
@@ -66,17 +66,19 @@ def main() -> None:
     nf = noise_floor_of(mode.observed.tau, mode.observed.t).sigma
     before = rmse(mode, spec)
 
-    t0 = time.perf_counter()
+    # wall time, and the process's CPU time: on a loaded machine the latter is what a quiet core
+    # would take (with OPENBLAS_NUM_THREADS=1 it does not count other BLAS threads' spinning)
+    t0, c0 = time.perf_counter(), time.process_time()
     sim = comparison_mode(m).simulator(spec)  # a fresh mode: its regressor is not cached yet
     t_reg = time.perf_counter() - t0  # filtering the log, the regressor, its check against mj_inverse
     fit = linear_fit(sim, mode.observed.tau, nf)
-    t_lin = time.perf_counter() - t0
+    t_lin, c_lin = time.perf_counter() - t0, time.process_time() - c0
     lin_rmse = rmse(mode, spec.with_distribution(fit.x, fit.cov))
 
     cfg = IdentifyConfig(linear=False, warm_start=False, max_iter=a.max_iter, patience=a.max_iter)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     res = identify(spec, m, cfg, progress=False)
-    t_cma = time.perf_counter() - t0
+    t_cma, c_cma = time.perf_counter() - t0, time.process_time() - c0
     cma_rmse = rmse(mode, res.spec)
 
     out = {
@@ -84,12 +86,13 @@ def main() -> None:
                 "true_noise": TAU_NOISE, "noise_floor": nf},
         "samples": int(len(mode.observed.t)), "channels": 7, "free_elements": len(spec.free),
         "rmse_plain": before,
-        "linear": {"time_s": t_lin, "motion_and_regressor_s": t_reg, "fit_s": fit.wall_time, "rmse": lin_rmse,
+        "linear": {"time_s": t_lin, "cpu_s": c_lin, "motion_and_regressor_s": t_reg, "fit_s": fit.wall_time, "rmse": lin_rmse,
                    "rmse_over_floor": lin_rmse / nf, "rank": fit.base["rank"], "parameters": fit.base["parameters"],
                    "projected": fit.projected},
-        "cma_es": {"time_s": t_cma, "generations": len(res.trace), "popsize": cfg.popsize, "rmse": cma_rmse,
+        "cma_es": {"time_s": t_cma, "cpu_s": c_cma, "generations": len(res.trace), "popsize": cfg.popsize, "rmse": cma_rmse,
                    "rmse_over_floor": cma_rmse / nf, "stop": res.stop_reason},
-        "cma_over_linear": {"time": t_cma / t_lin, "rmse": cma_rmse / lin_rmse},
+        "cma_over_linear": {"time": t_cma / t_lin, "cpu": c_cma / c_lin, "rmse": cma_rmse / lin_rmse},
+        "blas_threads": os.environ.get("OPENBLAS_NUM_THREADS", "default"),
         "load_average": os.getloadavg(),
         "cpus": os.cpu_count(),
     }

@@ -1,12 +1,14 @@
 """The gap loop from the command line on the real-robot-like log of tests/test_reallog.py.
 
-One 30 s excitation trial at jittered sample times (1 kHz nominal, +-0.4 ms), hidden joint
-friction, a 0.4 kg payload and torque-sensor offsets, default sensor noise (tau 0.05 N·m).
+One `--duration` s excitation trial at jittered sample times (1 kHz nominal, +-0.4 ms) with
+hidden centre-of-mass offsets (links 3 and 6) and inertia errors (links 2 and 4), soft
+Stribeck-like friction that the inverse-dynamics catalogue does not have, torque-sensor offsets,
+and default sensor noise (tau 0.05 N·m).
 Runs compare, then up to `--rounds` times diagnose -> effects add (the leading effect) ->
 identify, and prints/writes the RMSE per revision, the estimated noise floor against the true
 noise, the channels flagged as worse, and the wall time of each command.
 
-    python benchmarks/reallog.py [--duration 30] [--rounds 3] [--max-iter 10]
+    python benchmarks/reallog.py [--duration 30] [--rounds 3] [--max-iter 10] [--seed 11]
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=30.0)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--max-iter", type=int, default=10)
+    ap.add_argument("--seed", type=int, default=11, help="excitation and noise seed (the test fixture: 11)")
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "reallog.json"))
     a = ap.parse_args()
     runner, times = CliRunner(), {}
@@ -51,7 +54,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as d:
         d = Path(d)
         data, model = d / "log.parquet", d / "M0.yaml"
-        write_measurements(real_log(HIDDEN, duration=a.duration), data)
+        write_measurements(real_log(HIDDEN, duration=a.duration, seed=a.seed), data)
         m = read_measurements(data)
         run("spec", "--task", "arm", "--out", model)
         c = run("compare", "--model", model, "--data", data, "--json")
@@ -71,7 +74,7 @@ def main() -> None:
             revs.append({"added": lead, "rmse": cur["rmse"], "per_channel": cur["rmse_per_channel"],
                          "worse_channels": cur["worse_channels"], "verdict_before": dg["verdict"]})
             prev = cur
-    res = {"duration_s": a.duration, "hidden": HIDDEN, "true_noise": TAU_NOISE, "noise_floor": floor,
+    res = {"duration_s": a.duration, "seed": a.seed, "hidden": HIDDEN, "true_noise": TAU_NOISE, "noise_floor": floor,
            "rmse_before": revs[0]["rmse"], "rmse_after": revs[-1]["rmse"],
            "reduction": 1 - revs[-1]["rmse"] / revs[0]["rmse"],
            "after_over_floor": revs[-1]["rmse"] / floor["sigma"] if floor else None,

@@ -194,3 +194,18 @@ def test_different_excitations_in_one_file_identify_one_model_together():
     per_trial = [float(np.sqrt((resid[mode.motion.trial == k] ** 2).mean())) for k in range(3)]
     assert float(np.sqrt((resid**2).mean())) <= 1.3 * floor, (per_trial, floor)
     assert max(per_trial) <= 1.3 * floor, (per_trial, floor)
+
+
+def test_compare_from_the_cli_flags_a_channel_that_got_worse(tmp_path):
+    """`compare --previous`: per-channel error before and after a revision; a channel that rose is
+    flagged with its likely reason, in the text and in --json."""
+    data, m0, m1 = tmp_path / "log.parquet", tmp_path / "M0.yaml", tmp_path / "M1.yaml"
+    write_measurements(real_log(["sensor_bias.bias=0.3"], duration=3.0, seed=7), data)
+    plain_spec("arm").save(m0)
+    # the offsets found on every joint but the third, where it is set the wrong way
+    with_values(plain_spec("arm"), ["sensor_bias.bias=0.3,0.3,-0.2,0.3,0.3,0.3,0.3"]).save(m1)
+    r = _json("compare", "--model", m1, "--data", data, "--previous", m0)
+    assert [w["channel"] for w in r["worse_channels"]] == ["tau3"] and "sensor_bias" in r["worse_channels"][0]["reason"]
+    assert r["per_channel_change"]["tau1"]["change"] < -0.5
+    code, out = _cli("compare", "--model", m1, "--data", data, "--previous", m0)
+    assert code == 0 and "WORSE: tau3" in out and "tau1:" in out.split("previous revision -> this one")[1]
