@@ -209,3 +209,7 @@ def test_compare_from_the_cli_flags_a_channel_that_got_worse(tmp_path):
     assert r["per_channel_change"]["tau1"]["change"] < -0.5
     code, out = _cli("compare", "--model", m1, "--data", data, "--previous", m0)
     assert code == 0 and "WORSE: tau3" in out and "tau1:" in out.split("previous revision -> this one")[1]
+    # the report shows the same
+    page = tmp_path / "r.html"
+    assert _cli("report", "--model", m1, "--data", data, "--previous", m0, "--no-diagnose", "--out", page)[0] == 0
+    assert "tau3 got worse" in page.read_text() and "previous revision" in page.read_text()
