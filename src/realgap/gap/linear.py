@@ -134,14 +134,16 @@ def base_parameters(A: np.ndarray, norm: np.ndarray, scale: np.ndarray, names: l
             "only_in_combination": [names[k] for k in cols if not alone[k]], "combinations": combos}
 
 
-def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", seed: int = 0) -> LinearFit | None:
+def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", seed: int = 0,
+               at: np.ndarray | None = None, passes: int = 3) -> LinearFit | None:
     """MAP estimate of the spec's linear elements from measurements y (N, T, C); None when the
     simulator has no regressor (replay mode) or nothing of the spec is linear."""
     if not hasattr(sim, "Y") or not getattr(sim, "_fast", False):
         return None
     t0 = time.perf_counter()
     spec: ModelSpec = sim.spec
-    x0, sd = spec.mean(), prior_std(spec)
+    xc, sd = spec.mean(), prior_std(spec)  # the prior's centre
+    x0 = xc if at is None else np.asarray(at, float)  # where the torque is linearised
     lo, hi = spec.bounds()
     blocks = inertia_blocks(spec, sim)
     theta_idx = np.concatenate([b[2] for b in blocks]) if blocks else np.zeros(0, int)
@@ -160,12 +162,14 @@ def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", seed: int =
                           np.diag(sd[aff] ** 2))
     s_z = np.sqrt(np.diag(P))
     Pw = np.linalg.inv(P / np.outer(s_z, s_z))
+    w_c = np.concatenate([inr.pi_from_theta(xc[idx]) - p for (_, _, idx), p in zip(blocks, pi0)]
+                         + [xc[aff] - x0[aff]]) / s_z  # the prior's centre in these coordinates
     Aw = A
     Aw *= s_z  # in place: A can be large
     b = y.mean(axis=0).reshape(-1) - s0
     gram, atb = Aw.T @ Aw, Aw.T @ b  # the only pass over the data
     H = gram / sigma**2 + Pw
-    g = atb / sigma**2
+    g = atb / sigma**2 + Pw @ w_c
     lo_w, hi_w = np.full(len(s_z), -np.inf), np.full(len(s_z), np.inf)
     for k, p in enumerate(pi0):
         lo_w[10 * k] = (MIN_MASS - p[0]) / s_z[10 * k]
@@ -204,7 +208,7 @@ def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", seed: int =
         return D / s_z[:, None]
 
     sd_v = sd[v_idx]
-    res = lambda v: np.concatenate([(Rd @ z_of(v) - cd) / sigma, (v - x0[v_idx]) / sd_v])  # noqa: E731
+    res = lambda v: np.concatenate([(Rd @ z_of(v) - cd) / sigma, (v - xc[v_idx]) / sd_v])  # noqa: E731
     jac = lambda v: np.vstack([Rd @ dz_dv(v) / sigma, np.diag(1.0 / sd_v)])  # noqa: E731
     span = hi[v_idx] - lo[v_idx]
     v = least_squares(res, np.clip(x[v_idx], lo[v_idx] + 1e-9 * span, hi[v_idx] - 1e-9 * span), jac=jac,
@@ -221,6 +225,15 @@ def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", seed: int =
     post_sd = np.sqrt(np.diag(cov))
     base["prior_held"] = [e.name for e, f, ps, s in zip(spec.free, linear, post_sd, sd) if f and ps > 0.5 * s]
     yv = y.mean(axis=0).reshape(-1)
-    after = sim.simulate(x[None])[group][0].reshape(-1)
-    return LinearFit(x, cov, linear, base, projected, float(np.sqrt(((yv - s0) ** 2).mean())),
-                     float(np.sqrt(((yv - after) ** 2).mean())), time.perf_counter() - t0)
+    after = float(np.sqrt(((yv - sim.simulate(x[None])[group][0].reshape(-1)) ** 2).mean()))
+    predicted = float(np.sqrt(((b - Aw @ z_of(x[v_idx])) ** 2).mean()))
+    if abs(after - predicted) > 1e-3 * after and passes > 1:
+        # the model is not exactly linear in some element that passed the checks (a sensor gain
+        # times the friction, say): linearise again at the estimate, the prior still centred on the spec
+        again = linear_fit(sim, y, sigma, group, seed, at=x, passes=passes - 1)
+        if again is not None and again.rmse_after <= after:
+            again.rmse_before, again.wall_time = float(np.sqrt(((yv - s0) ** 2).mean())), time.perf_counter() - t0
+            return again
+    before = float(np.sqrt(((yv - sim.simulate(xc[None])[group][0].reshape(-1)) ** 2).mean())) if at is not None \
+        else float(np.sqrt(((yv - s0) ** 2).mean()))
+    return LinearFit(x, cov, linear, base, projected, before, after, time.perf_counter() - t0)
