@@ -85,10 +85,15 @@ def train_sim(frames: np.ndarray, cfg: Config) -> tuple[nn.Sequential, nn.Sequen
 
 
 def train_real(real: np.ndarray, sim: np.ndarray, sim_encoder: nn.Module, cfg: Config) -> tuple[nn.Sequential, list]:
-    """The real encoder on paired frames: real (n, 72) -> sim_encoder(sim) (n, latent)."""
+    """The real encoder on paired frames: real (n, 72) -> sim_encoder(sim) (n, latent).
+
+    Same architecture, and it starts from the sim encoder's weights: after calibration a real
+    frame is already close to its simulated twin, so the sim encoder is the best guess before any
+    pair is seen, and a few hundred pairs then only have to learn the difference."""
     torch.manual_seed(cfg.seed + 1)
     target = encode(sim_encoder, sim)
     enc = encoder(real.shape[1], cfg)
+    enc.load_state_dict(sim_encoder.state_dict())
     losses = _fit(enc, real, target, cfg, lambda m, x: m(x))
     return enc.eval(), losses
 

@@ -262,7 +262,9 @@ def stage_encode(p, calib_dir: Path, indent_dir: Path, omega_file: Path, model_d
                       for x in sample_dynamics(omega, prior, int(e["sheets"]), rng)]
         sim_frames = np.concatenate([x[_frames(x, threshold=thr)] for x in randomised])
         s_enc, s_dec, ae_loss = enc.train_sim(sim_frames, cfg)
-        ps, pr = paired["encoder"] / s_scale, real["encoder"] / r_scale
+        # pairs: the encoder set and the calibration set (never the held-out one)
+        ps = np.concatenate([paired[k] for k in ("encoder", "calibration")]) / s_scale
+        pr = np.concatenate([real[k] for k in ("encoder", "calibration")]) / r_scale
         pair = _frames(ps, pr, threshold=thr)
         r_enc, real_loss = enc.train_real(pr[pair], ps[pair], s_enc, cfg)
         enc.save(Path(model_dir) / "encoders.pt", cfg, S.N_TAXELS, sim_encoder=s_enc, sim_decoder=s_dec,
