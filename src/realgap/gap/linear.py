@@ -109,7 +109,8 @@ def base_parameters(A: np.ndarray, norm: np.ndarray, scale: np.ndarray, names: l
 
     `A` is the regressor, or any R with R^T R = A^T A (the Gram matrix's Cholesky factor), in units
     of the noise per prior std of each parameter (column k scaled by `scale`[k] = s_k / sigma;
-    `norm` its column norms, exactly zero where a parameter never reaches a torque), so a singular value s means the data alone pin that direction to 1/s prior
+    `norm` its column norms, exactly zero where a parameter never reaches a torque), so a singular
+    value s means the data alone pin that direction to 1/s prior
     stds. A direction counts as identified when s >= sqrt(3) (with the prior: the posterior is at
     most half the prior's width), the same test as for single parameters (`post_ratio`, posterior
     over prior std, < 0.5). QR with column pivoting orders the columns; the first `rank` are

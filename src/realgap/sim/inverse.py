@@ -287,7 +287,8 @@ class InverseDynamics:
         pi = np.stack([pi_from_model(m, self.bodies).reshape(-1) for m in models])  # (B, bodies * 10)
         tau = (Y.reshape(-1, pi.shape[1]) @ pi.T).T.reshape(len(models), *Y.shape[:2])
         field = lambda name: np.stack([getattr(m, name)[da] for m in models])[:, None]  # noqa: E731
-        return tau + field("dof_armature") * mo.ddq + field("dof_damping") * mo.dq + field("dof_frictionloss") * mo.coulomb
+        return (tau + field("dof_armature") * mo.ddq + field("dof_damping") * mo.dq
+                + field("dof_frictionloss") * mo.coulomb)
 
     def _loop(self, model: mujoco.MjModel, idx: np.ndarray | None = None) -> np.ndarray:
         """mj_inverse sample by sample (at `idx`, default all): the reference the regressor is checked against."""
