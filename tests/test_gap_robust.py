@@ -109,3 +109,23 @@ def test_compare_prints_the_noise_floor_and_report_takes_one_trial(demo_a, tmp_p
     assert r.exit_code == 0, r.output
     page = out.read_text()
     assert "id='verdict'" in page and "id='overlay'" in page
+
+
+@pytest.mark.slow
+def test_backlash_seen_only_in_joint_positions_is_diagnosed_from_them(demo_a):
+    """Encoder backlash 0.02 rad leaves the torques untouched; compare shows the joint positions far
+    above their own noise floor, and diagnose names backlash from them."""
+    from realgap.gap.compare import compare
+    from realgap.gap.diagnose import diagnose
+
+    m = _measure(demo_a, ["backlash=0.02"], trials=5, seed=6)
+    c = compare(plain_spec("door"), m)
+    assert c["groups"]["q"]["ratio"] > 10 and "q" in c["groups_above_floor"]
+    assert c["groups"]["dq"]["ratio"] < 1.3  # the velocity channel carries no play here
+    d = diagnose(plain_spec("door"), m)
+    assert d["group"] == "q" and d["ranking"][0]["effect"] == "backlash", [e["effect"] for e in d["ranking"][:3]]
+    assert d["verdict"] == "explained" and "from q" in d["explanation"]
+    assert d["ranking"][0]["rmse_after"] <= 1.3 * d["noise_floor"]
+    assert d["fitted_group_diagnosis"]["verdict"] in ("explained", "noise")  # the torques needed no effect
+    plays = [v for k, v in d["ranking"][0]["fitted"].items() if k.startswith("backlash.play")]
+    assert len(plays) == 7 and 0.015 <= float(np.median(plays)) <= 0.025, plays

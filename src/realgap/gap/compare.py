@@ -92,12 +92,50 @@ def channel_changes(previous: dict, current: dict) -> tuple[dict, list[dict]]:
     return change, worse
 
 
+# groups a comparison mode takes as its input (inverse dynamics runs on the measured motion): not compared
+INPUTS = {"inverse_dynamics": ("q", "dq")}
+GROUP_OK = 1.3  # a group whose RMSE is within this factor of its own noise floor shows nothing
+
+
+def compared_groups(mode) -> list[str]:
+    """The measured groups the model predicts, fitted group first: each is compared against its own floor."""
+    skip = INPUTS.get(mode.name, ())
+    others = [g.name for g in mode.task.groups_of("measured")
+              if g.name != mode.fit and g.name not in skip and mode.observed.get(g.name) is not None]
+    return [mode.fit] + others
+
+
+def group_errors(mode, signals: dict[str, np.ndarray]) -> dict[str, dict]:
+    """Per compared group: RMSE over every trial, per channel, its own noise floor and the ratio.
+    `signals` maps a group to the model's (T, channels) signal."""
+    out = {}
+    for g in compared_groups(mode):
+        if g not in signals:
+            continue
+        real = mode.observed.get(g)
+        err = real - signals[g][None]
+        nf = noise_floor_of(real, mode.observed.t)
+        grp = mode.task.group(g)
+        rmse = float(np.sqrt((err**2).mean()))
+        floor = nf.sigma if np.isfinite(nf.sigma) and nf.sigma > 0 else None
+        out[g] = {"rmse": rmse, "unit": grp.unit, "noise_floor": floor, "noise_method": nf.method,
+                  "ratio": rmse / floor if floor else None,
+                  "rmse_per_channel": dict(zip(grp.channels, np.sqrt((err**2).mean(axis=(0, 1))).tolist())),
+                  "description": grp.description}
+    return out
+
+
 def compare(spec: ModelSpec, measurements, nthread: int | None = None, previous: dict | None = None) -> dict:
     """Error of the spec's mean model against every trial, and where it lies; with `previous` (an
     earlier revision's compare result on the same data), the per-channel change and the channels
-    that got worse."""
+    that got worse. `groups`: every measured group the model predicts against its own noise floor."""
     mode = comparison_mode(measurements)
-    sim = mode.mean_signal(spec, nthread=nthread)
+    rep = mode.simulator(spec, nthread=nthread)
+    try:
+        every = {g: v[0] for g, v in rep.simulate(spec.mean()[None]).items()}
+    finally:
+        rep.close()
+    sim = every[mode.fit]
     obs = mode.observed
     real = obs.y
     err = real - sim[None]
@@ -132,6 +170,8 @@ def compare(spec: ModelSpec, measurements, nthread: int | None = None, previous:
     nf = noise_floor_of(real, t)  # spread of repeated trials, else the signal's own high-pass part
     out["noise_floor"] = nf.sigma if np.isfinite(nf.sigma) else None  # NaN is not JSON
     out["noise"] = nf.as_dict()
+    out["groups"] = group_errors(mode, every)
+    out["groups_above_floor"] = [g for g, v in out["groups"].items() if v["ratio"] and v["ratio"] > GROUP_OK]
     if previous is not None:
         out["per_channel_change"], out["worse_channels"] = channel_changes(previous, out)
     return out

@@ -19,8 +19,11 @@ def _explained(r: np.ndarray, cols: list[np.ndarray]) -> float:
     keep = np.linalg.norm(A, axis=0) > 0
     if not keep.any() or not r.any():
         return 0.0
-    coef, *_ = np.linalg.lstsq(A[:, keep], r, rcond=None)
-    left = r - A[:, keep] @ coef
+    A = A[:, keep] / np.linalg.norm(A[:, keep], axis=0)
+    # normal equations: ~100 columns x thousands of samples, solved per channel and pattern (a
+    # dense least-squares per call was a tenth of a diagnosis); unit columns keep them conditioned
+    coef, *_ = np.linalg.lstsq(A.T @ A, A.T @ r, rcond=None)
+    left = r - A @ coef
     return float(np.clip(1.0 - (left @ left) / (r @ r), 0.0, 1.0))
 
 

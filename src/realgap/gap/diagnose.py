@@ -17,8 +17,12 @@
 
 from __future__ import annotations
 
+import copy
+import dataclasses
+
 import numpy as np
 
+from realgap.gap.compare import compared_groups, group_errors
 from realgap.gap.describe import words
 from realgap.gap.drift import drifted, reference
 from realgap.gap.screen import Fit, Screen, jacobian_columns, simulate
@@ -35,6 +39,7 @@ STARTS = (1.0, 3.0)  # candidate starts: nominal + k * (linear estimate - nomina
 ITERS = 5  # LM iterations of the batched screen
 LAMBDAS = (0.3, 3.0)  # LM damping trials per fit and iteration, relative to its current damping
 REFRESH_MAX = 2  # candidates with at most this many elements get their columns re-differenced
+GROUP_SHOWS = 3.0  # another measured group this many times its own floor after the leader: diagnosed on its own
 
 
 def candidates(spec: ModelSpec) -> list[str]:
@@ -137,9 +142,73 @@ class _Group:
         return fits, shadowed
 
 
+def _signals(mode, spec: ModelSpec, x: np.ndarray, nthread) -> dict[str, np.ndarray]:
+    """Every group the mode simulates for spec's elements at x: group -> (T, channels)."""
+    rep = mode.simulator(spec, nthread=nthread)
+    try:
+        return {g: v[0] for g, v in rep.simulate(x[None]).items()}
+    finally:
+        rep.close()
+
+
+def _view(mode, group: str):
+    """The comparison mode with `group` as the fitted group (its channels, unit and observations)."""
+    v = copy.copy(mode)
+    grp = mode.task.group(group)
+    v.fit, v.channels, v.unit = group, list(grp.channels), grp.unit
+    v.observed = dataclasses.replace(mode.observed, fit=group)
+    return v
+
+
 def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = None) -> dict:
-    """Rank the candidate effects; `top` is kept for the CLI (every candidate is refitted now)."""
+    """Rank the candidate effects; `top` is kept for the CLI (every candidate is refitted now).
+
+    The fitted group (torques) is diagnosed first. Every other measured group the model predicts
+    (joint positions, the door angle) is then compared against its own noise floor, before and
+    after the leader's refit (re-identification's, when it alone brings the torques within
+    EXPLAINED_OK of their floor); a group that refit leaves clearly above its floor (GROUP_SHOWS) is
+    diagnosed on its own, so an effect visible only there (encoder backlash) is found from it. When
+    the torques need no effect and such a group names one, that group's diagnosis is the answer."""
     mode = comparison_mode(measurements)
+    out, base_sig, refs = _diagnose_group(spec, mode, nthread)
+    out["group"] = mode.fit
+    cur = next(e for e in out["ranking"] if e["effect"] == "current_parameters")
+    # the torques need no effect when re-identification alone brings them within EXPLAINED_OK
+    torques_need_none = out["verdict"] == "noise" or cur["rmse_after"] <= EXPLAINED_OK * out["noise_floor"]
+    # the other groups are diagnosed with the torques' answer held: the leader (if an effect is needed)
+    # added, every element at its refitted value (positions alone would let unseen masses roam)
+    leader = "current_parameters" if torques_need_none else out["ranking"][0]["effect"]
+    lead_sig, lead_values = refs[leader]
+    held = spec if leader == "current_parameters" else add_effect(spec, leader)
+    held = held.with_fixed(np.array([lead_values[e.name] for e in held.free]))
+    before, after = group_errors(mode, base_sig), group_errors(mode, lead_sig)
+    groups = {mode.fit: {**before[mode.fit], "after_leader": after[mode.fit]["rmse"], "verdict": out["verdict"],
+                         "leader": out["ranking"][0]["effect"], "reference_fit": leader}}
+    for g in compared_groups(mode)[1:]:
+        if g not in before or before[g]["ratio"] is None:
+            continue
+        e = {**before[g], "after_leader": after[g]["rmse"], "after_leader_ratio": after[g]["ratio"]}
+        if after[g]["ratio"] > GROUP_SHOWS:
+            sub = _diagnose_group(held, _view(mode, g), nthread)[0]
+            sub["group"] = g
+            e.update(verdict=sub["verdict"], leader=sub["ranking"][0]["effect"], explanation=sub["explanation"],
+                     ranking=sub["ranking"][:5])
+            if torques_need_none and sub["verdict"] == "explained" and e["leader"] != "current_parameters":
+                sub["groups"] = groups
+                sub["explanation"] = (f"{mode.fit}: {out['explanation']}; but {g} ({before[g]['description']}) stays "
+                                      f"{after[g]['ratio']:.0f}x its noise floor after that, and from {g} (the "
+                                      f"{mode.fit} fit's values held): " + sub["explanation"])
+                sub["drift"] = out["drift"]
+                sub["fitted_group_diagnosis"] = {k: out[k] for k in ("verdict", "explanation", "rmse", "noise_floor")}
+                out = sub
+        groups[g] = e
+    out["groups"] = groups
+    return out
+
+
+def _diagnose_group(spec: ModelSpec, mode, nthread: int | None = None):
+    """The diagnosis of the mode's fitted group; also every group's signal of the spec as given and
+    of the leader's refit."""
     y = mode.observed.y  # the fitted group: (N trials, T, C)
     N, T, C = y.shape
     # repeated trials: their spread; one trial (a real robot's log): the signal's own high-pass part
@@ -149,7 +218,8 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
     floor = nf.sigma
     err = lambda s: float(((y.reshape(N, -1) - s[None]) ** 2).mean())  # noqa: E731  per-trial MSE
     # the error of the spec as given (the augmented spec's candidates at nominal are not all off)
-    mse = err(mode.mean_signal(spec, nthread=nthread).reshape(-1))
+    base_sig = _signals(mode, spec, spec.mean(), nthread)
+    mse = err(base_sig[mode.fit].reshape(-1))
     rmse = float(np.sqrt(mse))
     ceiling = max(0.0, 1.0 - floor**2 / mse)  # a linear fit also fits noise: no prediction below the floor
     todo, groups, fits, lin, cur, invisible = candidates(spec), [], [], {}, None, []
@@ -197,9 +267,15 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
     dq = obs.dq.mean(axis=0) if obs.dq is not None else None
     out["residual_text"], out["residual_patterns"] = words(resid, obs.t, cur.sim.reshape(T, C), mode.channels, q, dq)
     out["verdict"], out["explanation"] = _verdict(rmse, floor, ranking, out, mode.unit)
+    # every group's signals and the values of the leader's and of re-identification's refits
+    refs = {}
+    for f in fits:
+        if f.name in (ranking[0]["effect"], "current_parameters"):
+            refs[f.name] = (_signals(mode, f.group.aug, f.x, nthread),
+                            {e.name: float(v) for e, v in zip(f.group.elems, f.x)})
     for e in ranking:
         e.pop("_sim")
-    return out
+    return out, base_sig, refs
 
 
 def _pinned_refits(groups: list[_Group], cur: Fit, fits: list[Fit]) -> dict[str, np.ndarray]:

@@ -23,9 +23,8 @@ CHUNK = 48  # rollouts per simulate call: bounds the simulator's per-batch-size 
 PAD = 4  # batch sizes are padded to a multiple of this, so few buffer sizes are ever allocated
 
 
-def simulate(sim, X: np.ndarray, group: str) -> np.ndarray:
-    """The fitted group for each row of X, flattened: (B, T*C), in chunks of fixed sizes."""
-    X = np.atleast_2d(X)
+def _chunked(run, X: np.ndarray, group: str) -> np.ndarray:
+    """run(rows) -> signals dict, over X in padded chunks: the group flattened, (B, T*C)."""
     out = []
     for k in range(0, len(X), CHUNK):
         part = X[k:k + CHUNK]
@@ -33,8 +32,36 @@ def simulate(sim, X: np.ndarray, group: str) -> np.ndarray:
         pad = (-n) % PAD
         if pad:
             part = np.vstack([part, np.repeat(part[-1:], pad, 0)])
-        out.append(sim.simulate(part)[group][:n].reshape(n, -1))
+        out.append(run(part)[group][:n].reshape(n, -1))
     return np.vstack(out)
+
+
+def simulate(sim, X: np.ndarray, group: str) -> np.ndarray:
+    """The fitted group for each row of X, flattened: (B, T*C), in chunks of fixed sizes.
+
+    Rows that differ only in sensor elements (a bias, a gain, a delay, backlash: the stencils of
+    their Jacobian columns, their refits' trials with the physics held) share one rollout: the
+    physics is simulated once per distinct physical row and each row's sensors are applied to it."""
+    X = np.atleast_2d(X)
+    spec = sim.spec
+    sensors = {e.name for e in spec.sensor_effects()}
+    # a replay on its own time grid: sensor effects act on the rollout's samples directly
+    if not sensors or not hasattr(sim, "simulate_models") or getattr(sim, "_resample", True):
+        return _chunked(sim.simulate, X, group)
+    phys = np.array([e.effect not in sensors for e in spec.free])
+    _, first, inverse = np.unique(X[:, phys], axis=0, return_index=True, return_inverse=True)
+    if len(first) == len(X):
+        return _chunked(sim.simulate, X, group)
+    from realgap.sim.replay import apply_sensor_effects
+
+    raw = {}
+    for k in range(0, len(first), CHUNK):  # physics only (no X: no sensor effects), per distinct row
+        rows = X[first[k:k + CHUNK]]
+        for g, v in sim.simulate_models(sim.models(rows)).items():
+            raw.setdefault(g, []).append(v)
+    raw = {g: np.concatenate(v)[np.asarray(inverse).reshape(-1)] for g, v in raw.items()}
+    out = apply_sensor_effects(spec, raw, X, sim.dt)[group]
+    return out.reshape(len(X), -1)
 
 
 def jacobian_columns(sim, x: np.ndarray, cols: list[int], step: np.ndarray, group: str, lo, hi) -> np.ndarray:

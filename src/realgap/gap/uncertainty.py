@@ -1,0 +1,158 @@
+"""Honest uncertainty of identified parameters: what the data pin down, and what they do not.
+
+CMA-ES's final search distribution (Phi*) says where the search ended, not how well the data
+determine each parameter: it shrinks along directions the cost barely sees as readily as along
+well-measured ones. The uncertainty reported beside Phi* is instead the Laplace posterior at
+the estimate, with the noise read off the fit's own residual:
+
+* Jacobian J of the fitted signal (central differences, one batched rollout);
+* per channel c, the residual's autocovariance (measurement noise of the trial mean plus
+  whatever the model cannot fit): an autocorrelated residual holds about T / tau_c independent
+  samples, not T (tau_c its integrated autocorrelation time, reported);
+* the covariance of the (unweighted) least-squares estimate under that noise, with the spec's
+  prior widened by PRIOR_SCALE (as in the least-squares fit: it holds only directions the data
+  do not see).
+
+An element is "not identified" when its posterior sigma is not well below its prior sigma
+(ratio >= NOT_IDENTIFIED), when its model is stick-slip (no local sensitivity holds there), or
+when it sits at a bound. Among the not identified ones, the principal directions of the posterior
+(in prior-scaled coordinates) that the data do pin down are reported as identified combinations,
+e.g. a door's and its knob's mass through the inertia about the hinge.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from realgap.gap.sensitivity import jacobian
+
+PRIOR_SCALE = 10.0  # as leastsq.map_fit: the prior only holds directions the data do not see
+NOT_IDENTIFIED = 0.5  # posterior / prior sigma at or above this: the data did not halve the prior's width
+BOUND_TOL = 1e-3  # of the bound interval: "at a bound"
+LAG_SHARE = 0.2  # Newey-West window: a fifth of the record (see `posterior`)
+
+
+def autocorr_time(r: np.ndarray) -> float:
+    """Integrated autocorrelation time of a series r (T,): 1 for white noise; Sokal's automatic
+    window (the smallest M with M >= 5 tau(M)) keeps the sum's noise small."""
+    T = len(r)
+    x = r - r.mean()
+    v = float(x @ x)
+    if T < 4 or v <= 0:
+        return 1.0
+    n = 1 << int(np.ceil(np.log2(2 * T)))
+    f = np.fft.rfft(x, n)
+    rho = np.fft.irfft(f * np.conj(f), n)[:T] / v
+    tau = 1.0 + 2.0 * np.cumsum(rho[1:])
+    M = np.arange(1, T)
+    ok = M >= 5.0 * tau
+    m = int(np.argmax(ok)) if ok.any() else T - 2
+    return float(max(1.0, tau[m]))
+
+
+def _long_run_form(a: np.ndarray, r: np.ndarray, lags: int) -> np.ndarray:
+    """a^T Gamma a for the columns a (T, p), Gamma the residual r's autocovariance (T,) with a
+    Bartlett lag window of `lags` (Newey-West), by FFT: Var(a^T r) for a stationary r."""
+    T = len(r)
+    n = 1 << int(np.ceil(np.log2(2 * T)))
+    R = np.fft.rfft(r, n)
+    gam = np.fft.irfft(R * np.conj(R), n)[:T] / T * np.clip(1.0 - np.arange(T) / (lags + 1), 0.0, None)
+    K = np.fft.fft(np.concatenate([gam, np.zeros(n - 2 * T + 1), gam[:0:-1]])).real  # symmetric kernel
+    A = np.fft.fft(a, n, axis=0)
+    return ((A.conj().T * K) @ A).real / n
+
+
+def posterior(J: np.ndarray, resid: np.ndarray, prior_sd: np.ndarray, prior_scale: float = PRIOR_SCALE
+              ) -> tuple[np.ndarray, np.ndarray, dict]:
+    """Posterior covariance (p, p) of the least-squares estimate from the Jacobian J (T*C, p) of the
+    fitted signal and the residual (T, C) = observed - simulated at the estimate; the Gauss-Newton
+    step from the estimate (p,); the per-channel noise (s_c) and autocorrelation time.
+
+    The fits minimise the unweighted squared error (every channel alike), so the covariance is the
+    sandwich H^-1 M H^-1 of that objective: H = J^T J / v + P, M = sum_c J_c^T Gamma_c J_c / v^2 + P,
+    with Gamma_c channel c's residual autocovariance, v the residual's mean square and P the widened
+    prior's precision; white residuals give M = H. Gamma_c is read twice: with Sokal's window
+    (s_c^2 tau_c: noise correlated over a few samples) and with a Bartlett window of LAG_SHARE * T
+    lags (a small misfit correlated over seconds under white noise, which the short window misses;
+    its variance is larger). Each element's sigma is the larger of the two."""
+    T, C = resid.shape
+    Jc = J.reshape(T, C, -1)
+    s2 = np.maximum((resid**2).mean(axis=0), 1e-300)
+    tau = np.array([autocorr_time(resid[:, c]) for c in range(C)])
+    v = float(s2.mean())
+    P = np.diag(1.0 / (prior_scale * prior_sd) ** 2)
+    Hi = np.linalg.inv(np.einsum("tcp,tcq->pq", Jc, Jc) / v + P)
+    # two readings of the residual's correlation: a short window (Sokal's tau_c per channel, efficient
+    # for noise correlated over a few samples) and a long one (a slow misfit under white noise); the
+    # larger sigma of the two counts, with the long window's correlations
+    short = Hi @ (np.einsum("tcp,tcq,c->pq", Jc, Jc, s2 * tau) / v**2 + P) @ Hi
+    lags = max(1, int(LAG_SHARE * T))
+    long = Hi @ (sum(_long_run_form(Jc[:, c], resid[:, c], lags) for c in range(C)) / v**2 + P) @ Hi
+    sd_long = np.sqrt(np.clip(np.diag(long), 1e-300, None))
+    sd = np.maximum(np.sqrt(np.clip(np.diag(short), 0.0, None)), sd_long)
+    cov = long / np.outer(sd_long, sd_long) * np.outer(sd, sd)
+    step = Hi @ (J.T @ resid.reshape(-1)) / v  # where the unweighted fit would still go
+    return cov, step, {"residual_rms": np.sqrt(s2).tolist(), "autocorr_time": tau.tolist(),
+                       "effective_samples": (T / tau).tolist()}
+
+
+def combinations(cov: np.ndarray, prior_sd: np.ndarray, idx: np.ndarray, names: list[str], x: np.ndarray,
+                 units: list[str]) -> list[dict]:
+    """Directions among the elements `idx` that the data pin down although no single one of them is:
+    principal axes of their posterior in prior-scaled coordinates with sigma < NOT_IDENTIFIED.
+    Each is written as a sum of the elements with the largest coefficient 1, in that element's unit."""
+    if len(idx) < 2:  # a single loose element is its own (unidentified) marginal
+        return []
+    S = cov[np.ix_(idx, idx)] / np.outer(prior_sd[idx], prior_sd[idx])
+    w, V = np.linalg.eigh(S)
+    out = []
+    for k in np.argsort(w):
+        sz = float(np.sqrt(max(w[k], 0.0)))
+        if sz >= NOT_IDENTIFIED:
+            break
+        a = V[:, k] / prior_sd[idx]  # physical coefficients of the combination u . z
+        big = np.abs(a) >= 0.05 * np.abs(a).max()  # drop elements that barely enter
+        lead = int(np.argmax(np.abs(a)))
+        a = a / a[lead]
+        a[~big] = 0.0
+        sd = float(np.sqrt(a @ cov[np.ix_(idx, idx)] @ a))
+        terms = [(names[idx[i]], float(a[i])) for i in np.flatnonzero(big)]
+        if len(terms) < 2:
+            continue
+        text = " + ".join(f"{c:.3g}·{n}" if abs(c - 1) > 1e-9 else n for n, c in terms).replace("+ -", "- ")
+        out.append({"terms": dict(terms), "value": float(a @ x[idx]), "sigma": sd, "unit": units[idx[lead]],
+                    "text": f"{text} = {a @ x[idx]:.4g} ± {sd:.2g} {units[idx[lead]]}"})
+    return out
+
+
+def report(spec, x: np.ndarray, cov: np.ndarray, extra: dict | None = None) -> dict:
+    """Per element sigma and whether the data identify it, and the identified combinations."""
+    free = spec.free
+    names, units = [e.name for e in free], [e.unit for e in free]
+    sd0 = spec.std()
+    sd = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    lo, hi = spec.bounds()
+    tol = np.minimum(BOUND_TOL * (hi - lo), BOUND_TOL * sd0)
+    why = {}
+    for k, e in enumerate(free):
+        if not e.smooth:
+            why[e.name] = "acts through stick and slip: no local sensitivity holds"
+        elif x[k] <= lo[k] + tol[k] or x[k] >= hi[k] - tol[k]:
+            why[e.name] = f"at its {'lower' if x[k] <= lo[k] + tol[k] else 'upper'} bound"
+        elif sd[k] >= NOT_IDENTIFIED * sd0[k]:
+            why[e.name] = f"posterior sigma {sd[k]:.3g} is {sd[k] / sd0[k]:.2f}x the prior's {sd0[k]:.3g}"
+    loose = np.array([k for k, n in enumerate(names) if n in why and free[k].smooth], int)
+    return {"sigma": dict(zip(names, sd.tolist())), "prior_sigma": dict(zip(names, sd0.tolist())),
+            "not_identified": why, "combinations": combinations(cov, sd0, loose, names, x, units),
+            "method": "Laplace posterior at the estimate; noise and effective sample count from the residual",
+            **(extra or {})}
+
+
+def calibrated(replayer, observed: np.ndarray, x: np.ndarray, group: str = "tau") -> dict:
+    """`report` for the estimate x of the replayer's spec against the observed trials (N, T, C)."""
+    spec = replayer.spec
+    sd0 = spec.std()
+    J = jacobian(replayer, x, 0.5 * sd0, group)  # the step the least-squares fit uses
+    sim = replayer.simulate(x[None])[group][0]
+    cov, step, extra = posterior(J, observed.mean(axis=0) - sim, sd0)
+    return report(spec, x, cov, {**extra, "gauss_newton_step": dict(zip(spec.free_names, step.tolist()))})

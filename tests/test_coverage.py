@@ -1,0 +1,94 @@
+"""Honest uncertainty (issue 17, item 4): sigma from the residual's own variance and effective
+sample count; parameters the data do not pin down are flagged, their identified combination reported."""
+
+import numpy as np
+import pytest
+
+from realgap.gap.uncertainty import autocorr_time, combinations, posterior
+
+
+def _ar1(rng, n, rho, size=1):
+    from scipy.signal import lfilter
+
+    return lfilter([np.sqrt(1 - rho**2)], [1.0, -rho], rng.standard_normal((n, size)), axis=0)
+
+
+def test_autocorrelation_time_of_white_and_of_correlated_noise():
+    rng = np.random.default_rng(0)
+    assert autocorr_time(rng.standard_normal(4000)) == pytest.approx(1.0, abs=0.2)
+    # AR(1) with rho 0.9: tau = (1 + rho) / (1 - rho) = 19
+    assert autocorr_time(_ar1(rng, 20000, 0.9)[:, 0]) == pytest.approx(19.0, rel=0.25)
+
+
+def test_two_sigma_covers_the_truth_under_autocorrelated_noise_where_white_noise_sigma_does_not():
+    """A linear model with smooth regressors and AR(1) residuals: the white-noise Laplace sigma is
+    too narrow by sqrt(tau); the effective-sample sigma covers the truth about 95 % of the time."""
+    rng = np.random.default_rng(1)
+    T, C = 3000, 2
+    t = np.linspace(0, 6, T)
+    A = np.column_stack([np.sin(t), np.cos(0.7 * t), t / 6]).repeat(C, 0).reshape(T * C, 3)
+    truth = np.array([1.0, -0.5, 0.3])
+    prior_sd = np.ones(3)
+    hit, hit_white = np.zeros(3), np.zeros(3)
+    runs = 200
+    for _ in range(runs):
+        noise = 0.05 * _ar1(rng, T, 0.9, C)
+        y = A @ truth + noise.reshape(-1)
+        x, *_ = np.linalg.lstsq(A, y, rcond=None)
+        r = (y - A @ x).reshape(T, C)
+        cov, step, info = posterior(A, r, prior_sd)
+        hit += np.abs(x - truth) <= 2 * np.sqrt(np.diag(cov))
+        white = np.linalg.inv(A.T @ A / (r**2).mean())
+        hit_white += np.abs(x - truth) <= 2 * np.sqrt(np.diag(white))
+        assert np.allclose(step, 0.0, atol=1e-6 * np.abs(x).max())  # at the least-squares point
+    # each parameter inside 2 sigma: 95 % for exact sigmas; the issue's target is 90 %
+    assert np.all(hit / runs >= 0.9), hit / runs
+    assert np.all(hit_white / runs <= 0.6), hit_white / runs
+
+
+def test_collinear_pair_is_reported_as_the_combination_the_data_pin_down():
+    # the data see only 2 a + b (e.g. a door's and its knob's mass through the hinge inertia)
+    rng = np.random.default_rng(2)
+    T = 500
+    u = np.sin(np.linspace(0, 8, T))
+    J = np.column_stack([2 * u, u, np.cos(np.linspace(0, 8, T))])
+    truth = np.array([1.5, 2.0, 0.7])
+    y = J @ truth + 0.01 * rng.standard_normal(T)
+    x = np.array([2.3, 0.4, 0.0])  # on the ridge 2 a + b = 5.0: any split fits
+    x[2] = np.linalg.lstsq(J[:, 2:], y - J[:, :2] @ x[:2], rcond=None)[0][0]
+    prior_sd = np.array([0.5, 0.1, 1.0])
+    cov, _, _ = posterior(J, (y - J @ x)[:, None], prior_sd)
+    sd = np.sqrt(np.diag(cov))
+    assert sd[0] > 0.5 * prior_sd[0] and sd[1] > 0.5 * prior_sd[1]  # neither mass is identified alone
+    assert sd[2] < 0.1 * prior_sd[2]
+    combo = combinations(cov, prior_sd, np.array([0, 1]), ["a", "b"], x, ["kg", "kg"])
+    assert len(combo) == 1
+    c = combo[0]
+    assert c["terms"]["a"] == pytest.approx(1.0) and c["terms"]["b"] == pytest.approx(0.5, rel=1e-3)
+    assert abs(c["value"] - (truth[0] + 0.5 * truth[1])) <= 2 * c["sigma"]
+    assert c["sigma"] < 0.01
+
+
+@pytest.mark.slow
+def test_identify_flags_door_and_knob_mass_and_reports_their_combination(demo_a):
+    """The issue's case: door 1.5 kg, knob 1.98 kg hidden; the torques see the inertia about the
+    hinge, not the split. Both masses flagged, the combination holds the truth, the joint dampings
+    are identified and inside 2 sigma."""
+    from realgap.gap.identify import IdentifyConfig, identify
+    from realgap.gap.reality import Reality, reality_spec
+    from realgap.spec import plain_spec
+
+    m = Reality(reality_spec("plain"), seed=5).measure(demo_a, n_trials=5)
+    res = identify(plain_spec("door"), m, IdentifyConfig(max_iter=4, min_iter=2), progress=False)
+    u = res.uncertainty
+    assert {"door_mass.mass", "knob_mass.mass"} <= set(u["not_identified"]), u["not_identified"]
+    truth = {"door_mass.mass": 1.5, "knob_mass.mass": 1.98}
+    combo = [c for c in u["combinations"] if set(c["terms"]) == set(truth)]
+    assert combo, u["combinations"]
+    c = combo[0]
+    assert abs(c["value"] - sum(a * truth[n] for n, a in c["terms"].items())) <= 2 * c["sigma"], c
+    damping = [101.35, 100.06, 100.08, 99.61, 99.14, 10.05, 0.83]
+    for j, v in enumerate(damping):
+        n = f"joint_damping.damping[joint{j + 1}]"
+        assert n not in u["not_identified"]
+        assert abs(res.summary()["mu"][n] - v) <= 2 * u["sigma"][n], (n, res.summary()["mu"][n], u["sigma"][n])
