@@ -213,7 +213,8 @@ def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", seed: int =
     jac = lambda v: np.vstack([Rd @ dz_dv(v) / sigma, np.diag(1.0 / sd_v)])  # noqa: E731
     span = hi[v_idx] - lo[v_idx]
     v = least_squares(res, np.clip(x[v_idx], lo[v_idx] + 1e-9 * span, hi[v_idx] - 1e-9 * span), jac=jac,
-                      bounds=(lo[v_idx], hi[v_idx]), method="trf", x_scale=sd_v, max_nfev=REFINE_EVALS).x
+                      bounds=(lo[v_idx], hi[v_idx]), method="trf", x_scale=sd_v, max_nfev=REFINE_EVALS,
+                      tr_solver="lsmr").x
     x[v_idx] = v
     Jv = jac(v)
     cov = np.diag(sd**2)
