@@ -9,9 +9,11 @@ the spec's prior is one regularised, bounded linear least-squares solve:
 
 where A = [Y, C] holds the regressor of the bodies a log-Cholesky inertia effect describes and
 the columns C of the other elements (finite differences of the simulator, exact where the torque
-is affine in them; every element is checked: twice the step must give twice the change, and the
-change must not depend on the inertial parameters). Elements that fail the check (a sensor gain
-multiplies every other term) are left to the nonlinear identifier. P is the spec's prior: on a
+is affine in them; each is checked: twice the step must give twice the change). Elements that
+fail the check are left to the nonlinear identifier. Where elements multiply each other (a
+sensor gain times every other term), the torque at the estimate differs from the linear
+prediction: the solve is then repeated, linearised at the estimate (Gauss-Newton passes).
+P is the spec's prior: on a
 body, the log-Cholesky prior mapped to pi through the Jacobian of the map.
 
 Not every parameter moves the torques: a link's mass at the base joint's axis, a wrist link's
@@ -79,27 +81,25 @@ def inertia_blocks(spec: ModelSpec, sim) -> list[tuple[str, int, np.ndarray]]:
     return out
 
 
-def _affine_columns(sim, group: str, x0: np.ndarray, sd: np.ndarray, lo, hi, others: np.ndarray,
-                    theta_idx: np.ndarray, s0: np.ndarray, rng) -> tuple[np.ndarray, np.ndarray]:
-    """Columns d tau / d x_k of `others` and whether each passed the affinity checks."""
+def _affine_columns(sim, group: str, x0: np.ndarray, sd: np.ndarray, hi, others: np.ndarray,
+                    s0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Columns d tau / d x_k of `others` at x0 and whether the torque is affine in each (twice the
+    step gives twice the change). Products between elements (a gain times the rest) are left to
+    the re-linearisation passes of `linear_fit`."""
     n = len(others)
     if n == 0:
         return np.zeros((s0.size, 0)), np.zeros(0, bool)
     step = 0.5 * sd[others]
     step = np.where(x0[others] + 2 * step <= hi[others], step, -step)  # stay inside the bounds
-    dth = np.zeros_like(x0)
-    dth[theta_idx] = rng.choice([-0.5, 0.5], len(theta_idx)) * sd[theta_idx]
-    X = [x0 + dth]
+    X = []
     for k, h in zip(others, step):
         e = np.zeros_like(x0)
         e[k] = h
-        X += [x0 + e, x0 + 2 * e, x0 + dth + e]
+        X += [x0 + e, x0 + 2 * e]
     S = sim.simulate(np.array(X))[group].reshape(len(X), -1)
-    s_th, S1, S2, S3 = S[0], S[1::3], S[2::3], S[3::3]
-    d1 = S1 - s0
-    size = np.maximum(np.abs(d1).max(axis=1), 1e-300)
-    ok = (np.abs(S2 - s0 - 2 * d1).max(axis=1) <= AFFINE_TOL * np.maximum(size, np.abs(s0).max())) & \
-         (np.abs(S3 - s_th - d1).max(axis=1) <= AFFINE_TOL * np.maximum(size, np.abs(s0).max()))
+    d1 = S[0::2] - s0
+    size = np.maximum(np.abs(d1).max(axis=1), np.abs(s0).max())
+    ok = np.abs(S[1::2] - s0 - 2 * d1).max(axis=1) <= AFFINE_TOL * size
     return (d1 / step[:, None]).T, ok
 
 
@@ -135,8 +135,8 @@ def base_parameters(A: np.ndarray, norm: np.ndarray, scale: np.ndarray, names: l
             "only_in_combination": [names[k] for k in cols if not alone[k]], "combinations": combos}
 
 
-def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", seed: int = 0,
-               at: np.ndarray | None = None, passes: int = 3) -> LinearFit | None:
+def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", at: np.ndarray | None = None,
+               passes: int = 3) -> LinearFit | None:
     """MAP estimate of the spec's linear elements from measurements y (N, T, C); None when the
     simulator has no regressor (replay mode) or nothing of the spec is linear."""
     if not hasattr(sim, "Y") or not getattr(sim, "_fast", False):
@@ -150,7 +150,7 @@ def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", seed: int =
     theta_idx = np.concatenate([b[2] for b in blocks]) if blocks else np.zeros(0, int)
     others = np.setdiff1d(np.arange(len(x0)), theta_idx)
     s0 = sim.simulate(x0[None])[group][0].reshape(-1)
-    C, affine = _affine_columns(sim, group, x0, sd, lo, hi, others, theta_idx, s0, np.random.default_rng(seed))
+    C, affine = _affine_columns(sim, group, x0, sd, hi, others, s0)
     aff = others[affine]
     if not blocks and not len(aff):
         return None
@@ -232,7 +232,7 @@ def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", seed: int =
     if abs(after - predicted) > 1e-3 * after and passes > 1:
         # the model is not exactly linear in some element that passed the checks (a sensor gain
         # times the friction, say): linearise again at the estimate, the prior still centred on the spec
-        again = linear_fit(sim, y, sigma, group, seed, at=x, passes=passes - 1)
+        again = linear_fit(sim, y, sigma, group, at=x, passes=passes - 1)
         if again is not None and again.rmse_after <= after:
             again.rmse_before, again.wall_time = float(np.sqrt(((yv - s0) ** 2).mean())), time.perf_counter() - t0
             return again
