@@ -208,8 +208,9 @@ def _stencil(simulate, z: np.ndarray, real_norm: np.ndarray, local: np.ndarray, 
 def refine(simulate, mean_z: np.ndarray, real_norm: np.ndarray, local: np.ndarray, k: int, iters: int,
            h: float = 0.05) -> tuple[np.ndarray, np.ndarray]:
     """Levenberg–Marquardt from the CMA-ES mean on the normalised residuals with the prior
-    N(0, I) of Ω_init, then the Laplace posterior there: (JᵀJ / s² + I)⁻¹, s² the residuals' mean
-    square at the CMA-ES mean (noise and misfit together). Each iteration is one rollout.
+    N(0, I) of Ω_init, then the Laplace posterior there: (JᵀJ / (s² f) + I)⁻¹, s² the residuals' mean
+    square at the CMA-ES mean (noise and misfit together), f the AR(1) factor of their correlation
+    in time. Each iteration is one rollout.
 
     CMA-ES's own σ²C measures its step size, not what the data pin down, and its mean stops
     short of the precision the data allow; this gives both Ω*'s mean and its covariance.
@@ -235,5 +236,17 @@ def refine(simulate, mean_z: np.ndarray, real_norm: np.ndarray, local: np.ndarra
     # timesteps), so the final Jacobian is taken again with each parameter's step at its own
     # posterior spread: a secant over the range the posterior claims, not a local slope.
     cov = np.linalg.inv(np.einsum("kni,knj->kij", J, J) / s2 + eye)
-    _, J = _stencil(simulate, z, real_norm, local, k, np.clip(np.sqrt(np.einsum("kii->ki", cov)), 1e-3, 0.5))
-    return z, np.linalg.inv(np.einsum("kni,knj->kij", J, J) / s2 + eye)
+    r, J = _stencil(simulate, z, real_norm, local, k, np.clip(np.sqrt(np.einsum("kii->ki", cov)), 1e-3, 0.5))
+    # Misfit makes neighbouring samples' residuals alike: with lag-1 correlation ρ a residual
+    # series carries (1 - ρ)/(1 + ρ) as much information as white noise of the same variance.
+    infl = _ar1_inflation(r, real_norm.shape[-1])
+    return z, np.linalg.inv(np.einsum("kni,knj->kij", J, J) / (s2 * infl[:, None, None]) + eye)
+
+
+def _ar1_inflation(r: np.ndarray, steps: int) -> np.ndarray:
+    """(1 + ρ)/(1 - ρ) per taxel from the lag-1 autocorrelation of its residuals (k, n_trials·steps)
+    within trials; 1 for uncorrelated (or anti-correlated) residuals."""
+    x = r.reshape(len(r), -1, steps)
+    rho = (x[..., 1:] * x[..., :-1]).sum(axis=(1, 2)) / np.maximum((x ** 2).sum(axis=(1, 2)), 1e-30)
+    rho = np.clip(rho, 0.0, 0.95)
+    return (1 + rho) / (1 - rho)
