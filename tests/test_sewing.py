@@ -12,8 +12,8 @@ from gymnasium.utils.env_checker import check_env
 
 from realgap.measurements import MeasurementError
 from realgap.params import view
-from realgap.sewing import demos, kinematics, lattice, pipeline, report, space, trajectory
-from realgap.sewing.env import ENV_ID, SewingEnv
+from realgap.sewing import demos, kinematics, lattice, pipeline, report, reward, space, trajectory
+from realgap.sewing.env import ENV_ID, SewingEnv, length_ref
 from realgap.tracking import project_root
 
 ROOT = project_root()
@@ -63,6 +63,8 @@ def test_dtw_recovers_a_known_warping():
     # t**1.6 strays up to ~36 samples from the diagonal: a band of 45 still holds the warp
     with_band, _ = trajectory.warp_onto(ref, copy, sakoe_chiba_radius=45)
     np.testing.assert_allclose(with_band, ref, atol=0.03)
+    smoothed, _ = trajectory.warp_onto(ref, copy, warp_window=10)  # the pipeline's smoothed warp holds it too
+    np.testing.assert_allclose(smoothed, ref, atol=0.03)
 
 
 @pytest.fixture(scope="module")
@@ -115,7 +117,7 @@ def test_space_optimum_is_never_longer_than_an_agent_path(tube_space_lattice):
     best = min(opt["length"], dp)
     env = SewingEnv(None, {"lattice": None})
     env.lat = lat
-    env._ref = np.maximum(np.linalg.norm(np.diff(lat.mu[:, :3], axis=0), axis=1), 0.002)
+    env._ref = length_ref(lat.mu[:, :3], env.config.length_ref, env.config.ratio_floor)
     rng = np.random.default_rng(1)
     for policy in ("mean", "random", "dp"):
         env.reset(seed=0)
@@ -128,6 +130,65 @@ def test_space_optimum_is_never_longer_than_an_agent_path(tube_space_lattice):
             done = term or trunc
         assert info["success"] and info["cart_length"] >= best - 1e-12, policy
     assert np.isclose(env.length, dp)
+
+
+def _episode(env, policy) -> tuple[float, dict]:
+    env.reset(seed=0)
+    total, done = 0.0, False
+    while not done:
+        _, r, term, trunc, info = env.step(policy(env))
+        total, done = total + r, term or trunc
+    return total, info
+
+
+def test_exact_best_return_is_the_envs_return_and_no_policy_beats_it(tube_space_lattice, tmp_path):
+    """The dynamic programme over the lattice (the standard the learned roll-out is measured
+    against) agrees with the environment's own rewards, and no feasible policy scores higher."""
+    _, _, _, lat = tube_space_lattice
+    path = tmp_path / "lat.npz"
+    lat.save(path)
+    rng = np.random.default_rng(2)
+    for mode in ("tube", "step"):
+        env = SewingEnv(None, {"lattice": str(path), "weights": [1, 10, 1], "length_ref": mode})
+        best, idx = reward.best_return(lat, env.config.weights, env._ref, env.config.bias)
+        got, info = _episode(env, lambda e: int(idx[e.t + 1]))
+        assert info["success"] and np.isclose(got, best)
+        for policy in (lambda e: 125, lambda e: int(rng.choice(np.flatnonzero(e.lat.allowed(e.t, e.i))))):
+            assert _episode(env, policy)[0] <= best + 1e-9
+
+
+def test_per_step_length_ratio_rewards_standing_still_where_the_mean_is_slow():
+    """Why ℓ is the tube's mean step by default: with ℓₜ per step, the best return on a tube whose
+    mean crawls then rushes is longer than the mean itself; with one ℓ it is not."""
+    n = 30
+    x = np.concatenate([np.linspace(0, 0.004, 15), np.linspace(0.006, 0.06, 15)])  # slow, then fast
+    mu = np.zeros((n, 6))
+    mu[:, 0], mu[:, 2] = x, 0.004 * np.sin(np.pi * np.arange(n) / (n - 1))
+    sigma = np.full((n, 6), 0.003)
+    lat = lattice.build(mu, sigma, space.build(mu[:, :3], sigma[:, :3], []), arm=None)
+    lengths = {}
+    for mode in ("step", "tube"):
+        _, idx = reward.best_return(lat, (0, 10, 0), length_ref(mu[:, :3], mode, 0.002), 10.0)
+        lengths[mode] = space.path_length(lat.pos[np.arange(n), idx])
+    shortest, _ = lattice.shortest(lat)
+    assert np.isclose(lengths["tube"], shortest) and lengths["step"] > lengths["tube"] + 1e-4
+
+
+def test_continuous_warp_is_strictly_increasing_and_keeps_the_ends():
+    path = [(0, 0), (1, 0), (2, 0), (3, 1), (3, 2), (4, 3), (5, 3), (6, 4)]
+    for window in (1, 3, 10):
+        w = trajectory.continuous_warp(path, 7, window)
+        assert np.isclose(w[0], 0) and np.isclose(w[-1], 4) and (np.diff(w) > 0).all()
+
+
+def test_sewing_env_is_in_the_rl_registry_without_importing_the_method_package():
+    import subprocess
+    import sys
+
+    code = ("import sys; from realgap.rl import envs; assert envs.SEWING_ID in envs.REGISTRY; "
+            "assert 'realgap.sewing' not in sys.modules; "
+            "assert envs.entry(envs.SEWING_ID).env_cls.__module__ == 'realgap.sewing.env'")
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
 
 
 def test_env_passes_the_gymnasium_checks():
@@ -216,7 +277,10 @@ def test_tiny_budget_end_to_end(tmp_path, monkeypatch):
     assert set(out) >= {"optimised", "best_demo", "mean_trajectory", "space_optimum"}
     assert set(out["optimised"]) >= {"ctraj_mean", "ctraj_std", "qtraj_mean", "qtraj_std", "smoothness_mean"}
     assert json.loads((tmp_path / "reports" / "metrics.json").read_text()) == json.loads(json.dumps(out))
-    for key in ("w111", "w3_0"):
-        report.stage_sensitivity(vs(key), key, d("space"), d("sens"))
+    for key, learner in (("w111", "dqn"), ("w3_0", "exact")):  # both learners of Tab. 3.2
+        s["sensitivity"]["learner"] = learner
+        assert report.stage_sensitivity(vs(key), key, d("space"), d("sens"))["learner"] == learner
+    train = json.loads((tmp_path / "reports" / "train.json").read_text())
+    assert train["return_gap_mean"] >= -1e-9  # the exact optimum is never beaten by the learned roll-out
     table = report.stage_table(v("sewing-table"), d("sens"), d("reports"))
     assert "Pareto" in table and (tmp_path / "reports" / "figures" / "fig3_7_lengths.png").exists()

@@ -4,17 +4,25 @@ State: the device position relative to the mandrel (the thesis's state) plus wha
 depends on and a position alone does not say: the step index, the previous move (the smoothness
 term needs the previous point) and the geometry of the next action grid (its centre μ̄ₜ₊₁
 relative to the device, its half-width σ̄ₜ₊₁, and the mean's direction after it), so one
-network generalises over the steps instead of learning each step's geometry from t alone. Action: one of 126 candidates
-around μ̄ₜ₊₁. Reward (Eq. 3.1, weighted as in Tab. 3.2):
+network generalises over the steps instead of learning each step's geometry from t alone.
+Action: one of 126 candidates around μ̄ₜ₊₁. Reward (Eq. 3.1, weighted as in Tab. 3.2):
 
-    r = −w1·ΔΦ/7 − w2·|s′ − s| / max(|μ̄ₜ₊₁ − μ̄ₜ|, δ) − w3·∠(s − s₋, s′ − s) + bias
+    r = −w1·ΔΦ/7 − w2·|s′ − s| / ℓ − w3·∠(s − s₋, s′ − s) + bias
 
 ΔΦ: Σ_j |q′_j − q_j| of the IK configurations [rad]; ∠: the angle between consecutive moves
-[rad] (0 when a move is zero); δ (one voxel, 2 mm) keeps the ratio finite where the mean
-pauses. A move that leaves the free voxels or an IK configuration that collides is refused:
-reward −`collision_penalty`, the device stays where it was and the step is tried again (the
-thesis "restarts the current iteration"), so no state outside the space is ever entered. An
-episode ends at μ̄_N or after `max_steps` (Tab. 3.1's 284 steps) attempts.
+[rad] (0 when a move is zero); ℓ the mean trajectory's step length. The thesis writes ℓ as
+|s′_mean − s_mean|, which can be read per step (ℓₜ = |μ̄ₜ₊₁ − μ̄ₜ|, floored at δ: `length_ref:
+step`) or as the mean's typical step (ℓ = length of μ̄ / N: `length_ref: tube`, the default). Read
+per step, the term's sum Σ|Δs|/ℓₜ is not the trajectory's length but a length weighted by where
+μ̄ happens to move slowly: its best path stands still where μ̄ is slow and jumps where μ̄ is fast,
+longer than the shortest path and many times jerkier (exact lattice optimum of the return, see
+README). With one ℓ for the tube the term sums to w2 · length / ℓ, the "penalty for a longer
+trajectory" the thesis states, and keeps its scale (≈ w2 per step along μ̄).
+
+A move that leaves the free voxels or an IK configuration that collides is refused: reward
+−`collision_penalty`, the device stays where it was and the step is tried again (the thesis
+"restarts the current iteration"), so no state outside the space is ever entered. An episode
+ends at μ̄_N or after `max_steps` (Tab. 3.1's 284 steps) attempts.
 """
 
 from __future__ import annotations
@@ -24,11 +32,12 @@ from dataclasses import dataclass, fields
 import gymnasium as gym
 import numpy as np
 
-from realgap.rl.envs import EnvEntry, register
+from realgap.rl.envs import SEWING_ID, EnvEntry, register
 from realgap.sewing import lattice as lat_mod
+from realgap.sewing import reward
 from realgap.tasks.sewing import TASK
 
-ENV_ID = "realgap/Sewing-v0"
+ENV_ID = SEWING_ID
 POS_SCALE, MOVE_SCALE = 0.05, 0.005  # [m]: observation scales
 
 
@@ -37,7 +46,8 @@ class SewingEnvConfig:
     lattice: str | None = None  # path of a saved Lattice; None: a small synthetic tube (smoke tests)
     weights: tuple = (1.0, 10.0, 1.0)  # w1, w2, w3
     bias: float = 10.0
-    ratio_floor: float = 0.002  # [m]: one voxel; keeps the length ratio finite where the mean pauses
+    length_ref: str = "tube"  # ℓ of the length term: "tube" (μ̄'s mean step) or "step" (per step, floored)
+    ratio_floor: float = 0.002  # [m]: one voxel; keeps the per-step ratio finite where the mean pauses
     collision_penalty: float = 20.0
     max_steps: int = 284  # Tab. 3.1: steps per episode, refused moves included
     reward_scale: float = 1.0  # the learner sees scale * r: same optimal policy, smaller Q-targets
@@ -53,6 +63,10 @@ class SewingEnvConfig:
         if "weights" in d:
             d["weights"] = tuple(float(w) for w in d["weights"])
         return cls(**d)
+
+    def __post_init__(self):
+        if self.length_ref not in ("tube", "step"):
+            raise ValueError(f"sewing env config: field 'length_ref': {self.length_ref!r}; expected 'tube' or 'step'")
 
 
 def default_config() -> SewingEnvConfig:
@@ -84,7 +98,7 @@ class SewingEnv(gym.Env):
         self.action_space = gym.spaces.Discrete(lat_mod.N_ACTIONS)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (19,), dtype=np.float32)
         mu = self.lat.mu[:, :3]
-        self._ref = np.maximum(np.linalg.norm(np.diff(mu, axis=0), axis=1), self.config.ratio_floor)
+        self._ref = length_ref(mu, self.config.length_ref, self.config.ratio_floor)
         self.t = self.i = 0
 
     def set_parameters(self, x) -> None:  # no physics parameters: the stitch is kinematic
@@ -113,7 +127,6 @@ class SewingEnv(gym.Env):
 
     def step(self, action):
         a, t, lat = int(action), self.t, self.lat
-        w1, w2, w3 = self.config.weights
         self.steps += 1
         if not (lat.feasible[t, self.i, a] and not lat.collide[t + 1, a]):
             self.refused += 1
@@ -124,7 +137,8 @@ class SewingEnv(gym.Env):
         move = p2 - p
         dphi = float(np.abs(lat.q[t + 1, a] - lat.q[t, self.i]).sum())
         dist = float(np.linalg.norm(move))
-        r = -w1 * dphi / 7 - w2 * dist / self._ref[t] - w3 * _angle(self._move, move) + self.config.bias
+        r = float(reward.eq_3_1(dphi, dist, reward.angle(self._move, move), self._ref[t], self.config.weights,
+                                self.config.bias))
         self.t, self.i, self._move = t + 1, a, move
         self.length += dist
         self.joint_length += dphi
@@ -135,12 +149,13 @@ class SewingEnv(gym.Env):
         return self._obs(), float(self.config.reward_scale * r), done, not done and self.steps >= self.config.max_steps, info
 
 
-def _angle(u: np.ndarray, v: np.ndarray) -> float:
-    nu, nv = np.linalg.norm(u), np.linalg.norm(v)
-    if nu < 1e-12 or nv < 1e-12:
-        return 0.0
-    return float(np.arccos(np.clip(u @ v / (nu * nv), -1.0, 1.0)))
+def length_ref(mu: np.ndarray, mode: str, floor: float) -> np.ndarray:
+    """ℓ of the length term at each step of a tube with mean positions mu (N, 3)."""
+    step = np.linalg.norm(np.diff(mu, axis=0), axis=1)
+    if mode == "tube":
+        return np.full(len(step), max(float(step.mean()), 1e-9))
+    return np.maximum(step, floor)
 
 
-# Registered here, not in realgap.rl.envs: rl is below the method packages and may not import them.
+# The real entry; realgap.rl.envs holds a lazy one that imports this module on first use.
 register(EnvEntry(ENV_ID, TASK.name, default_config, SewingEnv))

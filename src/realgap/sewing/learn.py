@@ -1,48 +1,21 @@
 """DQN on the stitch through the realgap.rl harness, and the greedy roll-out that is the result.
 
 Tab. 3.1: γ 0.99, 200 episodes, mini-batch 32, ε = 0.75·(N_ep − e)/N_ep; the network has two
-hidden layers of 400 and 200 ReLU units. realgap.rl's off-policy config does not expose DQN's
-exploration schedule or target-network interval, so this module registers a DQN entry whose
-config adds them (`dqn_sewing`); training itself is `realgap.rl.algorithms.train`. The ε schedule
-is SB3's linear one over time steps (0.75 -> 0 over the whole budget), which is the thesis's
-per-episode schedule when episodes run to the end.
+hidden layers of 400 and 200 ReLU units (SB3's DQN default activation). Training is
+`realgap.rl.algorithms.train` with its "dqn" entry, whose config carries the exploration schedule and
+the target-network interval. The ε schedule is SB3's linear one over time steps (0.75 -> 0 over the
+whole budget), which is the thesis's per-episode schedule when episodes run to the end.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from realgap.rl import algorithms
-from realgap.rl.algorithms import Algorithm, OffPolicyConfig, TrainConfig, train
+from realgap.rl.algorithms import TrainConfig, train
 from realgap.sewing import lattice as lat_mod
 from realgap.sewing.env import ENV_ID, SewingEnv
 
-ALGORITHM = "dqn_sewing"
-
-
-@dataclass(frozen=True)
-class SewingDQNConfig(OffPolicyConfig):
-    exploration_initial_eps: float = 0.75
-    exploration_final_eps: float = 0.0
-    exploration_fraction: float = 1.0
-    target_update_interval: int = 500
-
-    @classmethod
-    def from_dict(cls, d) -> "SewingDQNConfig":
-        return algorithms._from_dict(cls, d, "sewing dqn")
-
-    def kwargs(self, torch) -> dict:
-        kw = super().kwargs(torch)
-        kw["policy_kwargs"]["activation_fn"] = torch.nn.ReLU
-        return {**kw, "exploration_initial_eps": self.exploration_initial_eps,
-                "exploration_final_eps": self.exploration_final_eps,
-                "exploration_fraction": self.exploration_fraction,
-                "target_update_interval": self.target_update_interval}
-
-
-algorithms.ALGORITHMS.setdefault(ALGORITHM, Algorithm("DQN", SewingDQNConfig, "discrete"))
+ALGORITHM = "dqn"
 
 
 def hyper(p: dict, n_steps: int) -> dict:
@@ -70,7 +43,7 @@ def greedy(model, env: SewingEnv) -> dict:
     import torch
 
     obs, _ = env.reset(seed=0)
-    overridden = 0
+    overridden, ret = 0, 0.0
     q_net = model.q_net
     done = False
     while not done:
@@ -81,8 +54,9 @@ def greedy(model, env: SewingEnv) -> dict:
         if not ok[a]:
             overridden += 1
             a = int(np.argmax(np.where(ok, q, -np.inf)))
-        obs, _, term, trunc, info = env.step(a)
+        obs, r, term, trunc, info = env.step(a)
+        ret += r / env.config.reward_scale
         done = term or trunc
     idx = np.array(env.path)
     return {"index": idx, "pos": env.lat.pos[np.arange(env.lat.n), idx], "length": info["cart_length"],
-            "joint_length": info["joint_length"], "masked_steps": overridden, "success": info["success"]}
+            "joint_length": info["joint_length"], "masked_steps": overridden, "success": info["success"], "return": ret}

@@ -100,7 +100,7 @@ def stage_align(p, smoothed_dir: Path, out_dir: Path, fig_dir: Path) -> list[lis
     with tracking.stage_run(PIPELINE, "sewing-align", a) as run:
         for name, idx in [("all", train), *((_trial(k), s) for k, s in enumerate(subsets))]:
             tube = tr.align([poses[i] for i in idx], sakoe_chiba_radius=a["sakoe_chiba_radius"],
-                            max_iter=int(a["dba_iter"]))
+                            max_iter=int(a["dba_iter"]), warp_window=int(a["warp_window"]))
             with atomic_path(Path(out_dir) / f"{name}.npz") as tmp:
                 np.savez_compressed(tmp, demos=np.array(idx), **tube.to_npz())
             if name == "all":
@@ -167,15 +167,22 @@ def _train_job(job: dict) -> dict:
     g = learn.greedy(model, env)
     if job.get("model"):
         save(model, job["model"])
-    return {"trial": job["name"], "curve": curve, "index": g["index"].tolist(), "length": g["length"],
-            "joint_length_lattice": g["joint_length"], "masked_steps": g["masked_steps"]}
+    out = {"trial": job["name"], "curve": curve, "index": g["index"].tolist(), "length": g["length"],
+           "joint_length_lattice": g["joint_length"], "masked_steps": g["masked_steps"], "return": g["return"]}
+    if job.get("best_return"):  # the exact optimum of the same return: how far learning is from it
+        from realgap.sewing.reward import best_return
+
+        out["best_return"], best = best_return(env.lat, env.config.weights, env._ref, env.config.bias)
+        out["best_index"] = best.tolist()
+    return out
 
 
 def train_jobs(p, space_dir: Path, weights, dqn: dict, trials: int, models_dir: Path | None = None) -> list[dict]:
     r = p["reward"]
-    env = {"bias": float(r["bias"]), "collision_penalty": float(r["collision_penalty"]), "max_steps": int(r["max_steps"])}
+    env = {"bias": float(r["bias"]), "collision_penalty": float(r["collision_penalty"]), "max_steps": int(r["max_steps"]),
+           "length_ref": str(r["length_ref"])}
     return [{"name": _trial(k), "lattice": str(Path(space_dir) / f"{_trial(k)}_lattice.npz"), "weights": list(weights),
-             "dqn": dict(dqn), "seed": int(p["seed"]) * 1000 + k, "env": env,
+             "dqn": dict(dqn), "seed": int(p["seed"]) * 1000 + k, "env": env, "best_return": models_dir is not None,
              "model": str(Path(models_dir) / f"{_trial(k)}.zip") if models_dir else None} for k in range(trials)]
 
 
@@ -191,6 +198,7 @@ def stage_train(p, space_dir: Path, models_dir: Path, reports: Path) -> list[dic
         paths = [{k: v for k, v in r.items() if k != "curve"} for r in results]
         atomic_write_json(Path(models_dir) / "greedy.json", paths)
         summary = {"greedy_length_mean": float(np.mean([r["length"] for r in results])),
+                   "return_gap_mean": float(np.mean([r["best_return"] - r["return"] for r in results])),
                    "masked_steps_total": int(sum(r["masked_steps"] for r in results)),
                    "wall_s_mean": float(np.mean([r["curve"][-1]["wall_s"] for r in results if r["curve"]]))}
         atomic_write_json(Path(reports) / "train.json", summary)

@@ -44,6 +44,27 @@ def _optimised_metrics(arm, lattice_path: Path, index, rate: float) -> tuple[dic
     return ev.metrics(pos, q, rate), pos, q
 
 
+def _executed_metrics(arm, lattice_path: Path, space_path: Path, index, rate: float, window: int) -> dict:
+    """The greedy waypoints as measured like the demonstrations: the same moving average (window
+    `smooth.window`) over the pose sequence, then IK and the metrics. The demonstrations are only
+    ever measured smoothed (raw tracking noise would dominate their jerk), and raw lattice
+    waypoints jump between grid points σ̄/2 apart, so raw-against-smoothed compares unlike
+    things. Reported beside the raw roll-out, with the share of its segments that stay in the free
+    voxels and whether any IK configuration collides."""
+    from realgap.sewing import trajectory as tr
+    from realgap.sewing.space import VoxelSpace
+
+    with np.load(lattice_path) as d:
+        pose = np.hstack([d["pos"][np.arange(len(index)), np.asarray(index)], d["mu"][:, 3:]])
+    x = tr.moving_average(pose, window)
+    q, _ = arm.ik_path(x[:, :3], x[:, 3:])
+    with np.load(space_path) as d:
+        vs = VoxelSpace.from_npz(d)
+    inside = vs.segments_free(x[:-1, :3], x[1:, :3])
+    return {**ev.metrics(x[:, :3], q, rate), "segments_free": float(inside.mean()),
+            "collides": bool(any(arm.collides(c) for c in q))}
+
+
 def stage_evaluate(p, smoothed_dir: Path, align_dir: Path, space_dir: Path, models_dir: Path, reports: Path) -> dict:
     from realgap.sewing.kinematics import Arm
 
@@ -53,13 +74,18 @@ def stage_evaluate(p, smoothed_dir: Path, align_dir: Path, space_dir: Path, mode
     space = {r["trial"]: r for r in json.loads((Path(space_dir) / "space.json").read_text())}
     arm = Arm.load()
     figs = Path(reports) / "figures"
-    with tracking.stage_run(PIPELINE, "sewing-evaluate", {"weights": p["reward"]["weights"]}) as run:
+    window = int(p["smooth"]["window"])
+    with tracking.stage_run(PIPELINE, "sewing-evaluate", {"weights": p["reward"]["weights"], "window": window}) as run:
         trials = []
         for g in greedy:
             m, pos, _ = _optimised_metrics(arm, Path(space_dir) / f"{g['trial']}_lattice.npz", g["index"], rate)
+            x = _executed_metrics(arm, Path(space_dir) / f"{g['trial']}_lattice.npz",
+                                  Path(space_dir) / f"{g['trial']}_space.npz", g["index"], rate, window)
             opt = space[g["trial"]]["optimum"]
             trials.append({"trial": g["trial"], **m, "space_optimum": opt, "astar": space[g["trial"]]["astar"],
-                           "ratio_to_optimum": m["ctraj"] / opt, "masked_steps": g["masked_steps"]})
+                           "ratio_to_optimum": m["ctraj"] / opt, "masked_steps": g["masked_steps"],
+                           **{k: g[k] for k in ("return", "best_return") if k in g},
+                           **{f"executed_{k}": v for k, v in x.items()}})
             with tracking.stage_run(PIPELINE, "sewing-evaluate", run_name=f"sewing-evaluate:{g['trial']}",
                                     nested=True) as sub:
                 sub.log_metrics({k: v for k, v in trials[-1].items() if k != "trial"})
@@ -82,16 +108,25 @@ def stage_evaluate(p, smoothed_dir: Path, align_dir: Path, space_dir: Path, mode
             "best_demo": {"index": best, "ctraj": demos[best]["ctraj"], "qtraj": demos[best]["qtraj"],
                           "smoothness": demos[best]["smoothness"],
                           "ratio_to_optimum_mean": float(np.mean([demos[best]["ctraj"] / t["space_optimum"] for t in trials]))},
+            "optimised_executed": {**{f"{k}_{st}": v for k in ("ctraj", "qtraj", "smoothness")
+                                      for st, v in zip(("mean", "std"), ev.summary(trials, f"executed_{k}"))},
+                                   "segments_free_mean": ev.summary(trials, "executed_segments_free")[0],
+                                   "collisions": int(sum(t["executed_collides"] for t in trials))},
             "mean_trajectory": {"ctraj": mean_m["ctraj"], "qtraj": mean_m["qtraj"], "smoothness": mean_m["smoothness"]},
             "space_optimum": {"ctraj": ev.summary(trials, "space_optimum")[0],
                               "ctraj_std": ev.summary(trials, "space_optimum")[1],
                               "astar_ctraj": ev.summary(trials, "astar")[0]},
             "targets": {},
         }
-        o, b = out["optimised"], out["best_demo"]
+        o, b, x = out["optimised"], out["best_demo"], out["optimised_executed"]
+        if "best_return" in trials[0]:
+            o["return_gap_mean"] = float(np.mean([t["best_return"] - t["return"] for t in trials]))  # ≥ 0
         out["targets"] = {"shorter_cartesian": o["ctraj_mean"] < b["ctraj"], "shorter_joint": o["qtraj_mean"] < b["qtraj"],
                           "smoother": o["smoothness_mean"] < b["smoothness"],
-                          "within_15pct_of_optimum": o["ratio_to_optimum_mean"] <= 1.15}
+                          "within_15pct_of_optimum": o["ratio_to_optimum_mean"] <= 1.15,
+                          "executed_shorter_cartesian": x["ctraj_mean"] < b["ctraj"],
+                          "executed_shorter_joint": x["qtraj_mean"] < b["qtraj"],
+                          "executed_smoother": x["smoothness_mean"] < b["smoothness"]}
         atomic_write_json(Path(reports) / "metrics.json", out)
         rows = [{"trajectory": f"demo {i + 1}" + (" (held out)" if i in test else ""), "ctraj": d["ctraj"],
                  "qtraj": d["qtraj"], "smoothness": d["smoothness"]} for i, d in enumerate(demos)]
@@ -115,23 +150,39 @@ def stage_evaluate(p, smoothed_dir: Path, align_dir: Path, space_dir: Path, mode
 
 # ---- Tab. 3.2 ------------------------------------------------------------------------------
 def stage_sensitivity(p, name: str, space_dir: Path, out_dir: Path) -> dict:
-    """One weight setting of Tab. 3.2: `sensitivity.trials` trials, `sensitivity.episodes` each."""
+    """One weight setting of Tab. 3.2 on the first `sensitivity.trials` trials. `sensitivity.learner`
+    "dqn": DQN with `sensitivity.episodes` episodes, its greedy roll-out (the thesis's protocol);
+    "exact": the exact best-return path of the same reward (`reward.best_return`), what a learner
+    that converged would find: the trends the weights themselves cause, without learning noise."""
     from realgap.sewing.kinematics import Arm
 
     s = p["sensitivity"]
     weights = [float(w) for w in s["settings"][name]]
     dqn = {**p["dqn"], "episodes": int(s["episodes"])}
     jobs = train_jobs(p, space_dir, weights, dqn, int(s["trials"]))
-    with tracking.stage_run(PIPELINE, f"sewing-sensitivity@{name}", {"weights": weights, "dqn": dqn}) as run:
-        results = _pmap(_train_job, jobs, int(p["workers"]))
+    learner = str(s["learner"])
+    if learner not in ("dqn", "exact"):
+        raise ValueError(f"params.yaml: field 'sewing.sensitivity.learner': {learner!r}; expected 'dqn' or 'exact'")
+    with tracking.stage_run(PIPELINE, f"sewing-sensitivity@{name}", {"weights": weights, "learner": learner,
+                                                                    "dqn": dqn}) as run:
+        results = _pmap(_train_job if learner == "dqn" else _exact_job, jobs, int(p["workers"]))
         arm = Arm.load()
         trials = [_optimised_metrics(arm, Path(j["lattice"]), r["index"], 20.0)[0] for j, r in zip(jobs, results)]
-        out = {"setting": name, "weights": weights, "trials": trials,
+        out = {"setting": name, "weights": weights, "learner": learner, "trials": trials,
                **{f"{k}_{st}": v for k in ("ctraj", "qtraj", "smoothness")
                   for st, v in zip(("mean", "std"), ev.summary(trials, k))}}
         atomic_write_json(Path(out_dir) / f"{name}.json", out)
         run.log_metrics({k: v for k, v in out.items() if isinstance(v, float)})
     return out
+
+
+def _exact_job(job: dict) -> dict:
+    from realgap.sewing.env import SewingEnv
+    from realgap.sewing.reward import best_return
+
+    env = SewingEnv(None, {"lattice": job["lattice"], **job["env"], "weights": list(job["weights"])})
+    value, idx = best_return(env.lat, env.config.weights, env._ref, env.config.bias)
+    return {"trial": job["name"], "index": idx.tolist(), "return": value}
 
 
 def stage_table(p, sens_dir: Path, reports: Path) -> str:
@@ -150,8 +201,9 @@ def stage_table(p, sens_dir: Path, reports: Path) -> str:
                      f"{r['qtraj_mean']:.3f} ± {r['qtraj_std']:.3f} | {th(2)} | "
                      f"{r['smoothness_mean']:.2f} ± {r['smoothness_std']:.2f} | {th(4)} | {'yes' if k in front else ''} |")
     n = rows[0]["trials"].__len__()
-    text = (f"# Tab. 3.2: reward-weight sensitivity ({n} trial(s) per setting, "
-            f"{p['sensitivity']['episodes']} episodes each)\n\n" + "\n".join(lines) +
+    how = (f"DQN, {p['sensitivity']['episodes']} episodes each" if rows[0].get("learner", "dqn") == "dqn"
+           else "the exact best-return path of each setting's reward, no learning")
+    text = (f"# Tab. 3.2: reward-weight sensitivity ({n} trial(s) per setting, {how})\n\n" + "\n".join(lines) +
             "\n\nPareto: not beaten in both Cartesian length and smoothness by another setting.\n")
     atomic_write_text(Path(reports) / "table_3_2.md", text)
     atomic_write_json(Path(reports) / "sensitivity.json",

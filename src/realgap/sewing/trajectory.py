@@ -2,8 +2,13 @@
 
 How pairwise DTW ends in one common length is not said in the thesis. Here the reference is the
 DTW barycentre of the demonstrations (DBA, tslearn `dtw_barycenter_averaging`); each demonstration
-is aligned to it (`dtw_path`) and, at each reference index, takes the mean of the samples matched
-to that index. The per-index mean over demonstrations is μ̄ and their standard deviation σ̄. The
+is aligned to it (`dtw_path`) and sampled along that path taken as a continuous time warp
+(`continuous_warp`): where DTW matches one demonstration sample to several reference indices, the
+sample is not repeated (a repeated sample is a stop-and-go staircase that makes μ̄ and every
+lattice path built on it jerky) but the demonstration is interpolated between its neighbours, and
+the warp is smoothed with the same moving average as the demonstrations (`warp_window`): a DTW
+path is quantised to whole samples, and each kink of a piecewise-linear warp is a sudden change of
+speed in the aligned demonstration. The per-index mean over demonstrations is μ̄ and their standard deviation σ̄. The
 alignment uses the device positions only (the thesis aligns in Cartesian space); the rotations
 follow the same warping.
 """
@@ -76,22 +81,43 @@ def _metric(sakoe_chiba_radius: int | None) -> dict:
                                                   "sakoe_chiba_radius": int(sakoe_chiba_radius)}
 
 
+def continuous_warp(path, n_ref: int, window: int = 1) -> np.ndarray:
+    """The DTW path [(i_ref, j_demo), ...] as a strictly increasing warp: the demonstration's
+    (fractional) sample index at each reference index. Anchors: at each run of reference indices
+    that share one mean matched sample, the run's middle index gets that sample; the warp is linear
+    between anchors, then (window > 1) smoothed by a centred moving average and mapped back onto
+    the same ends (a moving average of an increasing sequence is increasing)."""
+    i, j = np.asarray(path, dtype=float).T
+    jbar = np.bincount(i.astype(int), weights=j, minlength=n_ref) / np.bincount(i.astype(int), minlength=n_ref)
+    starts = np.flatnonzero(np.r_[True, np.diff(jbar) > 0])
+    ends = np.r_[starts[1:], n_ref] - 1
+    anchor_i, anchor_j = (starts + ends) / 2.0, jbar[starts]
+    anchor_i[0], anchor_i[-1] = 0.0, n_ref - 1.0  # the ends stay matched to the ends
+    if len(anchor_i) == 1:  # a demonstration matched entirely to one sample
+        return np.full(n_ref, anchor_j[0])
+    w = np.interp(np.arange(n_ref), anchor_i, anchor_j)
+    if window <= 1 or n_ref < 3:
+        return w
+    sm = moving_average(w[:, None], window)[:, 0]
+    return w[0] + (sm - sm[0]) * (w[-1] - w[0]) / (sm[-1] - sm[0])
+
+
 def warp_onto(ref: np.ndarray, demo: np.ndarray, values: np.ndarray | None = None,
-              sakoe_chiba_radius: int | None = None) -> tuple[np.ndarray, list]:
-    """`values` (default: `demo`) of a demonstration warped onto the reference's time index by the
-    DTW path between ref and demo (positions): the mean of the samples matched to each index."""
+              sakoe_chiba_radius: int | None = None, warp_window: int = 1) -> tuple[np.ndarray, list]:
+    """`values` (default: `demo`) of a demonstration on the reference's time index: sampled, by
+    linear interpolation, along the DTW path between ref and demo (positions) taken as a continuous
+    warp. Returns the warped values and the DTW path."""
     from tslearn.metrics import dtw_path
 
     path, _ = dtw_path(ref, demo, **_metric(sakoe_chiba_radius))
     values = demo if values is None else values
-    i, j = np.array(path).T
-    out = np.zeros((len(ref), values.shape[1]))
-    np.add.at(out, i, values[j])
-    return out / np.bincount(i, minlength=len(ref))[:, None], path
+    w = continuous_warp(path, len(ref), warp_window)
+    k = np.arange(len(values))
+    return np.stack([np.interp(w, k, c) for c in np.asarray(values, dtype=float).T], 1), path
 
 
 def align(demos: list[np.ndarray], size: int | None = None, sakoe_chiba_radius: int | None = None,
-          max_iter: int = 30, seed: int = 0) -> Tube:
+          max_iter: int = 30, seed: int = 0, warp_window: int = 1) -> Tube:
     """DTW-align preprocessed demonstrations (each (n_i, 6)); reference length `size` (default: the
     mean demonstration length)."""
     from tslearn.barycenters import dtw_barycenter_averaging
@@ -107,6 +133,6 @@ def align(demos: list[np.ndarray], size: int | None = None, sakoe_chiba_radius: 
         warnings.simplefilter("ignore")
         bary = np.asarray(dtw_barycenter_averaging(pos, barycenter_size=size, init_barycenter=init,
                                                    max_iter=max_iter, metric_params=_metric(sakoe_chiba_radius)))
-    aligned, paths = zip(*(warp_onto(bary, p, d, sakoe_chiba_radius) for p, d in zip(pos, demos)))
+    aligned, paths = zip(*(warp_onto(bary, p, d, sakoe_chiba_radius, warp_window) for p, d in zip(pos, demos)))
     aligned = np.stack(aligned)
     return Tube(mu=aligned.mean(0), sigma=aligned.std(0), barycentre=bary, aligned=aligned, paths=list(paths))
