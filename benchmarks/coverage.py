@@ -13,7 +13,7 @@ Seeds: the benchmark's cases use seeds from 200 up. Seeds 0-3 (`--dev`) and 100-
 while the method was written (the long Newey-West window of `gap.uncertainty` was added after
 door seed 100 fell outside 2 sigma with the short one alone); no case of seeds 200+ was looked at
 before the table was made.
-Run:  python benchmarks/coverage.py [--cases 8] [--dev]
+Run:  python benchmarks/coverage.py [--cases 4] [--dev] [--reassess]
 """
 
 from __future__ import annotations
@@ -61,34 +61,60 @@ def draw(spec, rng) -> list[str]:
     return out
 
 
-def case(setup: str, seed: int, commands: dict) -> dict:
+def _setup(setup: str, seed: int, commands: dict, hidden: list[str] | None = None):
+    """The setup's spec, the hidden assignments (drawn unless given) and the measurements."""
     task = "arm" if setup == "arm" else "door"
     spec = plain_spec(task)
     for e in SETUPS[setup]:
         spec = add_effect(spec, e)
-    rng = np.random.default_rng(seed)
-    hidden = draw(spec, rng)
-    base = reality_spec("plain" if task == "door" else "arm")
-    reality = with_values(base, hidden)
-    m = Reality(reality, seed=seed).measure(commands[task], n_trials=10)
-    t0 = time.perf_counter()
-    res = identify(spec, m, IdentifyConfig(seed=seed), progress=False)
-    wall = time.perf_counter() - t0
-    truth_spec = with_values(spec, hidden)
-    truth = {e.name: float(v) for e, v in zip(spec.free, _values(truth_spec, spec))}
-    u = res.uncertainty
+    hidden = hidden if hidden is not None else draw(spec, np.random.default_rng(seed))
+    reality = with_values(reality_spec("plain" if task == "door" else "arm"), hidden)
+    return spec, hidden, Reality(reality, seed=seed).measure(commands[task], n_trials=10)
+
+
+def _rows(spec, hidden, names, mu, sigma_phi, u) -> tuple[list[dict], list[dict]]:
+    truth = {e.name: float(v) for e, v in zip(spec.free, _values(with_values(spec, hidden), spec))}
     rows = []
-    for k, n in enumerate(res.names):
-        sd, t, x = u["sigma"][n], truth[n], float(res.mu[k])
-        rows.append({"element": n, "truth": t, "estimate": x, "sigma": sd, "sigma_phi": float(res.sigma[k]),
-                     "flagged": n in u["not_identified"], "z": (x - t) / sd if sd > 0 else float("inf"),
-                     "z_phi": (x - t) / res.sigma[k] if res.sigma[k] > 0 else float("inf")})
+    for k, n in enumerate(names):
+        sd, t, x = u["sigma"][n], truth[n], float(mu[k])
+        rows.append({"element": n, "truth": t, "estimate": x, "sigma": sd, "sigma_phi": float(sigma_phi[k]),
+                     "flagged": n in u["not_identified"], "why": u["not_identified"].get(n, ""),
+                     "z": (x - t) / sd if sd > 0 else float("inf"),
+                     "z_phi": (x - t) / sigma_phi[k] if sigma_phi[k] > 0 else float("inf")})
     combos = [{"text": c["text"], "truth": float(sum(a * truth[n] for n, a in c["terms"].items())),
                "value": c["value"], "sigma": c["sigma"]} for c in u["combinations"]]
     for c in combos:
         c["z"] = (c["value"] - c["truth"]) / c["sigma"]
+    return rows, combos
+
+
+def case(setup: str, seed: int, commands: dict) -> dict:
+    spec, hidden, m = _setup(setup, seed, commands)
+    t0 = time.perf_counter()
+    res = identify(spec, m, IdentifyConfig(seed=seed), progress=False)
+    wall = time.perf_counter() - t0
+    rows, combos = _rows(spec, hidden, res.names, res.mu, res.sigma, res.uncertainty)
     return {"setup": setup, "seed": seed, "hidden": hidden, "elements": rows, "combinations": combos,
             "identify_s": wall, "stop_reason": res.stop_reason}
+
+
+def reassess(c: dict, commands: dict) -> dict:
+    """A recorded case's uncertainty recomputed by the current `gap.uncertainty` at its recorded
+    estimate, on the same (re-measured, seeded) data: identify is not re-run."""
+    from realgap.gap.uncertainty import calibrated
+    from realgap.sim.modes import comparison_mode
+
+    spec, hidden, m = _setup(c["setup"], c["seed"], commands, c["hidden"])
+    mode = comparison_mode(m)
+    rep = mode.simulator(spec)
+    try:
+        mu = np.array([r["estimate"] for r in c["elements"]])
+        u = calibrated(rep, mode.observed.y, mu, mode.fit)
+    finally:
+        rep.close()
+    rows, combos = _rows(spec, hidden, [r["element"] for r in c["elements"]], mu,
+                         [r["sigma_phi"] for r in c["elements"]], u)
+    return {**c, "elements": rows, "combinations": combos, "reassessed": True}
 
 
 def _values(fixed, spec) -> list[float]:
@@ -132,11 +158,19 @@ def main():
     ap.add_argument("--cases", type=int, default=4, help="cases per setup")
     ap.add_argument("--setups", nargs="*", default=list(SETUPS))
     ap.add_argument("--dev", action="store_true", help="the development seeds 0-3 instead of the benchmark's")
+    ap.add_argument("--reassess", action="store_true", help="recompute the uncertainty of results/coverage.json's "
+                    "cases at their recorded estimates with the current code (identify is not re-run)")
     args = ap.parse_args()
     commands = {"door": make_demo(DemoConfig()), "arm": stand_in_command(get_task("arm"))}
     first = 0 if args.dev else 200
     cases = []
-    for setup in args.setups:
+    if args.reassess:
+        import json
+
+        from _common import RESULTS
+
+        cases = [reassess(c, commands) for c in json.loads((RESULTS / "coverage.json").read_text())["cases"]]
+    for setup in args.setups if not args.reassess else []:
         for s in range(args.cases if not args.dev else min(args.cases, 4)):
             c = case(setup, first + s, commands)
             cases.append(c)
@@ -157,8 +191,8 @@ def main():
     honest = sum(r["flagged"] or abs(r["z"]) <= 2 for r in el) / len(el)
     print(f"\nall elements: {honest:.1%} flagged or within 2 sigma (target >= 90 %); Phi*'s spread alone: "
           f"{sum(abs(r['z_phi']) <= 2 for r in el) / len(el):.1%}; load average {os.getloadavg()}")
-    write_json("coverage_dev" if args.dev else "coverage", {"cases": cases, "table": rows, "honest": honest,
-                                                            "environment": environment()})
+    name = "coverage_dev" if args.dev else "coverage_reassessed" if args.reassess else "coverage"
+    write_json(name, {"cases": cases, "table": rows, "honest": honest, "environment": environment()})
 
 
 if __name__ == "__main__":

@@ -92,3 +92,19 @@ def test_identify_flags_door_and_knob_mass_and_reports_their_combination(demo_a)
         n = f"joint_damping.damping[joint{j + 1}]"
         assert n not in u["not_identified"]
         assert abs(res.summary()["mu"][n] - v) <= 2 * u["sigma"][n], (n, res.summary()["mu"][n], u["sigma"][n])
+
+
+def test_an_estimate_the_fit_would_still_move_is_flagged_not_converged():
+    from realgap.gap.uncertainty import report
+    from realgap.spec import plain_spec
+
+    spec = plain_spec("door")
+    names = spec.free_names
+    sd = 0.01 * spec.std()
+    step = np.zeros(len(names))
+    k = names.index("hinge_damping.damping")
+    step[k] = 3 * sd[k]  # an early stop: the optimum lies 3 sigma further
+    u = report(spec, spec.mean(), np.diag(sd**2), step=step)
+    assert set(u["not_identified"]) == {"hinge_damping.damping"}
+    assert u["not_identified"]["hinge_damping.damping"].startswith("not converged")
+    assert u["combinations"] == []

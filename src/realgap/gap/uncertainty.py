@@ -14,8 +14,11 @@ the estimate, with the noise read off the fit's own residual:
   do not see).
 
 An element is "not identified" when its posterior sigma is not well below its prior sigma
-(ratio >= NOT_IDENTIFIED), when its model is stick-slip (no local sensitivity holds there), or
-when it sits at a bound. Among the not identified ones, the principal directions of the posterior
+(ratio >= NOT_IDENTIFIED), when its model is stick-slip (no local sensitivity holds there), when
+it sits at a bound, or when the fit has not converged for it (the Gauss-Newton step from the
+estimate exceeds its sigma: an early stop leaves the estimate away from the optimum), or when
+most of what pins it down comes from channels the model does not fit to the noise (`misfit`:
+a systematic misfit, e.g. of inverse dynamics on filtered motion, biases beyond any sigma). Among the not identified ones, the principal directions of the posterior
 (in prior-scaled coordinates) that the data do pin down are reported as identified combinations,
 e.g. a door's and its knob's mass through the inertia about the hinge.
 """
@@ -30,6 +33,8 @@ PRIOR_SCALE = 10.0  # as leastsq.map_fit: the prior only holds directions the da
 NOT_IDENTIFIED = 0.5  # posterior / prior sigma at or above this: the data did not halve the prior's width
 BOUND_TOL = 1e-3  # of the bound interval: "at a bound"
 LAG_SHARE = 0.2  # Newey-West window: a fifth of the record (see `posterior`)
+MISFIT = 1.2  # a channel's residual this many times the noise of the trial mean: the model misfits it
+MISFIT_SHARE = 0.5  # an element that takes more than this share of its information from misfit channels
 
 
 def autocorr_time(r: np.ndarray) -> float:
@@ -125,8 +130,10 @@ def combinations(cov: np.ndarray, prior_sd: np.ndarray, idx: np.ndarray, names: 
     return out
 
 
-def report(spec, x: np.ndarray, cov: np.ndarray, extra: dict | None = None) -> dict:
-    """Per element sigma and whether the data identify it, and the identified combinations."""
+def report(spec, x: np.ndarray, cov: np.ndarray, extra: dict | None = None, step: np.ndarray | None = None) -> dict:
+    """Per element sigma and whether the data identify it, and the identified combinations. `step`:
+    the Gauss-Newton step from x; an element it would still move by more than its sigma is flagged
+    (sigma is the spread about the optimum, not the distance of an unconverged estimate from it)."""
     free = spec.free
     names, units = [e.name for e in free], [e.unit for e in free]
     sd0 = spec.std()
@@ -141,11 +148,29 @@ def report(spec, x: np.ndarray, cov: np.ndarray, extra: dict | None = None) -> d
             why[e.name] = f"at its {'lower' if x[k] <= lo[k] + tol[k] else 'upper'} bound"
         elif sd[k] >= NOT_IDENTIFIED * sd0[k]:
             why[e.name] = f"posterior sigma {sd[k]:.3g} is {sd[k] / sd0[k]:.2f}x the prior's {sd0[k]:.3g}"
-    loose = np.array([k for k, n in enumerate(names) if n in why and free[k].smooth], int)
+        elif step is not None and abs(step[k]) > sd[k]:
+            why[e.name] = (f"not converged: the least-squares fit would still move it by {step[k]:+.3g}, "
+                           f"more than its sigma {sd[k]:.3g}")
+    loose = np.array([k for k, n in enumerate(names) if n in why and free[k].smooth
+                      and not why[n].startswith("not converged")], int)
     return {"sigma": dict(zip(names, sd.tolist())), "prior_sigma": dict(zip(names, sd0.tolist())),
             "not_identified": why, "combinations": combinations(cov, sd0, loose, names, x, units),
             "method": "Laplace posterior at the estimate; noise and effective sample count from the residual",
             **(extra or {})}
+
+
+def misfit(J: np.ndarray, resid: np.ndarray, observed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per channel, the residual's RMS over the noise of the trial mean (the trials' spread / sqrt N;
+    1 when the model fits to the noise), and per element the share of its information that comes
+    from channels above MISFIT. A misfit is systematic: it biases what it informs beyond any sigma."""
+    N, T, C = observed.shape
+    if N < 2:
+        return np.ones(C), np.zeros(J.shape[1])
+    spread = np.sqrt(((observed - observed.mean(axis=0)) ** 2).sum(axis=(0, 1)) / ((N - 1) * T))
+    ratio = np.sqrt((resid**2).mean(axis=0)) / np.maximum(spread / np.sqrt(N), 1e-300)
+    info = (J.reshape(T, C, -1) ** 2).sum(axis=0)  # (C, p)
+    share = info[ratio > MISFIT].sum(axis=0) / np.maximum(info.sum(axis=0), 1e-300)
+    return ratio, share
 
 
 def calibrated(replayer, observed: np.ndarray, x: np.ndarray, group: str = "tau") -> dict:
@@ -154,5 +179,15 @@ def calibrated(replayer, observed: np.ndarray, x: np.ndarray, group: str = "tau"
     sd0 = spec.std()
     J = jacobian(replayer, x, 0.5 * sd0, group)  # the step the least-squares fit uses
     sim = replayer.simulate(x[None])[group][0]
-    cov, step, extra = posterior(J, observed.mean(axis=0) - sim, sd0)
-    return report(spec, x, cov, {**extra, "gauss_newton_step": dict(zip(spec.free_names, step.tolist()))})
+    resid = observed.mean(axis=0) - sim
+    cov, step, extra = posterior(J, resid, sd0)
+    ratio, share = misfit(J, resid, observed)
+    out = report(spec, x, cov, {**extra, "gauss_newton_step": dict(zip(spec.free_names, step.tolist())),
+                                "misfit_per_channel": ratio.tolist()}, step)
+    for k, e in enumerate(spec.free):
+        if share[k] > MISFIT_SHARE and e.name not in out["not_identified"]:
+            bad = ", ".join(f"{c + 1}" for c in np.flatnonzero(ratio > MISFIT))
+            out["not_identified"][e.name] = (f"possibly biased: {share[k]:.0%} of what pins it down comes from "
+                                             f"channel(s) {bad} that the model does not fit to the noise "
+                                             f"(residual up to {ratio.max():.2f}x the noise of the trial mean)")
+    return out
