@@ -113,3 +113,20 @@ def test_base_parameters_when_one_link_is_not_excited():
         assert {"link1.m", "link1.mcx", "link1.mcy", "link1.mcz"} <= set(b["no_effect"])
         assert not in_combination(b, "link1.m")
     assert {"link7.mcx", "link7.mcy"} <= set(moving["identified_alone"])
+
+
+def test_a_sensor_gain_times_the_rest_is_found_by_relinearising():
+    """The torque is affine in a gain and in an offset and friction one at a time, not in their
+    products: the linear solve is repeated at its estimate until the model agrees with it."""
+    mode = comparison_mode(_measure([], duration=2.0))
+    truth = with_values(plain_spec("arm"), ["joint_friction.frictionloss=0.4", "sensor_bias.bias=0.2",
+                                            "sensor_gain.gain=1.05"])
+    y = mode.simulator(truth).simulate(np.zeros((1, 0)))["tau"]
+    spec = plain_spec("arm")
+    for name in ("joint_friction", "sensor_bias", "sensor_gain"):
+        spec = add_effect(spec, name)
+    fit = linear_fit(mode.simulator(spec), y, sigma=1e-3)
+    assert fit.linear.all() and fit.rmse_after < 1e-3 * fit.rmse_before, (fit.rmse_before, fit.rmse_after)
+    got = dict(zip(spec.free_names, fit.x))
+    assert got["sensor_gain.gain[joint2]"] == pytest.approx(1.05, abs=1e-3)
+    assert got["joint_friction.frictionloss[joint2]"] == pytest.approx(0.4, abs=1e-2)
