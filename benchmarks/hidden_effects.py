@@ -55,14 +55,15 @@ def main():
     for k, (name, hidden) in enumerate(SINGLE.items()):
         if args.only and name not in args.only:
             continue
-        d, rmse0, dt, _ = run_case(cmd, hidden, seed=10 + k)
+        d, _, dt, _ = run_case(cmd, hidden, seed=10 + k)
+        rmse0 = d["rmse"]  # of the group that gave the answer (torques, or e.g. joint positions for backlash)
         top = d["ranking"][0]
         ok = top["effect"] == name or name in top.get("ties", [])
         first += ok
-        rows.append({"hidden": name, "rmse": rmse0, "noise_floor": d["noise_floor"], "top": top["effect"],
+        rows.append({"hidden": name, "group": d.get("group"), "rmse": rmse0, "noise_floor": d["noise_floor"], "top": top["effect"],
                      "ties": top.get("ties", []), "found": ok, "rmse_after": top["rmse_after"],
                      "verdict": d["verdict"], "seconds": dt})
-        print(f"{name:16s} rmse {rmse0:.3f} ({rmse0 / d['noise_floor']:.1f}x floor)  top {top['effect']:16s} "
+        print(f"{name:16s} {d.get('group', '')} rmse {rmse0:.4g} ({rmse0 / d['noise_floor']:.1f}x floor)  top {top['effect']:16s} "
               f"{'OK ' if ok else 'MISS'} after {top['rmse_after']:.4f} ({top['rmse_after'] / d['noise_floor']:.2f}x)  "
               f"{d['verdict']:11s} compare+diagnose {dt:.1f} s")
     pairs = []
