@@ -18,7 +18,8 @@ An element is "not identified" when its posterior sigma is not well below its pr
 it sits at a bound, or when the fit has not converged for it (the Gauss-Newton step from the
 estimate exceeds its sigma: an early stop leaves the estimate away from the optimum), or when
 most of what pins it down comes from channels the model does not fit to the noise (`misfit`:
-a systematic misfit, e.g. of inverse dynamics on filtered motion, biases beyond any sigma). Among the not identified ones, the principal directions of the posterior
+a systematic misfit, e.g. of inverse dynamics on filtered motion, biases beyond any sigma).
+Among the not identified ones, the principal directions of the posterior
 (in prior-scaled coordinates) that the data do pin down are reported as identified combinations,
 e.g. a door's and its knob's mass through the inertia about the hinge.
 """
