@@ -13,6 +13,8 @@
    candidates that fit equally, one that lets them return ranks first.
 5. Verdict: `noise`, `explained` or `unexplained`; it quotes refitted numbers only. Unexplained
    residuals are described by fractions in [0, 1] (`gap.describe`).
+6. Every other measured group (joint positions, the door angle) against its own noise floor; one
+   the torques' refit leaves far above it is diagnosed on its own (see `diagnose`).
 """
 
 from __future__ import annotations
