@@ -150,3 +150,32 @@ def test_fleet_refuses_a_pattern_that_matches_nothing(tmp_path):
 
     with pytest.raises(FileNotFoundError, match=r"nothing\*\.parquet: no file matches"):
         fleet.expand([str(tmp_path / "nothing*.parquet")])
+
+
+def test_identify_each_from_the_cli_on_a_private_ray_cluster(fleet_files, tmp_path, ray_ex):
+    import json
+
+    from typer.testing import CliRunner
+
+    from realgap.cli import app
+
+    spec = tmp_path / "m.yaml"
+    spec.write_text("task: door\neffects:\n  hinge_friction: {frictionloss: {mean: 0.1, std: 0.05}}\n")
+    out = tmp_path / "phi"
+    r = CliRunner().invoke(app, ["identify", "--data", str(fleet_files / "*.parquet"), "--model", str(spec), "--each",
+                                 "--max-iter", "2", "--out", str(out), "--ray", "local", "--json"])
+    assert r.exit_code == 0, r.output
+    rep = json.loads(r.output)
+    assert len(rep["datasets"]) == 3 and {p.name for p in out.iterdir()} == {"a.yaml", "b.yaml", "c.yaml", "fleet.md"}
+    r = CliRunner().invoke(app, ["identify", "--data", str(tmp_path / "none*.parquet"), "--model", str(spec), "--each"])
+    assert r.exit_code == 2 and "no file matches" in r.output
+    assert not executor.current().distributed  # the command's cluster does not outlive it
+
+
+def test_several_files_read_together_renumber_their_trials(fleet_files):
+    from realgap.io import expand
+    from realgap.measurements import read_many, read_measurements
+
+    paths = expand(str(fleet_files / "*.parquet"))
+    m = read_many(paths)
+    assert m.n_trials == sum(read_measurements(p).n_trials for p in paths) == 6

@@ -166,10 +166,26 @@ def from_config(cfg: dict | None = None, address: str | None = None) -> LocalExe
 _CURRENT: contextvars.ContextVar = contextvars.ContextVar("realgap_executor", default=None)
 
 
+_DEFAULT: list = []  # the process-wide default set by `set_default` (a CLI's --ray)
+
+
+def set_default(executor) -> None:
+    """Make `executor` the default of this process until `clear_default()`."""
+    _DEFAULT[:] = [executor]
+
+
+def clear_default() -> None:
+    """Close the process default set by `set_default` and fall back to a local executor."""
+    while _DEFAULT:
+        _DEFAULT.pop().close()
+
+
 def current() -> LocalExecutor | RayExecutor:
-    """The executor chosen by the innermost `use(...)`; a local one by default."""
+    """The executor chosen by the innermost `use(...)`, else the process default, else a local one."""
     ex = _CURRENT.get()
-    return ex if ex is not None else LocalExecutor()
+    if ex is not None:
+        return ex
+    return _DEFAULT[0] if _DEFAULT else LocalExecutor()
 
 
 @contextlib.contextmanager

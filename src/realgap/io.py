@@ -1,8 +1,9 @@
-"""Atomic file writes: a failed or interrupted run never leaves a half-written output."""
+"""Atomic file writes (a failed or interrupted run never leaves a half-written output) and file patterns."""
 
 from __future__ import annotations
 
 import contextlib
+import glob
 import json
 import os
 import tempfile
@@ -53,3 +54,18 @@ def atomic_path(path: str | Path):
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+GLOB_CHARS = "*?["
+
+
+def expand(patterns) -> list[Path]:
+    """Files named by paths and glob patterns, in order, each once; a pattern matching nothing is an error."""
+    out: list[Path] = []
+    for pat in [patterns] if isinstance(patterns, (str, Path)) else patterns:
+        pat = str(pat)
+        hits = sorted(glob.glob(pat)) if any(c in pat for c in GLOB_CHARS) else [pat]
+        if not hits:
+            raise FileNotFoundError(f"{pat}: no file matches")
+        out += [Path(h) for h in hits if Path(h) not in out]
+    return out

@@ -50,12 +50,27 @@ def _params_section(ref: str) -> dict:
 
 
 def _load_data(path: Path, task: Optional[str] = None):
-    from realgap.measurements import MeasurementError, read_measurements
+    """One file, or every file a glob pattern matches read together as one set of trials."""
+    from realgap.io import expand
+    from realgap.measurements import MeasurementError, read_many
 
     try:
-        return read_measurements(path, task=task)
-    except MeasurementError as exc:
+        return read_many(expand(path), task=task)
+    except (MeasurementError, FileNotFoundError) as exc:
         _fail(str(exc))
+
+
+def _use_ray(ctx: typer.Context, address: Optional[str]) -> Optional[str]:
+    """--ray ADDRESS: every batch of this command runs on that Ray cluster (auto, HOST:PORT, local)."""
+    if address:
+        from realgap import exec as executor
+
+        try:
+            executor.set_default(executor.from_config(None, address))
+        except (RuntimeError, ConnectionError, ValueError) as exc:
+            _fail(f"--ray {address}: {exc}")
+        ctx.call_on_close(executor.clear_default)  # when the command ends, however it ends
+    return address
 
 
 def _log_revision(spec, data: Path, m, command: str, extra: dict | None = None, rmse: float | None = None) -> None:

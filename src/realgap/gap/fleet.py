@@ -10,30 +10,15 @@ seed), so a dataset's Φ* does not depend on the others or on the back end. Two 
 from __future__ import annotations
 
 import dataclasses
-import glob
 from pathlib import Path
 
 import numpy as np
 
 from realgap import exec as executor
 from realgap.gap.identify import IdentifyConfig, identify
+from realgap.io import expand
 from realgap.measurements import read_measurements
 from realgap.spec import ModelSpec
-
-GLOB_CHARS = "*?["
-
-
-def expand(patterns) -> list[Path]:
-    """Files named by paths and glob patterns, in order, each once; a pattern matching nothing is an error."""
-    out: list[Path] = []
-    for pat in [patterns] if isinstance(patterns, (str, Path)) else patterns:
-        pat = str(pat)
-        hits = sorted(glob.glob(pat)) if any(c in pat for c in GLOB_CHARS) else [pat]
-        if not hits:
-            raise FileNotFoundError(f"{pat}: no file matches")
-        out += [Path(h) for h in hits if Path(h) not in out]
-    return out
-
 
 def _identify_one(shared, path: str) -> dict:
     spec_dict, cfg = shared

@@ -163,3 +163,28 @@ def write_measurements(m: Measurements, path) -> None:
                 m.data.to_csv(f, index=False, lineterminator="\n")
                 f.flush()
                 os.fsync(f.fileno())
+
+
+def read_many(paths, task: str | None = None) -> Measurements:
+    """Several files of one robot and task as one set of trials (trials renumbered in file order):
+    e.g. different excitation trajectories logged on different days identify one model together."""
+    paths = [Path(p) for p in paths]
+    ms = [read_measurements(p, task=task) for p in paths]
+    if len(ms) == 1:
+        return ms[0]
+    for p, m in zip(paths[1:], ms[1:]):
+        for what in ("task", "robot"):
+            if getattr(m, what) != getattr(ms[0], what):
+                raise MeasurementError(p, f"{what} {getattr(m, what)!r} differs from {paths[0]}'s",
+                                       f"{getattr(ms[0], what)!r}: files read together must be of one {what}")
+    frames, offset = [], 0
+    for m in ms:
+        d = m.data.copy()
+        codes = {t: offset + i for i, t in enumerate(m.trials)}
+        d["trial"] = d["trial"].map(codes).astype(m.data["trial"].dtype)
+        offset += len(codes)
+        frames.append(d)
+    data = pd.concat(frames, ignore_index=True)
+    out = Measurements(data=data, task=ms[0].task, robot=ms[0].robot, source=" + ".join(str(p) for p in paths),
+                       info={"files": [str(p) for p in paths]}, units=dict(ms[0].units))
+    return validate(out, path=" + ".join(str(p) for p in paths))
