@@ -70,7 +70,7 @@ def test_history_stacks_the_last_steps_oldest_first():
 
 def test_impedance_keeps_contact_force_bounded_at_the_set_stiffness(peg_cfg):
     """The peg pressed onto the flat plate (away from the hole) 1 cm below the surface: once the
-    contact's impact (a few ms) has passed, the wrist force stays near K * 1 cm at each set stiffness
+    contact's impact has decayed, the wrist force stays near K * 1 cm at each set stiffness
     (compliant, not a hard collision), and the peg rests on the surface instead of pushing through."""
     obj = np.array([[0.46, 0.04, 0.30]])  # hole 4 cm away: the whole Ø 29 mm peg face is on the plate
     above = np.array([[0.46, 0.0, 0.31]])
@@ -86,8 +86,11 @@ def test_impedance_keeps_contact_force_bounded_at_the_set_stiffness(peg_cfg):
         # the plate carries K * 1 cm and the peg's own weight (the arm's gravity compensation
         # covers the arm and hand; the tare was taken with the impedance holding the peg)
         expected = k * 0.01 + scene.model.body("peg").mass[0] * 9.81
-        onset = int(np.argmax(fz > 0.2 * expected))
-        after = fz[onset + 5:]  # 10 ms after the impact
+        # the impact peak: the arm's momentum stopped by the contact's own spring-damper (MuJoCo's
+        # default 20 ms time constant); it has decayed 120 ms later
+        impact = int(np.argmax(fz))
+        assert fz[impact] < 120.0, fz[impact]
+        after = fz[impact + 60:]
         assert abs(fz[-40:].mean() - expected) < 0.1 * expected, (fz[-40:].mean(), expected)
         assert after.max() < 1.3 * expected, (after.max(), expected)
         assert abs(scene.tcp(sens)[0, -1, 2] - 0.30) < 0.001

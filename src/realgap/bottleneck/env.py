@@ -23,8 +23,8 @@ ENV_ID = "realgap/BottleneckPress-v0"
 
 
 def default_config() -> dict:
-    return {"task": "peg", "task_config": None, "motion": {"segment": 100, "ramp": 50, "press_hold": 1}, "episode_steps": 20,
-            "spread": True}
+    return {"task": "peg", "task_config": None, "motion": {"segment": 100, "ramp": 50, "press_hold": 1},
+            "episode_steps": 20, "spread": True}
 
 
 class BottleneckEnv(gym.Env):

@@ -85,9 +85,17 @@ def stage_explore(p, out_dir: Path) -> dict:
 
 
 # ---- bottleneck-train -----------------------------------------------------------------------
+def _latest_pose(obs: dict, steps: int) -> np.ndarray:
+    """The tool position of the newest observation in each history window: (B, K-steps+1, 3)."""
+    return obs["pose"][:, steps - 1:]
+
+
 def training_set(obs: dict, label: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
+    """Inputs (the last `steps` observations) and targets. The estimators learn the bottleneck
+    relative to the newest press point (b - p_t); adding the known p_t - s gives the thesis's
+    output b - s. The same function, but a stationary kernel need not learn the identity in p_t."""
     h = es.history(es.step_features(obs), steps)
-    y = np.repeat(label[:, None], h.shape[1], 1)
+    y = np.repeat(label[:, None], h.shape[1], 1) - _latest_pose(obs, steps)
     return h.reshape(-1, h.shape[-1]), y.reshape(-1, label.shape[-1])
 
 
@@ -135,10 +143,13 @@ def stage_ppo(p, models_dir: Path, reports: Path) -> dict:
 
 # ---- bottleneck-execute ---------------------------------------------------------------------
 def _estimates(est, obs: dict) -> tuple[np.ndarray, np.ndarray | None]:
+    """Per-step estimates of the bottleneck relative to the start (and the GP's std)."""
     h = es.history(es.step_features(obs), est.steps)
+    here = _latest_pose(obs, est.steps)
     if isinstance(est, es.GPEstimator):
-        return est.predict(h)
-    return est.predict(h), None
+        mu, sd = est.predict(h)
+        return mu + here, sd
+    return est.predict(h) + here, None
 
 
 def _run_methods(scene, motion, cfg, demo, gp, mlp, obj, x0, steps, rng, adaptive_min: int) -> dict:

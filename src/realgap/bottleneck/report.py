@@ -14,14 +14,6 @@ from realgap.io import atomic_path, atomic_write_json, atomic_write_text
 PIPELINE = "bottleneck"
 METHODS = ("HD", "HD+Rand", "PPO", "HD+MLP", "HD+GP")
 EXTRA = ("HD+GP (inverse variance)", "HD+GP (adaptive)")
-# Thesis Tab. 4.1 (simulation) and the real-robot test
-THESIS = {"peg": {"HD": (0.042, 1), "HD+Rand": (0.044, 9), "PPO": (0.056, 0), "HD+MLP": (0.0016, 74),
-                  "HD+GP": (0.0013, 82)},
-          "door": {"HD": (0.021, 73, 36.38), "HD+Rand": (0.019, 66, 31.64), "PPO": (0.61, 6, 18.85),
-                   "HD+MLP": (0.017, 84, 34.81), "HD+GP": (0.011, 88, 39.16)},
-          "reality": 80}
-
-
 def calibration(trace) -> dict:
     """Fraction of per-step GP predictions whose 1σ / 2σ interval (per axis) holds the true bottleneck."""
     z = np.abs(trace["gp_mean"] - trace["label"][:, None]) / trace["gp_std"]
@@ -49,20 +41,28 @@ def metrics(execute: dict, traces: dict, keys: dict) -> dict:
     return out
 
 
-def table(execute: dict, keys: dict) -> str:
-    peg, door = keys["peg"], keys["door"]
-    lines = ["| method | peg distance [m] | peg success | (thesis) | door angle [°] | door distance [m] | "
-             "door success | (thesis) |", "|---|---|---|---|---|---|---|---|"]
+def table(execute: dict, keys: dict, thesis: dict) -> str:
+    """Tab. 4.1 in Markdown: per task (metrics key) distance, success and, where measured, the
+    door angle, each beside the thesis's numbers (params.yaml bottleneck.evaluate.thesis)."""
+    head, rule = ["method"], ["---"]
+    for key in keys:
+        head += [f"{key} distance [m]", f"{key} success", f"{key} angle [°]", f"{key} thesis"]
+        rule += ["---"] * 4
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join(rule) + "|"]
     for name in METHODS + EXTRA:
-        p, d = execute[peg]["methods"][name], execute[door]["methods"][name]
-        tp, td = THESIS["peg"].get(name), THESIS["door"].get(name)
-        lines.append(
-            f"| {name} | {p['distance_mean']:.4f} ± {p['distance_std']:.4f} | {100 * p['success']:.0f} % | "
-            f"{f'{tp[0]} m, {tp[1]} %' if tp else '—'} | {d.get('angle_mean', float('nan')):.1f} ± "
-            f"{d.get('angle_std', float('nan')):.1f} | {d['distance_mean']:.4f} ± {d['distance_std']:.4f} | "
-            f"{100 * d['success']:.0f} % | {f'{td[2]}°, {td[0]} m, {td[1]} %' if td else '—'} |")
-    lines.append(f"| reality (HD+GP) | | {100 * execute[peg]['reality']['success']:.0f} % | 80 % | | | "
-                 f"{100 * execute[door]['reality']['success']:.0f} % | 80 % |")
+        row = [name]
+        for key, task in keys.items():
+            s, th = execute[task]["methods"][name], thesis.get(key, {}).get(name)
+            angle = f"{s['angle_mean']:.1f} ± {s['angle_std']:.1f}" if "angle_mean" in s else "—"
+            ref = ", ".join(f"{v}{u}" for v, u in zip(th, (" m", " %", "°"))) if th else "—"
+            row += [f"{s['distance_mean']:.4f} ± {s['distance_std']:.4f}", f"{100 * s['success']:.0f} %", angle, ref]
+        lines.append("| " + " | ".join(row) + " |")
+    row = ["reality (HD+GP)"]
+    for key, task in keys.items():
+        r = execute[task]["reality"]
+        row += [f"{r['distance_mean']:.4f} ± {r['distance_std']:.4f}", f"{100 * r['success']:.0f} %", "—",
+                f"{thesis.get('reality', '—')} %"]
+    lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -73,7 +73,7 @@ def _figures(traces: dict, keys: dict, fig_dir: Path) -> list[Path]:
     import matplotlib.pyplot as plt
 
     out = []
-    tr = traces[keys["peg"]]
+    tr = traces[next(iter(keys.values()))]  # Fig. 4.3 and 4.4 for the first task (the peg)
     fig, axes = plt.subplots(1, 3, figsize=(12, 4), sharex=True, sharey=True)
     k = 0  # one episode: the wiggles relative to the true bottleneck and each method's final point
     lab = tr["label"][k]
@@ -89,7 +89,7 @@ def _figures(traces: dict, keys: dict, fig_dir: Path) -> list[Path]:
         ax.set_title(title)
         ax.set_xlabel("x − bottleneck [mm]")
     axes[0].set_ylabel("y − bottleneck [mm]")
-    fig.suptitle("Fig. 4.3: peg-in-hole, x–y paths (green: the 2 mm clearance)")
+    fig.suptitle("Fig. 4.3: x–y paths of one episode of the first task (green: 2 mm)")
     out.append(_save(fig, fig_dir / "fig4_3_paths.png"))
     plt.close(fig)
 
@@ -108,7 +108,7 @@ def _figures(traces: dict, keys: dict, fig_dir: Path) -> list[Path]:
         ax.set_xlabel("exploration step")
     axes[0].set_ylabel("bottleneck − start [mm]")
     axes[0].legend(fontsize=7)
-    fig.suptitle("Fig. 4.4: HD+GP estimate against exploration steps (peg)")
+    fig.suptitle("Fig. 4.4: HD+GP estimate against exploration steps (first task, one episode)")
     out.append(_save(fig, fig_dir / "fig4_4_estimate.png"))
     plt.close(fig)
 
@@ -135,14 +135,14 @@ def _save(fig, path: Path) -> Path:
 
 
 def stage_evaluate(p, execute_dir: Path, reports: Path) -> dict:
-    keys = dict(p["evaluate"]["keys"])  # metrics key -> task: {"peg": "peg", "door": "door_knob"}
+    keys = dict(p["evaluate"]["keys"])  # metrics key -> task (metrics.json names the tasks peg and door)
     execute = json.loads((Path(execute_dir) / "execute.json").read_text())
     traces = {t: dict(np.load(Path(execute_dir) / f"{t}_trace.npz")) for t in keys.values()}
-    with tracking.stage_run(PIPELINE, "bottleneck-evaluate", p["evaluate"]) as run:
+    with tracking.stage_run(PIPELINE, "bottleneck-evaluate", {"keys": keys}) as run:
         m = metrics(execute, traces, keys)
         atomic_write_json(Path(reports) / "metrics.json", m)
-        atomic_write_text(Path(reports) / "table4_1.md", table(execute, keys))
-        tr = traces[keys["peg"]]
+        atomic_write_text(Path(reports) / "table4_1.md", table(execute, keys, p["evaluate"]["thesis"]))
+        tr = traces[next(iter(keys.values()))]
         rows = pd.DataFrame({"step": np.arange(tr["running_mean"].shape[1]),
                              "error_mm": np.linalg.norm(tr["running_mean"] - tr["label"][:, None], axis=-1).mean(0) * 1e3,
                              "std_mm": tr["running_std"][..., :2].max(-1).mean(0) * 1e3})
@@ -150,6 +150,5 @@ def stage_evaluate(p, execute_dir: Path, reports: Path) -> dict:
             rows.to_csv(tmp, index=False)
         for f in _figures(traces, keys, Path(reports) / "figures"):
             run.log_artifact(f)
-        run.log_metrics({"peg_hdgp_success": m["peg"]["HD+GP"]["success"],
-                         "door_hdgp_success": m["door"]["HD+GP"]["success"], **m["calibration"]})
+        run.log_metrics({**{f"{k}_hdgp_success": m[k]["HD+GP"]["success"] for k in keys}, **m["calibration"]})
     return m

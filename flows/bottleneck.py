@@ -1,0 +1,92 @@
+"""Prefect flow over the bottleneck stage functions (the same ones `dvc repro --glob 'bottleneck-*'` runs).
+
+demo, explore -> train, ppo -> execute -> evaluate.
+
+Run once, offline (Prefect starts a temporary local API, ~15 s; outputs under the project):
+    .venv/bin/python flows/bottleneck.py
+Serve on a schedule (needs `prefect server start` and PREFECT_API_URL):
+    .venv/bin/python flows/bottleneck.py --serve --cron "0 4 * * *"
+Each task hands its stage function the params view dvc.yaml declares for that stage.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import yaml
+from prefect import flow, task
+
+from realgap import params as params_view
+from realgap.bottleneck import pipeline, report
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _view(p: dict, stage: str):
+    return params_view.view(p, params_view.declared_params(stage, ROOT / "dvc.yaml"), stage)["bottleneck"]
+
+
+def _dir(root: str, *parts) -> Path:
+    d = Path(root).joinpath(*parts)
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+@task
+def demo(p, root):
+    out = _dir(root, "data", "bottleneck", "demo")
+    pipeline.stage_demo(_view(p, "bottleneck-demo"), out)
+    return str(out)
+
+
+@task
+def explore(p, root):
+    out = _dir(root, "data", "bottleneck", "explore")
+    pipeline.stage_explore(_view(p, "bottleneck-explore"), out)
+    return str(out)
+
+
+@task
+def train(p, root, explored):
+    out = _dir(root, "models", "bottleneck", "estimators")
+    pipeline.stage_train(_view(p, "bottleneck-train"), Path(explored), out, _dir(root, "reports", "bottleneck"))
+    return str(out)
+
+
+@task
+def ppo(p, root):
+    out = _dir(root, "models", "bottleneck", "ppo")
+    pipeline.stage_ppo(_view(p, "bottleneck-ppo"), out, _dir(root, "reports", "bottleneck"))
+    return str(out)
+
+
+@task
+def execute(p, root, demos, estimators, policies):
+    out = _dir(root, "data", "bottleneck", "execute")
+    pipeline.stage_execute(_view(p, "bottleneck-execute"), Path(demos), Path(estimators), Path(policies), out)
+    return str(out)
+
+
+@task
+def evaluate(p, root, executed):
+    return report.stage_evaluate(_view(p, "bottleneck-evaluate"), Path(executed), _dir(root, "reports", "bottleneck"))
+
+
+@flow(name="bottleneck")
+def bottleneck_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = str(ROOT)) -> dict:
+    """The bottleneck pipeline, writing under `out_root` (default: the project)."""
+    p = yaml.safe_load(Path(params_file).read_text())
+    ex = execute(p, out_root, demo(p, out_root), train(p, out_root, explore(p, out_root)), ppo(p, out_root))
+    return evaluate(p, out_root, ex)
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--serve", action="store_true", help="serve the flow on a cron schedule")
+    ap.add_argument("--cron", default="0 4 * * *", help="cron schedule for --serve")
+    args = ap.parse_args()
+    if args.serve:
+        bottleneck_flow.serve(name="bottleneck-nightly", cron=args.cron)
+    else:
+        bottleneck_flow()
