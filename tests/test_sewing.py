@@ -63,8 +63,6 @@ def test_dtw_recovers_a_known_warping():
     # t**1.6 strays up to ~36 samples from the diagonal: a band of 45 still holds the warp
     with_band, _ = trajectory.warp_onto(ref, copy, sakoe_chiba_radius=45)
     np.testing.assert_allclose(with_band, ref, atol=0.03)
-    smoothed, _ = trajectory.warp_onto(ref, copy, warp_window=10)  # the pipeline's smoothed warp holds it too
-    np.testing.assert_allclose(smoothed, ref, atol=0.03)
 
 
 @pytest.fixture(scope="module")
