@@ -51,6 +51,14 @@ class Lattice:
         """Actions at step t from candidate i that stay in the space and do not collide."""
         return self.feasible[t, i] & ~self.collide[t + 1]
 
+    def alive(self) -> np.ndarray:
+        """(N, 126): whether from candidate i at step t some sequence of allowed moves reaches μ̄_N
+        (backwards over the steps); a move onto a dead candidate can only end in refusals."""
+        ok = np.ones((self.n, self.pos.shape[1]), dtype=bool)
+        for t in range(self.n - 2, -1, -1):
+            ok[t] = (self.feasible[t] & ~self.collide[t + 1][None] & ok[t + 1][None]).any(axis=1)
+        return ok
+
 
 def candidates(mu: np.ndarray, sigma: np.ndarray) -> np.ndarray:
     pos = mu[:, None, :3] + GRID[None] * sigma[:, None, :3]

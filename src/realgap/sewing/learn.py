@@ -38,18 +38,20 @@ def train_trial(lattice_path: str, weights, dqn: dict, seed: int, env: dict | No
 
 def greedy(model, env: SewingEnv) -> dict:
     """The optimised trajectory: from μ̄₀ always the highest-Q action among those that stay in the
-    space and do not collide (the thesis takes the highest-Q action; masking the infeasible ones
-    keeps the roll-out from ending early; how often the unmasked choice was infeasible is reported)."""
+    space, do not collide and do not lead into a dead end (`Lattice.alive`) (the thesis takes the
+    highest-Q action; masking the infeasible ones keeps the roll-out from ending early; how often
+    the unmasked choice was infeasible is reported)."""
     import torch
 
     obs, _ = env.reset(seed=0)
     overridden, ret = 0, 0.0
     q_net = model.q_net
+    alive = env.lat.alive()
     done = False
     while not done:
         with torch.no_grad():
             q = q_net(torch.as_tensor(obs[None])).numpy()[0]
-        ok = env.lat.allowed(env.t, env.i)
+        ok = env.lat.allowed(env.t, env.i) & alive[env.t + 1]
         a = int(np.argmax(q))
         if not ok[a]:
             overridden += 1
@@ -58,5 +60,5 @@ def greedy(model, env: SewingEnv) -> dict:
         ret += r / env.config.reward_scale
         done = term or trunc
     idx = np.array(env.path)
-    return {"index": idx, "pos": env.lat.pos[np.arange(env.lat.n), idx], "length": info["cart_length"],
+    return {"index": idx, "pos": env.lat.pos[np.arange(len(idx)), idx], "length": info["cart_length"],
             "joint_length": info["joint_length"], "masked_steps": overridden, "success": info["success"], "return": ret}
