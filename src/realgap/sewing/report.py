@@ -50,7 +50,9 @@ def _executed_metrics(arm, lattice_path: Path, space_path: Path, index, rate: fl
     ever measured smoothed (raw tracking noise would dominate their jerk), and raw lattice
     waypoints jump between grid points σ̄/2 apart, so raw-against-smoothed compares unlike
     things. Reported beside the raw roll-out, with the share of its segments that stay in the free
-    voxels and whether any IK configuration collides."""
+    voxels, whether any IK configuration collides, and what the smoothing costs the stitch: how much
+    farther from the slot (the mandrel frame's origin) its closest point lies than the roll-out's,
+    and how far its ends moved [m]."""
     from realgap.sewing import trajectory as tr
     from realgap.sewing.space import VoxelSpace
 
@@ -61,8 +63,11 @@ def _executed_metrics(arm, lattice_path: Path, space_path: Path, index, rate: fl
     with np.load(space_path) as d:
         vs = VoxelSpace.from_npz(d)
     inside = vs.segments_free(x[:-1, :3], x[1:, :3])
+    raw = pose[:, :3]
     return {**ev.metrics(x[:, :3], q, rate), "segments_free": float(inside.mean()),
-            "collides": bool(any(arm.collides(c) for c in q))}
+            "collides": bool(any(arm.collides(c) for c in q)),
+            "slot_miss": float(np.linalg.norm(x[:, :3], axis=1).min() - np.linalg.norm(raw, axis=1).min()),
+            "end_miss": float(max(np.linalg.norm(x[0, :3] - raw[0]), np.linalg.norm(x[-1, :3] - raw[-1])))}
 
 
 def stage_evaluate(p, smoothed_dir: Path, align_dir: Path, space_dir: Path, models_dir: Path, reports: Path) -> dict:
@@ -111,6 +116,8 @@ def stage_evaluate(p, smoothed_dir: Path, align_dir: Path, space_dir: Path, mode
             "optimised_executed": {**{f"{k}_{st}": v for k in ("ctraj", "qtraj", "smoothness")
                                       for st, v in zip(("mean", "std"), ev.summary(trials, f"executed_{k}"))},
                                    "segments_free_mean": ev.summary(trials, "executed_segments_free")[0],
+                                   "slot_miss_max": float(max(t["executed_slot_miss"] for t in trials)),
+                                   "end_miss_max": float(max(t["executed_end_miss"] for t in trials)),
                                    "collisions": int(sum(t["executed_collides"] for t in trials))},
             "mean_trajectory": {"ctraj": mean_m["ctraj"], "qtraj": mean_m["qtraj"], "smoothness": mean_m["smoothness"]},
             "space_optimum": {"ctraj": ev.summary(trials, "space_optimum")[0],
