@@ -175,6 +175,11 @@ def test_arm_compare_json_has_the_door_shape(excitation, demo_a):
 
     a, b = compare(plain_spec("arm"), arm), compare(plain_spec("door"), door)
     assert a.pop("effects") == [] and b.pop("effects")  # lists of the specs' effects: the arm's plain spec has none
+    # every group a task's model predicts, against its floor: the door predicts q, dq and the door
+    # angle too, the arm (inverse dynamics of its measured motion) only tau
+    ga, gb = a.pop("groups"), b.pop("groups")
+    assert set(ga) == {"tau"} and {"tau", "q", "dq", "door_angle"} <= set(gb) and ga["tau"].keys() == gb["tau"].keys()
+    assert all(isinstance(g, str) for r in (a, b) for g in r.pop("groups_above_floor"))
     assert shape(a) == shape(b)
     assert a["mode"] == "inverse_dynamics" and b["mode"] == "replay"
 

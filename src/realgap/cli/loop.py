@@ -9,7 +9,8 @@ from typing import Optional
 
 import typer
 
-from realgap.cli.common import DEFAULT_MODEL, _emit, _fail, _log_revision, _params_section, _spec_and_data, app
+from realgap.cli.common import (DEFAULT_MODEL, _emit, _fail, _log_revision, _params_section, _spec_and_data, _use_ray,
+                                app)
 
 
 @app.command()
@@ -114,7 +115,7 @@ def measure(out: Path = typer.Option(..., help="measurements file to write (.par
 
 
 @app.command()
-def identify(data: Path = typer.Option(..., help="measurements file"),
+def identify(data: Path = typer.Option(..., help="measurements file, or a glob of files ('logs/*.parquet')"),
              model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
              out: Optional[Path] = typer.Option(None, help="write the identified spec here"),
              params: Optional[str] = typer.Option(None, "--params", help="settings from a params section FILE:KEY "
@@ -125,8 +126,13 @@ def identify(data: Path = typer.Option(..., help="measurements file"),
              seed: Optional[int] = typer.Option(None, help="overrides --params (default 0)"),
              threads: Optional[int] = typer.Option(None, min=1, help="simulation threads (default: all cores; "
                                                    "results do not depend on it)"),
+             each: bool = typer.Option(False, "--each", help="fleet mode: identify every file --data matches on "
+                                       "its own (a glob, e.g. 'logs/*.parquet'); --out is then a folder"),
+             ray: Optional[str] = typer.Option(None, "--ray", callback=_use_ray, help="run the batches on a Ray "
+                                               "cluster: auto, HOST:PORT, or local (results are identical)"),
              as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
-    """Identify the distribution Phi* of the spec's free parameters (DROID, CMA-ES)."""
+    """Identify the distribution Phi* of the spec's free parameters (DROID, CMA-ES). --data may be
+    a glob: its files identify one model together, or each its own with --each."""
     from realgap.gap.identify import IdentifyConfig
     from realgap.gap.identify import identify as run_identify
 
@@ -138,6 +144,10 @@ def identify(data: Path = typer.Option(..., help="measurements file"),
         _fail(str(exc))
     # threads only choose how the batch is spread over cores: they never change a result
     cfg = dataclasses.replace(cfg, nthread=threads)
+    if each:
+        from realgap.cli.fleet import identify_each
+
+        return identify_each(data, model, out, cfg, as_json)
     spec, m = _spec_and_data(model, data)
     if not spec.free:
         if out:
@@ -150,10 +160,29 @@ def identify(data: Path = typer.Option(..., help="measurements file"),
     if out:
         res.spec.save(out)
     s = res.summary()
+    from realgap.gap.compare import channel_changes, compare as run_compare
+
+    # every channel before and after: a fit of the total error may trade error between channels
+    s["per_channel_change"], s["worse_channels"] = channel_changes(run_compare(spec, m), run_compare(res.spec, m))
     _log_revision(res.spec, data, m, "identify", {"cost_init": s["cost_init"], "cost_final": s["cost_final"]})
     lines = [f"cost {s['cost_init']:.4f} -> {s['cost_final']:.4f} N·m ({s['cost_reduction']:.0%} lower) "
              f"in {s['generations']} generations, {s['wall_time_s']:.1f} s; {s['stop_reason']}"]
-    lines += [f"  {n:36s} {s['mu'][n]:11.4g} ± {s['sigma'][n]:.3g} {s['units'][n]}" for n in s["parameters"]]
+    u = s["uncertainty"]  # sigma: what the data pin down (gap.uncertainty); Phi*'s spread is CMA-ES's
+    lines += [f"  {n:36s} {s['mu'][n]:11.4g} ± {u['sigma'][n]:.3g} {s['units'][n]}"
+              + (f"  not identified: {u['not_identified'][n]}" if n in u["not_identified"] else "")
+              for n in s["parameters"]]
+    lines += [f"  identified combination: {c['text']}" for c in u["combinations"]]
+    lines.append("  (± is 1 sigma of the Laplace posterior, noise read off the residual; Phi*'s own spread is "
+                 "in --json 'sigma')")
+    lin = s.get("linear") or {}
+    if lin:  # what the log identifies of the linear part (base parameters), not pretending all of it
+        lines.append(f"  linear part: regressor rank {lin['rank']} of {lin['parameters']} parameters; "
+                     f"{len(lin['identified_alone'])} identified alone (posterior below half the prior), "
+                     f"{len(lin['only_in_combination'])} not, {len(lin['no_effect'])} never reach a torque "
+                     f"({', '.join(lin['no_effect'][:6])}{', ...' if len(lin['no_effect']) > 6 else ''})")
+        lines += [f"    base parameter: {c['text']}" for c in lin["combinations"][:5]]
+    lines += [f"WORSE: {w['channel']} {w['before']:.4f} -> {w['after']:.4f} ({w['rise']:+.0%}): {w['reason']}"
+              for w in s["worse_channels"]]
     if out:
         lines.append(f"wrote {out}")
     _emit(s, as_json, "\n".join(lines))
@@ -162,15 +191,19 @@ def identify(data: Path = typer.Option(..., help="measurements file"),
 @app.command()
 def compare(data: Path = typer.Option(..., help="measurements file"),
             model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
+            previous: Optional[str] = typer.Option(None, help="an earlier revision of the spec (FILE or FILE:key): "
+                                                   "per-channel error before and after, channels that got worse flagged"),
             as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
     """Current model vs measurements: torque RMSE per joint and overall (task door: replay of the
     command; task arm: inverse dynamics of the measured motion)."""
+    from realgap.cli.common import _load_spec
     from realgap.gap.compare import compare as run_compare
     from realgap.gap.noise import NoiseFloor
 
     spec, m = _spec_and_data(model, data)
-    r = run_compare(spec, m)
-    _log_revision(spec, data, m, "compare", rmse=r["rmse"])
+    r = run_compare(spec, m, previous=run_compare(_load_spec(previous), m) if previous else None)
+    per_channel = {f"rmse_{c}": v for c, v in r["rmse_per_channel"].items()}  # recorded for later per-channel views
+    _log_revision(spec, data, m, "compare", per_channel, rmse=r["rmse"])
     u, floor = r["unit"], r["noise_floor"]
     nf = r["noise"]
     floor_text = (f"{NoiseFloor(floor, nf['method'], nf['rel_error']).text(u)}; RMSE {r['rmse'] / floor:.2f}x it"
@@ -178,11 +211,25 @@ def compare(data: Path = typer.Option(..., help="measurements file"),
     text = f"RMSE {r['rmse']:.4f} {u} over {r['trials']} trials ({r['mode'].replace('_', ' ')}); {floor_text}\n" + "\n".join(
         f"  {k}: {v:.4f} {u} (NRMSE {r['nrmse_per_channel'][k]:.3f})" for k, v in r["rmse_per_channel"].items())
     text += "".join(f"\nnote: {n}" for n in r["notes"])
+    text += "\nevery measured group against its own noise floor:" + "".join(
+        f"\n  {g}: RMSE {v['rmse']:.4g} {v['unit']}, " + (f"{v['ratio']:.1f}x its noise floor {v['noise_floor']:.2g} {v['unit']}"
+                                                       if v["ratio"] else "noise floor unknown")
+        + (" <- above its floor" if g in r["groups_above_floor"] else "") for g, v in r["groups"].items())
     text += "\nworst segments:\n" + "\n".join(f"  {s['text']}" for s in r["worst_segments"])
     j = max(r["rmse_per_channel"], key=r["rmse_per_channel"].get)
     c = r["residual_correlation"][j]
     text += f"\nresidual of {j} correlates with: " + ", ".join(f"{k} {v:+.2f}" for k, v in c.items())
+    text += _channel_text(r, u)
     _emit(r, as_json, text)
+
+
+def _channel_text(r: dict, unit: str) -> str:
+    """Per-channel error before -> after a revision, and the channels that got worse with the likely reason."""
+    if "per_channel_change" not in r:
+        return ""
+    text = "\nper channel, previous revision -> this one:\n" + "\n".join(
+        f"  {c}: {v['before']:.4f} -> {v['after']:.4f} {unit} ({v['change']:+.0%})" for c, v in r["per_channel_change"].items())
+    return text + "".join(f"\nWORSE: {w['channel']} rose {w['rise']:.0%}: {w['reason']}" for w in r["worse_channels"])
 
 
 @app.command()
@@ -198,9 +245,13 @@ def diagnose(data: Path = typer.Option(..., help="measurements file"),
         d = run_diagnose(spec, m, top=top)
     except ValueError as exc:
         _fail(f"{data}: {exc}")
-    _log_revision(spec, data, m, "diagnose", rmse=d["rmse"])
+    # a revision's error is the fitted group's (torques), also when another group gave the answer
+    _log_revision(spec, data, m, "diagnose", rmse=d.get("fitted_group_diagnosis", d)["rmse"])
     u = d["unit"]
     lines = [f"verdict: {d['verdict']}: {d['explanation']}",
+             "measured groups against their own noise floor (spec as given -> after the torques' refit): " + "; ".join(
+                 f"{g} {v['ratio']:.1f}x -> {v['after_leader'] / v['noise_floor']:.1f}x" for g, v in d.get("groups", {}).items()
+                 if v.get("ratio")),
              f"RMSE {d['rmse']:.4f} {u}, noise floor {d['noise_floor']:.4f} {u} ({d['noise']['method'].replace('_', ' ')}, "
              f"±{d['noise']['rel_error']:.0%})",
              "ranking by refitted error (each candidate refitted with the spec's own parameters; "
@@ -222,7 +273,9 @@ def diagnose(data: Path = typer.Option(..., help="measurements file"),
 def report(data: Path = typer.Option(..., help="measurements file"),
            model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
            out: Path = typer.Option(Path("report.html"), help="HTML file to write"),
-           with_diagnosis: bool = typer.Option(True, "--diagnose/--no-diagnose", help="include the effect ranking")):
+           with_diagnosis: bool = typer.Option(True, "--diagnose/--no-diagnose", help="include the effect ranking"),
+           previous: Optional[str] = typer.Option(None, help="an earlier revision of the spec (FILE or FILE:key): "
+                                                  "per-channel error before and after, channels that got worse flagged")):
     """A static HTML page: overlays, residual heat-map, effect ranking, error per model revision."""
     from realgap import tracking
     from realgap.gap.compare import compare as run_compare
@@ -230,8 +283,10 @@ def report(data: Path = typer.Option(..., help="measurements file"),
     from realgap.gap.report import render
     from realgap.io import atomic_write_text
 
+    from realgap.cli.common import _load_spec
+
     spec, m = _spec_and_data(model, data)
-    cmp = run_compare(spec, m)
+    cmp = run_compare(spec, m, previous=run_compare(_load_spec(previous), m) if previous else None)
     diag, notes = None, []
     if with_diagnosis:
         try:

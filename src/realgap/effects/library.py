@@ -142,3 +142,26 @@ def encoder_backlash(name: str, physics: str, position: str, velocity: str, labe
     n = len(labels)
     return Effect(name, physics, (Param("play", "rad", (0.0,) * n, 0.0, 0.05, n, labels, spread=spread),),
                   transform=transform, notes=notes)
+
+
+# ---- inertial parameters of links -------------------------------------------------------------
+def link_inertia(name: str, physics: str, bodies: tuple[str, ...], pi_nominal, spread: dict[str, float],
+                 notes: str = "") -> Effect:
+    """Every inertial parameter of each body in `bodies` (mass, COM, inertia tensor) in log-Cholesky
+    coordinates (`realgap.effects.inertia`): every sample is a physically valid body. `pi_nominal`
+    is the (B, 10) standard parameters the scene ships; `spread` the prior std per coordinate."""
+    from realgap.effects import inertia as inr
+
+    theta = np.array([inr.theta_from_pi(np.asarray(p, float))[0] for p in pi_nominal])  # (B, 10)
+    units = {"alpha": "1", "d1": "1", "d2": "1", "d3": "1"}
+    bounds = {"alpha": (-6.0, 4.0), "d1": (-12.0, 1.0), "d2": (-12.0, 1.0), "d3": (-12.0, 1.0)}
+    n = len(bodies)
+
+    def apply(model, v):
+        th = np.stack([v[p] for p in inr.THETA], axis=1)
+        for body, pi in zip(bodies, inr.pi_from_theta(th)):
+            inr.set_body_pi(model, model.body(body).id, pi)
+
+    params = tuple(Param(p, units.get(p, "m"), tuple(theta[:, k]), *bounds.get(p, (-0.5, 0.5)), n, bodies,
+                         spread=spread[p]) for k, p in enumerate(inr.THETA))
+    return Effect(name, physics, params, apply=apply, notes=notes)

@@ -16,7 +16,9 @@ from tqdm.auto import tqdm
 
 from realgap.gap.cost import droid_cost, grasp_phase
 from realgap.gap.leastsq import map_fit, trusted_elements
+from realgap.gap.linear import linear_fit
 from realgap.gap.noise import noise_floor_of
+from realgap.gap.uncertainty import calibrated
 from realgap.spec import ModelSpec
 from realgap.sim.modes import comparison_mode
 
@@ -39,6 +41,10 @@ class IdentifyConfig:
     sigma0: float = 1.0  # initial CMA-ES step, in units of the per-parameter scale
     min_iter: int = 5  # generations before the noise-floor test may stop the search
     floor_factor: float = 1.1  # converged once the population's mean cost is within this of the noise floor
+    # where the model torque is linear in parameters (inverse dynamics: inertial parameters,
+    # friction, damping, armature, sensor offsets and gains) solve for them by least squares
+    # (gap.linear); CMA-ES then only runs when an element the torque is not affine in is left
+    linear: bool = True
     seed: int = 0
     nthread: int | None = None
 
@@ -83,6 +89,10 @@ class IdentifyResult:
     steps: int = 0  # simulated steps
     wall_time: float = 0.0
     stop_reason: str = ""
+    # what the data pin down (gap.uncertainty): sigma per element, not identified ones, combinations;
+    # Phi*'s own spread (cov) is where CMA-ES ended and is what droid trains on, unchanged
+    uncertainty: dict = field(default_factory=dict)
+    linear: dict = field(default_factory=dict)  # the linear least-squares step: elements, rank, base parameters
 
     @property
     def sigma(self) -> np.ndarray:
@@ -104,6 +114,8 @@ class IdentifyResult:
             "wall_time_s": self.wall_time,
             "steps_per_s": self.steps / self.wall_time if self.wall_time > 0 else 0.0,
             "stop_reason": self.stop_reason,
+            "uncertainty": self.uncertainty,
+            "linear": self.linear,
         }
 
 
@@ -153,8 +165,11 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
         # least-squares estimate and each parameter's scale shrinks to 3 Laplace sigmas where the
         # torques pin it down, so every direction moves the cost comparably.
         centre, scale, x_map = mu0.copy(), sd0.copy(), None
+        lin = linear_fit(obj.replayer, obj.tau_real, floor, obj.fit) if cfg.linear and np.isfinite(floor) else None
+        if lin is not None and lin.linear.all():  # nothing nonlinear: the solve is the identification
+            return _linear_result(spec, obj, lin, cost_init, rng, cfg, t0)
         if cfg.warm_start and np.isfinite(floor):
-            x_map, post, start = _least_squares(obj, floor, cfg)
+            x_map, post, start = (lin.x, lin.cov, 0.0) if lin is not None else _least_squares(obj, floor, cfg)
             centre, scale = x_map, np.minimum(sd0, 3.0 * np.sqrt(np.diag(post)))
         es = cma.CMAEvolutionStrategy(np.zeros(len(free)), cfg.sigma0, {
             "popsize": cfg.popsize, "CMA_mu": cfg.elite, "seed": cfg.seed + 1, "maxiter": cfg.max_iter,
@@ -205,12 +220,28 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
                 mu = x_map
                 reason += f"; mean: least-squares estimate from start {start:g} (lower cost than the CMA-ES mean)"
         final_spec = spec.with_distribution(mu, cov)
+        unc = calibrated(obj.replayer, obj.tau_real, mu, obj.fit)
         cost_final = float(obj(final_spec.sample(rng, cfg.popsize))[0].mean())
         wall = time.perf_counter() - t0
         return IdentifyResult(final_spec, [e.name for e in free], [e.unit for e in free], mu0, sd0, mu, cov,
-                              cost_init, cost_final, trace, obj.steps, wall, reason)
+                              cost_init, cost_final, trace, obj.steps, wall, reason, unc,
+                              lin.summary(spec.free_names) if lin is not None else {})
     finally:
         obj.close()
+
+
+def _linear_result(spec: ModelSpec, obj: DroidObjective, lin, cost_init: float, rng, cfg: IdentifyConfig,
+                   t0: float) -> IdentifyResult:
+    """Phi* = the linear least-squares posterior N(x, cov) when every free element is linear."""
+    final_spec = spec.with_distribution(lin.x, lin.cov)
+    unc = calibrated(obj.replayer, obj.tau_real, lin.x, obj.fit)
+    cost_final = float(obj(final_spec.sample(rng, cfg.popsize))[0].mean())
+    b = lin.base
+    reason = (f"linear least squares ({len(spec.free)} elements, regressor rank {b['rank']} of {b['parameters']}, "
+              f"{lin.wall_time:.2f} s); no CMA-ES: nothing nonlinear to search")
+    return IdentifyResult(final_spec, spec.free_names, [e.unit for e in spec.free], spec.mean(), spec.std(), lin.x,
+                          lin.cov, cost_init, cost_final, [], obj.steps, time.perf_counter() - t0, reason, unc,
+                          lin.summary(spec.free_names))
 
 
 def _least_squares(obj: DroidObjective, floor: float, cfg: IdentifyConfig) -> tuple[np.ndarray, np.ndarray, float]:

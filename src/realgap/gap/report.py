@@ -103,9 +103,16 @@ def render(spec, measurements, cmp: dict, diag: dict | None, revs: list[dict], t
              f"<p id='summary'>Model <code>{esc(spec.source)}</code> (effects: {esc(', '.join(spec.effects) or 'none')}) "
              f"against {cmp['trials']} trials: RMSE <b id='rmse'>{cmp['rmse']:.4f}</b> {u}.</p>",
              f"<h2>Error per channel</h2><table id='channels'><tr><th>channel</th><th>RMSE [{u}]</th><th>NRMSE</th></tr>"]
+    change = cmp.get("per_channel_change", {})  # with a previous revision: before -> after per channel
+    if change:
+        parts[-1] = parts[-1].replace("<th>NRMSE</th>", "<th>NRMSE</th><th>previous revision</th><th>change</th>")
     for k, v in cmp["rmse_per_channel"].items():
-        parts.append(f"<tr><td>{k}</td><td>{v:.4f}</td><td>{cmp['nrmse_per_channel'][k]:.3f}</td></tr>")
-    parts.append("</table><h2>Where the model fails</h2><ul id='segments'>")
+        prev = (f"<td>{change[k]['before']:.4f}</td><td>{change[k]['change']:+.0%}</td>" if k in change else "")
+        parts.append(f"<tr><td>{k}</td><td>{v:.4f}</td><td>{cmp['nrmse_per_channel'][k]:.3f}</td>{prev}</tr>")
+    parts.append("</table>")
+    parts += [f"<p class='worse'><b>{esc(w['channel'])} got worse</b> ({w['rise']:+.0%}): {esc(w['reason'])}</p>"
+              for w in cmp.get("worse_channels", [])]
+    parts.append("<h2>Where the model fails</h2><ul id='segments'>")
     parts += [f"<li>{esc(s['text'])}</li>" for s in cmp["worst_segments"]]
     parts.append("</ul>")
     parts += [f"<p class='note'>{esc(n)}</p>" for n in notes]

@@ -13,7 +13,8 @@ TASK = Task(
     joints=panda.JOINTS,
     groups=panda.joint_groups(q_cmd_required=False),
     # the arm scene ships without joint damping and armature
-    effects=tuple(panda.arm_effects(damping=(0.0,) * 7, armature=(0.0,) * 7, forward_only=False)),
+    effects=tuple(panda.arm_effects(damping=(0.0,) * 7, armature=(0.0,) * 7, forward_only=False,
+                                    inertia=True)),
     fit="tau",
     mode="inverse_dynamics",
     plain={},  # the arm with its published inertial parameters and nothing else

@@ -9,6 +9,22 @@ JOINTS = tuple(f"joint{i}" for i in range(1, 8))
 LINKS = tuple(f"link{i}" for i in range(1, 8))
 # Published link masses (Gaz et al. 2019), the nominal of `link_mass`.
 LINK_MASSES = (4.970684, 0.646926, 3.228604, 3.587895, 1.225946, 1.666555, 0.735522)
+# Their COMs [m] and inertia tensors about the COM (xx yy zz xy xz yz) [kg·m²], body frames, as
+# in the scenes: the nominal of `link_inertia`.
+LINK_INERTIALS = (
+    ((0.003875, 0.002081, -0.04762), (0.70337, 0.70661, 0.009117, -0.000139, 0.006772, 0.019169)),
+    ((-0.003141, -0.02872, 0.003495), (0.007962, 0.02811, 0.025995, -0.003925, 0.010254, 0.000704)),
+    ((0.027518, 0.039252, -0.066502), (0.037242, 0.036155, 0.01083, -0.004761, -0.011396, -0.012805)),
+    ((-0.05317, 0.104419, 0.027454), (0.025853, 0.019552, 0.028323, 0.007796, -0.001332, 0.008641)),
+    ((-0.011953, 0.041065, -0.038437), (0.035549, 0.029474, 0.008627, -0.002117, -0.004037, 0.000229)),
+    ((0.060149, -0.014117, -0.010517), (0.001964, 0.004354, 0.005433, 0.000109, -0.001158, 0.000341)),
+    ((0.010517, -0.004252, 0.061597), (0.012516, 0.010027, 0.004815, -0.000428, -0.001196, -0.000741)),
+)
+# Prior std of `link_inertia`'s log-Cholesky coordinates: about 20 % in mass (alpha), 2 cm in COM,
+# 20 % in each principal radius of gyration (d), 1 cm in the off-diagonal shape terms (s): the size
+# of a CAD model's error as set before any log was simulated (not tuned on one).
+INERTIA_SPREAD = {"alpha": 0.1, "com_x": 0.02, "com_y": 0.02, "com_z": 0.02, "d1": 0.2, "d2": 0.2, "d3": 0.2,
+                  "s12": 0.01, "s13": 0.01, "s23": 0.01}
 
 
 def channels(prefix: str) -> tuple[str, ...]:
@@ -26,8 +42,10 @@ def joint_groups(q_cmd_required: bool) -> tuple[SignalGroup, ...]:
     )
 
 
-def arm_effects(damping: tuple[float, ...], armature: tuple[float, ...], forward_only: bool) -> list:
-    """The arm's catalogue; `forward_only` adds the effects only a forward simulation shows."""
+def arm_effects(damping: tuple[float, ...], armature: tuple[float, ...], forward_only: bool,
+                inertia: bool = False) -> list:
+    """The arm's catalogue; `forward_only` adds the effects only a forward simulation shows, `inertia`
+    every link's full inertial parameters (`link_inertia`)."""
     out = [
         lib.dof_field("joint_damping", "viscous torque -d*dq at each robot joint", "dof_damping", "damping",
                       "N·m·s/rad", JOINTS, damping, 0.0, 500.0, spread=2.0),
@@ -43,6 +61,15 @@ def arm_effects(damping: tuple[float, ...], armature: tuple[float, ...], forward
                       0.05, 20.0, spread=0.2, labels=LINKS),
         lib.body_mass("payload", "extra point mass carried by the hand", ("payload",), (0.0,), 0.0, 10.0,
                       spread=0.2, floor=1e-6),
+    ]
+    if inertia:
+        from realgap.effects.inertia import pi_from_inertial
+
+        out.append(lib.link_inertia(
+            "link_inertia", "mass, centre of mass and inertia tensor of each arm link (log-Cholesky: always a valid body)",
+            LINKS, [pi_from_inertial(m, c, i) for m, (c, i) in zip(LINK_MASSES, LINK_INERTIALS)], INERTIA_SPREAD,
+            notes="inverse dynamics identifies it linearly; only base-parameter combinations are identifiable"))
+    out += [
         lib.sensor_offset("sensor_bias", "constant offset of each joint torque sensor", "tau", "N·m", JOINTS,
                           20.0, spread=0.2),
         lib.sensor_scale("sensor_gain", "scale error of each joint torque sensor", "tau", JOINTS, spread=0.02),
