@@ -252,6 +252,7 @@ def _views(params: dict):
     return v, vs
 
 
+@pytest.mark.slow
 def test_tiny_budget_end_to_end(tmp_path, monkeypatch):
     monkeypatch.setenv("REALGAP_MLFLOW", "0")
     params = yaml.safe_load((ROOT / "params.yaml").read_text())
