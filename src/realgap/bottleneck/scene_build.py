@@ -124,7 +124,7 @@ def door_scene() -> mujoco.MjSpec:
     # object origin = the knob bar's centre; the door panel behind it (+y), hinge at -x
     frame = s.worldbody.add_body(name="object", mocap=True, pos=[0.46, 0.0, 0.30])
     door = frame.add_body(name="leaf", pos=[-DOOR_R, KNOB_STANDOFF, 0])
-    door.add_joint(name="door_hinge", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, -1], range=[-0.05, 1.75], frictionloss=8.0,
+    door.add_joint(name="door_hinge", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, -1], range=[0.0, 1.75], frictionloss=8.0,
                    damping=[0.5, 0, 0])
     door.add_geom(name="door_panel", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.22, 0.01, 0.3],
                   pos=[0.22, 0.01, 0], mass=1.0, contype=1, conaffinity=2, rgba=[0.6, 0.45, 0.3, 1])

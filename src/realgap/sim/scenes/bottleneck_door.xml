@@ -73,7 +73,7 @@
     </body>
     <body name="object" pos="0.46 0 0.3" mocap="true">
       <body name="leaf" pos="-0.3 0.055 0">
-        <joint name="door_hinge" range="-0.05 1.75" damping="0.5" frictionloss="8" axis="0 0 -1"/>
+        <joint name="door_hinge" range="0 1.75" damping="0.5" frictionloss="8" axis="0 0 -1"/>
         <geom name="door_panel" size="0.22 0.01 0.3" pos="0.22 0.01 0" type="box" conaffinity="2" rgba="0.6 0.45 0.3 1" mass="1"/>
         <geom name="knob_bar" size="0.06 0.012 0.012" pos="0.3 -0.055 0" type="box" conaffinity="2" friction="0.2" rgba="0.75 0.75 0.78 1" mass="0.2"/>
         <geom size="0.008 0.0275 0.008" pos="0.36 -0.0275 0" type="box" conaffinity="2" rgba="0.75 0.75 0.78 1" mass="0.01"/>
