@@ -253,6 +253,7 @@ stages:
     deps:
       - stages/sewing_train.py
       - src/realgap/sewing/env.py
+      - src/realgap/sewing/reward.py
       - src/realgap/sewing/learn.py
       - src/realgap/sewing/pipeline.py
       - src/realgap/rl/algorithms.py
@@ -278,12 +279,15 @@ stages:
       - src/realgap/sewing/report.py
       - src/realgap/sewing/figures.py
       - src/realgap/sewing/kinematics.py
+      - src/realgap/sewing/trajectory.py
+      - src/realgap/sewing/space.py
       - data/sewing/smoothed
       - data/sewing/align
       - data/sewing/space
       - models/sewing
     params:
       - sewing.reward.weights
+      - sewing.smooth.window
     outs:
       - reports/sewing/figures/fig3_6_optimised_vs_best.png
       - reports/sewing/figures/fig3_7_lengths.png
@@ -302,6 +306,7 @@ stages:
       deps:
         - stages/sewing_sensitivity.py
         - src/realgap/sewing/env.py
+        - src/realgap/sewing/reward.py
         - src/realgap/sewing/learn.py
         - src/realgap/sewing/pipeline.py
         - src/realgap/sewing/report.py
@@ -313,7 +318,9 @@ stages:
         - sewing.reward.bias
         - sewing.reward.collision_penalty
         - sewing.reward.max_steps
+        - sewing.reward.length_ref
         - sewing.dqn
+        - sewing.sensitivity.learner
         - sewing.sensitivity.trials
         - sewing.sensitivity.episodes
         - sewing.sensitivity.settings.${key}
@@ -350,6 +357,231 @@ stages:
     metrics:
       - reports/sewing/sensitivity.json:
           cache: true
+  # ---- tactile (thesis ch. 6) ------------------------------------------------------------
+  tactile-probe:
+    cmd: python stages/tactile_probe.py
+    deps:
+      - stages/tactile_probe.py
+      - src/realgap/tactile/reality.py
+      - src/realgap/tactile/sensor.py
+      - src/realgap/tactile/files.py
+      - src/realgap/tactile/pipeline.py
+    params:
+      - tactile.reality
+      - tactile.probe
+    outs:
+      - data/tactile/probe
+  tactile-calibrate:
+    cmd: python stages/tactile_calibrate.py
+    deps:
+      - stages/tactile_calibrate.py
+      - src/realgap/tactile/calibration.py
+      - src/realgap/tactile/files.py
+      - src/realgap/tactile/pipeline.py
+      - data/tactile/probe/probes.csv
+    outs:
+      - data/tactile/calibration
+  tactile-indent:
+    cmd: python stages/tactile_indent.py
+    deps:
+      - stages/tactile_indent.py
+      - src/realgap/tactile/reality.py
+      - src/realgap/tactile/sensor.py
+      - src/realgap/tactile/indentation.py
+      - src/realgap/tactile/files.py
+      - src/realgap/tactile/pipeline.py
+      - src/realgap/tasks/taxel.py
+      - data/tactile/calibration
+    params:
+      - tactile.workers
+      - tactile.profile
+      - tactile.reality
+      - tactile.indent
+    outs:
+      - data/tactile/indent
+  tactile-identify:
+    cmd: python stages/tactile_identify.py
+    deps:
+      - stages/tactile_identify.py
+      - src/realgap/tactile/identify.py
+      - src/realgap/tactile/sensor.py
+      - src/realgap/tactile/indentation.py
+      - src/realgap/tactile/evaluate.py
+      - src/realgap/tactile/pipeline.py
+      - data/tactile/calibration
+      - data/tactile/indent
+    params:
+      - tactile.workers
+      - tactile.profile
+      - tactile.prior
+      - tactile.identify
+      - tactile.evaluate.baseline_samples
+    outs:
+      - models/tactile
+  tactile-encode:
+    cmd: python stages/tactile_encode.py
+    deps:
+      - stages/tactile_encode.py
+      - src/realgap/tactile/encoders.py
+      - src/realgap/tactile/figures.py
+      - src/realgap/tactile/evaluate.py
+      - src/realgap/tactile/sensor.py
+      - src/realgap/tactile/indentation.py
+      - src/realgap/tactile/pipeline.py
+      - data/tactile/calibration
+      - data/tactile/indent
+      - models/tactile/omega.npz
+    params:
+      - tactile.workers
+      - tactile.profile
+      - tactile.prior
+      - tactile.evaluate.baseline_samples
+      - tactile.encode
+    outs:
+      - models/tactile_encoders
+      - reports/tactile/fig6_4_latents.png
+    metrics:
+      - reports/tactile/latent.json:
+          cache: false
+  tactile-evaluate:
+    cmd: python stages/tactile_evaluate.py
+    deps:
+      - stages/tactile_evaluate.py
+      - src/realgap/tactile/evaluate.py
+      - src/realgap/tactile/figures.py
+      - src/realgap/tactile/sensor.py
+      - src/realgap/tactile/indentation.py
+      - src/realgap/tactile/pipeline.py
+      - data/tactile/probe
+      - data/tactile/calibration
+      - data/tactile/indent
+      - models/tactile/omega.npz
+      - reports/tactile/latent.json
+    params:
+      - tactile.workers
+      - tactile.profile
+      - tactile.prior
+      - tactile.evaluate
+    outs:
+      - reports/tactile/fig6_3_responses.png
+    metrics:
+      - reports/tactile/metrics.json:
+          cache: false
+
+  # ---- bottleneck (thesis ch. 4) ---------------------------------------------------------
+  bottleneck-demo:
+    cmd: python stages/bottleneck_demo.py
+    deps:
+      - stages/bottleneck_demo.py
+      - src/realgap/bottleneck/pipeline.py
+      - src/realgap/bottleneck/episodes.py
+      - src/realgap/bottleneck/sim.py
+      - src/realgap/bottleneck/data.py
+      - src/realgap/sim/scenes/bottleneck_peg.xml
+      - src/realgap/sim/scenes/bottleneck_door.xml
+    params:
+      - bottleneck.seed
+      - bottleneck.nthread
+      - bottleneck.motion
+      - bottleneck.demo_every
+      - bottleneck.tasks
+    outs:
+      - data/bottleneck/demo
+  bottleneck-explore:
+    cmd: python stages/bottleneck_explore.py
+    deps:
+      - stages/bottleneck_explore.py
+      - src/realgap/bottleneck/pipeline.py
+      - src/realgap/bottleneck/episodes.py
+      - src/realgap/bottleneck/sim.py
+      - src/realgap/bottleneck/data.py
+      - src/realgap/sim/scenes/bottleneck_peg.xml
+      - src/realgap/sim/scenes/bottleneck_door.xml
+    params:
+      - bottleneck.seed
+      - bottleneck.nthread
+      - bottleneck.motion
+      - bottleneck.tasks
+      - bottleneck.explore
+    outs:
+      - data/bottleneck/explore
+  bottleneck-train:
+    cmd: python stages/bottleneck_train.py
+    deps:
+      - stages/bottleneck_train.py
+      - src/realgap/bottleneck/pipeline.py
+      - src/realgap/bottleneck/estimators.py
+      - src/realgap/bottleneck/data.py
+      - data/bottleneck/explore
+    params:
+      - bottleneck.seed
+      - bottleneck.tasks
+      - bottleneck.train
+    outs:
+      - models/bottleneck/estimators
+    metrics:
+      - reports/bottleneck/train.json:
+          cache: false
+  bottleneck-ppo:
+    cmd: python stages/bottleneck_ppo.py
+    deps:
+      - stages/bottleneck_ppo.py
+      - src/realgap/bottleneck/pipeline.py
+      - src/realgap/bottleneck/env.py
+      - src/realgap/bottleneck/episodes.py
+      - src/realgap/bottleneck/sim.py
+      - src/realgap/sim/scenes/bottleneck_peg.xml
+      - src/realgap/sim/scenes/bottleneck_door.xml
+    params:
+      - bottleneck.seed
+      - bottleneck.motion
+      - bottleneck.tasks
+      - bottleneck.ppo
+    outs:
+      - models/bottleneck/ppo
+    metrics:
+      - reports/bottleneck/ppo.json:
+          cache: false
+  bottleneck-execute:
+    cmd: python stages/bottleneck_execute.py
+    deps:
+      - stages/bottleneck_execute.py
+      - src/realgap/bottleneck/pipeline.py
+      - src/realgap/bottleneck/episodes.py
+      - src/realgap/bottleneck/estimators.py
+      - src/realgap/bottleneck/env.py
+      - src/realgap/bottleneck/sim.py
+      - src/realgap/sim/scenes/bottleneck_peg.xml
+      - src/realgap/sim/scenes/bottleneck_door.xml
+      - data/bottleneck/demo
+      - models/bottleneck/estimators
+      - models/bottleneck/ppo
+    params:
+      - bottleneck.seed
+      - bottleneck.nthread
+      - bottleneck.motion
+      - bottleneck.tasks
+      - bottleneck.ppo.episode_steps
+      - bottleneck.execute
+    outs:
+      - data/bottleneck/execute
+  bottleneck-evaluate:
+    cmd: python stages/bottleneck_evaluate.py
+    deps:
+      - stages/bottleneck_evaluate.py
+      - src/realgap/bottleneck/report.py
+      - data/bottleneck/execute
+    params:
+      - bottleneck.evaluate
+    outs:
+      - reports/bottleneck/figures
+      - reports/bottleneck/table4_1.md:
+          cache: false
+      - reports/bottleneck/estimate_vs_steps.csv:
+          cache: false
+    metrics:
+      - reports/bottleneck/metrics.json:
+          cache: false
 
 plots:
   - reports/droid/torque_before_after.csv:
@@ -381,3 +613,12 @@ plots:
   - reports/sewing/figures/fig3_6_optimised_vs_best.png
   - reports/sewing/figures/fig3_7_lengths.png
   - reports/sewing/figures/tab3_2_pareto.png
+  - reports/tactile/fig6_3_responses.png
+  - reports/tactile/fig6_4_latents.png
+  - reports/bottleneck/estimate_vs_steps.csv:
+      x: step
+      y: [error_mm, std_mm]
+      title: "Fig. 4.4: HD+GP aggregate error and its std against exploration steps (peg, mean over episodes)"
+  - reports/bottleneck/figures/fig4_3_paths.png
+  - reports/bottleneck/figures/fig4_4_estimate.png
+  - reports/bottleneck/figures/calibration.png

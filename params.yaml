@@ -96,6 +96,7 @@ sewing:
     per_trial: 5          # demonstrations per trial, drawn from the 10 training ones
     sakoe_chiba_radius: null   # an integer: DTW within that band
     dba_iter: 30
+    warp_window: 10       # moving average of each DTW warp: the demonstrations' own window (smooth.window)
   space:
     voxel: 0.002          # [m]
     sigma_floor: 0.002    # [m]: the tube is at least one voxel wide where the demonstrations agree
@@ -103,6 +104,7 @@ sewing:
     ik_tol: 1.0e-4
   reward:                 # Eq. 3.1
     weights: [1, 10, 1]   # w1 (joint change), w2 (length), w3 (turning angle): the thesis's choice
+    length_ref: tube      # ℓ of the length term: μ̄'s mean step ("step": per step, the literal reading; see README)
     bias: 10
     collision_penalty: 20
     max_steps: 284        # Tab. 3.1
@@ -113,15 +115,19 @@ sewing:
     batch_size: 32
     buffer_size: 50000
     learning_starts: 500
-    n_envs: 8              # 8 episodes side by side, one gradient step per 8 transitions (speed; same greedy length on the development tube)
+    n_envs: 8              # 8 episodes side by side (batched forward passes); updates per transition: gradient_steps
     train_freq: 1
-    gradient_steps: 1
+    gradient_steps: -1     # one mini-batch per transition (Tab. 3.1: an update at every step), whatever n_envs
     tau: 1.0
     target_update_interval: 500
+    exploration_initial_eps: 0.75   # Tab. 3.1: ε = 0.75·(N − e)/N, linear to 0 over the whole budget
+    exploration_final_eps: 0.0
+    exploration_fraction: 1.0
     net_arch: [400, 200]
   sensitivity:            # Tab. 3.2
-    trials: 2              # full profile: 10
-    episodes: 100          # full profile: 200 (Tab. 3.1)
+    learner: exact         # "exact": each setting's best-return path (no learning); full profile: dqn
+    trials: 1              # full profile: 10 (the thesis's)
+    episodes: 200          # DQN only (Tab. 3.1)
     settings:
       w1_10: [10, 1, 1]
       w1_4: [4, 1, 1]
@@ -139,3 +145,118 @@ sewing:
       w3_2: [1, 1, 2]
       w3_0p5: [1, 1, 0.5]
       w3_0: [1, 1, 0]
+
+# ---- tactile (thesis ch. 6) -----------------------------------------------------------------
+tactile:
+  workers: 2                   # threads of each batched rollout (the results do not depend on it)
+  profile:                     # one indentation: 20 ms above the pad, in at grasp speed, hold, out
+    duration: 0.2              # s
+    start: 0.02                # s
+    lift: 3.0e-4               # m above the surface at the start
+    speed: 0.02                # m/s (grasp-like)
+    hold: 0.04                 # s
+    rate: 200                  # Hz, the skin's acquisition rate
+  reality:                     # the hidden skin of the stand-in
+    seed: 3
+    mean: {mass: 1.5e-3, stiffness: 200.0, damping: 0.35, gap: 2.2e-4, tc: 2.2e-3}   # sheet mean (not mu_init)
+    spread: {mass: 0.15, stiffness: 0.2, damping: 0.2, gap: 0.25, tc: 0.15}         # per-taxel log-normal std
+    readout: {gain: 1000.0, gain_spread: 0.2, baseline: 50.0, saturation: 0.15, noise: 0.5}  # counts/N, log std, counts, N, counts
+    misalignment: {shift: [4.0e-4, -3.0e-4], rotation: 0.03, stretch: 0.02}           # m, rad, relative
+  probe:                       # kinematic calibration touches (thesis: rows 1, 5, 9, 12)
+    rows: [1, 5, 9, 12]
+    repeats: 5
+    noise: 5.0e-5              # m per axis, the arm as a measuring tool
+    seed: 1
+  indent:
+    depth: 1.0e-3              # m, thesis: 1 mm +- 0.1 mm
+    depth_tol: 1.0e-4
+    per_taxel: 3               # small-sphere indentations of every taxel (identification set)
+    encoder: {indenters: [small_sphere, large_sphere, flat_head, cross], per_indenter: 12}  # paired, trains the real encoder
+    heldout: {indenters: [large_sphere, flat_head, cross], per_indenter: 12}                 # evaluation only
+    seed: 2
+  prior:                       # Omega_init: log-normal around mu_init (hand-set, like the thesis's)
+    mean: {mass: 2.0e-3, stiffness: 150.0, damping: 0.5, gap: 3.0e-4, tc: 3.0e-3, saturation: 0.5}
+    log_std: {mass: 0.5, stiffness: 0.5, damping: 0.5, gap: 0.5, tc: 0.5, saturation: 1.0}
+    lower: {mass: 2.0e-4, stiffness: 10.0, damping: 0.02, gap: 3.0e-5, tc: 5.25e-4, saturation: 0.01}  # tc: MuJoCo's 2 timesteps
+    upper: {mass: 2.0e-2, stiffness: 2000.0, damping: 5.0, gap: 1.5e-3, tc: 0.02, saturation: 20.0}
+  identify:                    # per-taxel CMA-ES, all taxels x population in one rollout per generation
+    popsize: 10
+    elite: 5
+    generations: 15
+    sigma0: 1.0
+    w1: 1.0
+    w2: 1.0
+    seed: 0
+    refine: 5                  # Levenberg-Marquardt steps from the CMA-ES mean; Omega*'s covariance: Laplace there
+  evaluate:
+    baseline_samples: 3        # samples before contact that give each trial's baseline
+    active: 0.05               # NRMSE counts a trial's channels whose normalised peak exceeds this
+  encode:                      # sim autoencoder 72 -> 16 -> 72 and the real encoder (thesis 6.2.3)
+    latent: 16
+    hidden: [128, 64]
+    batch: 128
+    epochs: 40
+    lr: 1.0e-3
+    sheets: 4                  # sheets drawn from Omega* that generate the autoencoder's frames
+    threshold: 0.05            # a frame is used when some taxel exceeds this share of its scale
+    seed: 0
+
+bottleneck:               # thesis ch. 4 (realgap.bottleneck); lengths in metres
+  seed: 0
+  nthread: 2              # threads of each batched mujoco rollout (independent simulations)
+  demo_every: 5           # the demonstration is stored every 5 physics steps (100 Hz)
+  motion:                 # physics steps (2 ms) per waypoint segment, and of its linear ramp
+    segment: 100
+    ramp: 50
+    press_hold: 1         # each press held one more segment: the observation is the settled contact
+  tasks:
+    peg:
+      object: [0.46, 0.0, 0.30]   # hole centre at the plate's surface, nominal (demo, training)
+      bottleneck: [0.0, 0.0, 0.0]  # peg tip on the hole centre, at the surface
+      spread: 0.05        # test holes moved within +-5 cm
+      vision_error: 0.01  # thesis: the vision start is within 1 cm
+      wiggle: 0.01        # thesis: exploration within +-1 cm of the start
+      lift: 0.015
+      press: 0.015
+      clearance: 0.002    # radial: Ø 33 mm hole, Ø 29 mm peg
+      demo: {waypoints: [[0.0, 0.0, 0.03, 0.0]], hold: 4}   # 3 cm down along the tool axis
+      success: {sensor: tcp_in_object, index: 2, sign: -1, threshold: 0.015}   # 15 mm deep
+      reality: {friction_scale: 1.4, geom_size: {peg: 0.0005}, ft_bias: [0.8, -0.5, 1.5, 0.03, -0.02, 0.01],
+                ft_gain: 1.03, ft_noise: [0.3, 0.01]}
+    door_knob:
+      object: [0.46, 0.0, 0.30]   # the knob bar's centre
+      bottleneck: [0.0, 0.0, 0.0]
+      spread: 0.05
+      vision_error: 0.01
+      wiggle: 0.01
+      lift: 0.03          # clears the bar (12 mm above its centre) from any start
+      press: 0.015
+      clearance: 0.003    # 30 mm fork on a 24 mm bar
+      demo: {waypoints: [[0.0, 0.0, 0.025, 0.0]], arc: {centre: [-0.30, 0.055], angle: 0.873, n: 12, sign: -1},
+             hold: 4}     # 25 mm down, then 50 deg along the door's arc about its hinge
+      success: {sensor: door_angle, index: 0, sign: 1, threshold: 0.5236}   # open past 30 deg
+      angle_sensor: door_angle
+      reality: {friction_scale: 1.4, geom_size: {knob_bar: 0.001}, ft_bias: [0.8, -0.5, 1.5, 0.03, -0.02, 0.01],
+                ft_gain: 1.03, ft_noise: [0.3, 0.01]}
+  explore:
+    steps: 1200           # thesis: 1200 steps of self-supervised exploration
+    per_episode: 100
+  train:
+    gp: {history: 2, iters: 60, lr: 0.1, subset: 500}
+    mlp: {history: 3, hidden: 64, epochs: 2000, lr: 3.0e-3, weight_decay: 1.0e-4}
+  ppo:
+    episode_steps: 20
+    hyper: {total_timesteps: 1200, n_envs: 1, n_steps: 120, batch_size: 60, n_epochs: 10, learning_rate: 1.0e-3}
+  execute:
+    trials: 10
+    repetitions: 10
+    steps: 100            # thesis: 100 exploration steps
+    adaptive_min_steps: 10
+    reality: {tests: 10, steps: 50}
+  evaluate:
+    keys: {peg: peg, door: door_knob}   # metrics.json key -> task
+    thesis:               # Tab. 4.1 (simulation): distance [m], success [%], door angle [deg]; real robot [%]
+      peg: {HD: [0.042, 1], HD+Rand: [0.044, 9], PPO: [0.056, 0], HD+MLP: [0.0016, 74], HD+GP: [0.0013, 82]}
+      door: {HD: [0.021, 73, 36.38], HD+Rand: [0.019, 66, 31.64], PPO: [0.61, 6, 18.85], HD+MLP: [0.017, 84, 34.81],
+             HD+GP: [0.011, 88, 39.16]}
+      reality: 80

@@ -12,7 +12,6 @@ Each task hands its stage function the params view dvc.yaml declares for that st
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import yaml
@@ -109,12 +108,9 @@ def sewing_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = st
 
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--serve", action="store_true", help="serve the flow on a cron schedule")
-    ap.add_argument("--cron", default="0 3 * * *", help="cron schedule for --serve")
+    import _runner
+
+    ap = _runner.parser(__doc__, "0 3 * * *")
     ap.add_argument("--no-sensitivity", action="store_true", help="skip Tab. 3.2")
     args = ap.parse_args()
-    if args.serve:
-        sewing_flow.serve(name="sewing-nightly", cron=args.cron)
-    else:
-        sewing_flow(with_sensitivity=not args.no_sensitivity)
+    _runner.main(sewing_flow, "sewing-nightly", args, with_sensitivity=not args.no_sensitivity)

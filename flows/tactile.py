@@ -11,7 +11,6 @@ Each task hands its stage function the params view dvc.yaml declares for that st
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import yaml
@@ -87,11 +86,6 @@ def tactile_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = s
 
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--serve", action="store_true", help="serve the flow on a cron schedule")
-    ap.add_argument("--cron", default="0 4 * * *", help="cron schedule for --serve")
-    args = ap.parse_args()
-    if args.serve:
-        tactile_flow.serve(name="tactile-nightly", cron=args.cron)
-    else:
-        tactile_flow()
+    import _runner
+
+    _runner.main(tactile_flow, "tactile-nightly", _runner.parser(__doc__, "0 4 * * *").parse_args())

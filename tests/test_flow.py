@@ -62,3 +62,16 @@ def test_droid_flow_on_a_ray_task_runner(tmp_path, droid_params, monkeypatch):
     ident = json.loads((tmp_path / "reports/droid/identify.json").read_text())
     assert ident["cost_final"] < ident["cost_init"]
     assert "ray" not in sys.modules or not __import__("ray").is_initialized()  # the runner shut its cluster down
+
+
+def test_every_flow_script_starts_as_a_script():
+    """Run as scripts (the flows folder on sys.path, as users run them): each answers --help. A
+    module there named like a library another one imports (e.g. pandas' `bottleneck`) breaks all."""
+    import subprocess
+    import sys
+
+    flows = sorted(p for p in (project_root() / "flows").glob("*.py") if not p.name.startswith("_"))
+    assert {p.stem for p in flows} >= {"droid", "sewing", "tactile", "bottleneck_flow"}
+    for p in flows:
+        r = subprocess.run([sys.executable, str(p), "--help"], capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0 and "--runner" in r.stdout, p.name + r.stderr[-2000:]

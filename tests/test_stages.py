@@ -75,7 +75,9 @@ def test_every_stage_script_builds_the_view_of_its_own_stage():
         cmd = st["cmd"] if "cmd" in st else st["do"]["cmd"]  # foreach/matrix stages: their template
         script = ROOT / next(w for w in cmd.split() if w.endswith(".py"))
         text = script.read_text()
-        if "cmd" in st:
+        if "cmd" in st and not st.get("params"):  # declares none, so it may read none
+            assert "params(" not in text, f"{script}: reads params but {name} declares none in dvc.yaml"
+        elif "cmd" in st:
             assert f'params("{name}")' in text, f"{script}: expected params({name!r})"
         else:  # a foreach stage's script names its instances `name@key` and reads the template's params
             assert f'params("{name}' in text or f'"{name}@' in text, f"{script}: expected the view of {name}@<key>"

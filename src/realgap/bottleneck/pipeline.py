@@ -1,6 +1,6 @@
 """Stage functions of the bottleneck pipeline: pure functions of the `bottleneck` params section and paths.
 
-DVC stages (stages/bottleneck_*.py) and the Prefect flow (flows/bottleneck.py) both call these,
+DVC stages (stages/bottleneck_*.py) and the Prefect flow (flows/bottleneck_flow.py) both call these,
 each with the params view its dvc.yaml entry declares.
 """
 

@@ -92,6 +92,38 @@ class OffPolicyConfig:
 
 
 @dataclass(frozen=True)
+class DQNConfig(OffPolicyConfig):
+    """DQN: the off-policy settings plus its ε-greedy schedule (linear from the initial to the final
+    ε over `exploration_fraction` of the budget), its target-network interval [steps] and n-step
+    returns; the defaults are stable-baselines3's, so a config without them trains as before."""
+
+    exploration_initial_eps: float = 1.0
+    exploration_final_eps: float = 0.05
+    exploration_fraction: float = 0.1
+    target_update_interval: int = 10_000
+    n_steps: int = 1  # n-step TD targets (1: the one-step target)
+
+    @classmethod
+    def from_dict(cls, d: dict | None) -> "DQNConfig":
+        return _from_dict(cls, d, "dqn")
+
+    def __post_init__(self):
+        super().__post_init__()
+        if not (0 <= self.exploration_final_eps <= self.exploration_initial_eps <= 1
+                and 0 < self.exploration_fraction <= 1 and self.target_update_interval >= 1 and self.n_steps >= 1):
+            raise ValueError("dqn config: need 0 <= exploration_final_eps <= exploration_initial_eps <= 1, "
+                             f"0 < exploration_fraction <= 1, target_update_interval >= 1 and n_steps >= 1, got "
+                             f"{self.exploration_final_eps}, {self.exploration_initial_eps}, "
+                             f"{self.exploration_fraction}, {self.target_update_interval}, {self.n_steps}")
+
+    def kwargs(self, torch) -> dict:
+        return {**super().kwargs(torch), "exploration_initial_eps": self.exploration_initial_eps,
+                "exploration_final_eps": self.exploration_final_eps,
+                "exploration_fraction": self.exploration_fraction,
+                "target_update_interval": self.target_update_interval, "n_steps": self.n_steps}
+
+
+@dataclass(frozen=True)
 class Algorithm:
     sb3_class: str  # the class in stable_baselines3
     config: type
@@ -105,7 +137,7 @@ class Algorithm:
 
 ALGORITHMS: dict[str, Algorithm] = {
     "ppo": Algorithm("PPO", PPOConfig, "any"),
-    "dqn": Algorithm("DQN", OffPolicyConfig, "discrete"),
+    "dqn": Algorithm("DQN", DQNConfig, "discrete"),
     "td3": Algorithm("TD3", OffPolicyConfig, "box"),
     "sac": Algorithm("SAC", OffPolicyConfig, "box"),
 }

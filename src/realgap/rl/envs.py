@@ -10,6 +10,7 @@ task-specific numbers evaluation reports); a vector class takes (spec, config, n
 from __future__ import annotations
 
 import functools
+import importlib
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -18,6 +19,7 @@ import gymnasium as gym
 from realgap.rl import door
 from realgap.rl.randomisation import DomainRandomization
 from realgap.spec import ModelSpec, plain_spec
+from realgap.tasks import sewing as sewing_task
 
 
 @dataclass(frozen=True)
@@ -38,11 +40,40 @@ def register(entry: EnvEntry) -> None:
         gym.register(id=entry.id, entry_point=functools.partial(make, entry.id))
 
 
+@dataclass(frozen=True)
+class LazyEnvEntry:
+    """An entry whose environment lives in a method package, which rl sits below and may not
+    import: `module` is imported on first use and registers the real EnvEntry under the same id."""
+
+    id: str
+    task: str
+    module: str
+
+    def resolve(self) -> EnvEntry:
+        importlib.import_module(self.module)
+        real = REGISTRY[self.id]
+        if not isinstance(real, EnvEntry):
+            raise KeyError(f"environment {self.id!r}: importing {self.module} did not register it")
+        return real
+
+    def __getattr__(self, name):
+        if name in ("default_config", "env_cls", "vector_cls"):
+            return getattr(self.resolve(), name)
+        raise AttributeError(name)
+
+
+def register_lazy(entry: LazyEnvEntry) -> None:
+    REGISTRY.setdefault(entry.id, entry)
+    if entry.id not in gym.registry:
+        gym.register(id=entry.id, entry_point=functools.partial(make, entry.id))
+
+
 def entry(env_id: str) -> EnvEntry:
     try:
-        return REGISTRY[env_id]
+        e = REGISTRY[env_id]
     except KeyError:
         raise KeyError(f"unknown environment {env_id!r}; registered: {', '.join(sorted(REGISTRY))}") from None
+    return e.resolve() if isinstance(e, LazyEnvEntry) else e
 
 
 def make(env_id: str, spec: ModelSpec | None = None, config: Any = None, randomize: bool = True) -> gym.Env:
@@ -80,3 +111,5 @@ def _door_vector(*args, **kwargs):
 
 DOOR_ID = "realgap/DoorOpen-v0"
 register(EnvEntry(DOOR_ID, door.TASK, door.default_config, door.DoorOpenEnv, _door_vector))
+SEWING_ID = "realgap/Sewing-v0"
+register_lazy(LazyEnvEntry(SEWING_ID, sewing_task.TASK.name, "realgap.sewing.env"))

@@ -3,15 +3,14 @@
 demo, explore -> train, ppo -> execute -> evaluate.
 
 Run once, offline (Prefect starts a temporary local API, ~15 s; outputs under the project):
-    .venv/bin/python flows/bottleneck.py
+    .venv/bin/python flows/bottleneck_flow.py
 Serve on a schedule (needs `prefect server start` and PREFECT_API_URL):
-    .venv/bin/python flows/bottleneck.py --serve --cron "0 4 * * *"
+    .venv/bin/python flows/bottleneck_flow.py --serve --cron "0 5 * * *"
 Each task hands its stage function the params view dvc.yaml declares for that stage.
 """
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import yaml
@@ -82,11 +81,6 @@ def bottleneck_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str 
 
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--serve", action="store_true", help="serve the flow on a cron schedule")
-    ap.add_argument("--cron", default="0 4 * * *", help="cron schedule for --serve")
-    args = ap.parse_args()
-    if args.serve:
-        bottleneck_flow.serve(name="bottleneck-nightly", cron=args.cron)
-    else:
-        bottleneck_flow()
+    import _runner
+
+    _runner.main(bottleneck_flow, "bottleneck-nightly", _runner.parser(__doc__, "0 5 * * *").parse_args())
