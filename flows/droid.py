@@ -24,6 +24,7 @@ from prefect import flow, task
 from prefect.task_runners import ThreadPoolTaskRunner
 
 from realgap import params as params_view
+from realgap.io import folder as _dir
 from realgap.droid import methods as droid_methods
 from realgap.droid import pipeline, training, transfer
 from realgap.droid.policy import TrainJob, train_many
@@ -31,15 +32,10 @@ from realgap.droid.policy import TrainJob, train_many
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def _view(params: dict, stage: str):
-    """The droid section of `params` as `stage` declares it in the project's dvc.yaml."""
-    return params_view.view(params, params_view.declared_params(stage, ROOT / "dvc.yaml"), stage)["droid"]
+def _view(p: dict, stage: str):
+    """The droid section of `p` as `stage` declares it in the project's dvc.yaml."""
+    return params_view.pipeline_view(p, stage, ROOT)
 
-
-def _dir(root: str, *parts) -> Path:
-    p = Path(root).joinpath(*parts)
-    p.mkdir(parents=True, exist_ok=True)
-    return p
 
 
 @task

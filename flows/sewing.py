@@ -18,13 +18,15 @@ import yaml
 from prefect import flow, task
 
 from realgap import params as params_view
+from realgap.io import folder as _dir
 from realgap.sewing import pipeline, report
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def _view(p: dict, stage: str):
-    return params_view.view(p, params_view.declared_params(stage, ROOT / "dvc.yaml"), stage)["sewing"]
+    """The sewing section of `p` as `stage` declares it in the project's dvc.yaml."""
+    return params_view.pipeline_view(p, stage, ROOT)
 
 
 def _sensitivity_view(p: dict, key: str):
@@ -32,11 +34,6 @@ def _sensitivity_view(p: dict, key: str):
     declared = [str(k).replace("${key}", key) for k in do["params"]]
     return params_view.view(p, declared, f"sewing-sensitivity@{key}")["sewing"]
 
-
-def _dir(root: str, *parts) -> Path:
-    d = Path(root).joinpath(*parts)
-    d.mkdir(parents=True, exist_ok=True)
-    return d
 
 
 @task

@@ -17,19 +17,16 @@ import yaml
 from prefect import flow, task
 
 from realgap import params as params_view
+from realgap.io import folder as _dir
 from realgap.tactile import pipeline
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def _view(p: dict, stage: str):
-    return params_view.view(p, params_view.declared_params(stage, ROOT / "dvc.yaml"), stage)["tactile"]
+    """The tactile section of `p` as `stage` declares it in the project's dvc.yaml."""
+    return params_view.pipeline_view(p, stage, ROOT)
 
-
-def _dir(root: str, *parts) -> Path:
-    d = Path(root).joinpath(*parts)
-    d.mkdir(parents=True, exist_ok=True)
-    return d
 
 
 @task

@@ -6,7 +6,7 @@ import contextlib
 import os
 from pathlib import Path
 
-from realgap import exec as executor
+from realgap import exec as executor, io
 from realgap.params import ParamsView, stage_params
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -19,9 +19,7 @@ def params(stage: str) -> ParamsView:
 
 
 def folder(*parts: str) -> Path:
-    p = ROOT.joinpath(*parts)
-    p.mkdir(parents=True, exist_ok=True)
-    return p
+    return io.folder(ROOT, *parts)
 
 
 @contextlib.contextmanager

@@ -69,3 +69,10 @@ def expand(patterns) -> list[Path]:
             raise FileNotFoundError(f"{pat}: no file matches")
         out += [Path(h) for h in hits if Path(h) not in out]
     return out
+
+
+def folder(root: str | Path, *parts: str) -> Path:
+    """`root`/`parts`, created if missing: an output folder."""
+    p = Path(root).joinpath(*parts)
+    p.mkdir(parents=True, exist_ok=True)
+    return p

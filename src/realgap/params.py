@@ -145,3 +145,9 @@ def stage_params(stage: str, root: str | Path) -> ParamsView:
     root = Path(root)
     params = yaml.safe_load((root / PARAMS_FILE).read_text()) or {}
     return view(params, declared_params(stage, root / "dvc.yaml"), stage)
+
+
+def pipeline_view(params: dict, stage: str, root: str | Path) -> ParamsView:
+    """The pipeline's section of `params` (the stage name's prefix: droid-train -> droid) as
+    `stage` declares it in `root`/dvc.yaml: what a Prefect task of that stage may read."""
+    return view(params, declared_params(stage, Path(root) / "dvc.yaml"), stage)[stage.split("-")[0]]
