@@ -71,6 +71,9 @@ class Task:
     # {"base": variant, "ranges": {effect: {param: {"low", "high", "scale": "uniform"|"log"|"relative"}}}}
     # (`relative`: a factor in [low, high] on the base's value; `low`/`high` may be per-element lists)
     realities: dict = field(default_factory=dict)
+    # candidate extra motions for experiment design (`realgap design`): "module:function"(task, command)
+    # -> segments (name, description, command continuing from the end of `command`); None: no candidates
+    segments: str | Callable | None = None
 
     def __post_init__(self):
         names = [g.name for g in self.groups]

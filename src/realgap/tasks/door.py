@@ -114,6 +114,7 @@ TASK = Task(
     command_options=("start_pose", "demo_file"),
     cost_terms=("grip_penalty",),
     realities=REALITIES,
+    segments="realgap.sim.segments:door_segments",  # slide, twist, pull faster, push, pause (experiment design)
     start_qpos=_start_qpos,
     summary=_summary,
 )

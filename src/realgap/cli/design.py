@@ -1,0 +1,58 @@
+"""`realgap design`: the motion to record next, chosen by the information it adds where the data are blind."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from realgap.cli.common import DEFAULT_MODEL, _emit, _fail, _spec_and_data, app
+
+
+@app.command()
+def design(data: Path = typer.Option(..., help="measurements file (the recorded demonstration)"),
+           model: str = typer.Option(DEFAULT_MODEL, help="model spec at Phi* (e.g. identify's --out): FILE or FILE:key"),
+           command_out: Optional[Path] = typer.Option(None, "--command-out", help="write the recorded command with "
+                                                      "the proposed segment appended (a command file for "
+                                                      "`realgap measure --demo`, or for the robot)"),
+           segment: Optional[str] = typer.Option(None, help="the segment --command-out appends (default: the "
+                                                 "first proposal)"),
+           threads: Optional[int] = typer.Option(None, min=1, help="simulation threads (results do not depend on it)"),
+           as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """Propose the extra motion segment that best identifies the parameters these measurements do not
+    (expected Fisher information at the spec's mean), with the predicted sigma after recording it."""
+    from realgap.gap.design import command_with, design as run_design
+    from realgap.sim.demo import save_command
+
+    spec, m = _spec_and_data(model, data)
+    try:
+        d = run_design(spec, m, nthread=threads, where=str(data))
+    except ValueError as exc:
+        _fail(f"{data}: {exc}")
+    lines = [f"noise floor {d['noise_floor']:.4g} {d['unit']} per sample, {d['trials']} trials"]
+    if d["unidentified"]:
+        lines.append("not identified by these measurements (sigma now, prior sigma):")
+        lines += [f"  {n:36s} {d['sigma_now'][n]:.3g} ({d['prior_sigma'][n]:.3g}): {d['why'][n]}" for n in d["unidentified"]]
+    else:
+        lines.append("every free parameter is identified; proposals ranked by information on all of them")
+    if not d["proposals"]:
+        lines.append(d.get("message", "no candidate segments"))
+    for k, p in enumerate(d["proposals"], start=1):
+        lines.append(f"{k}. {p['segment']} ({p['duration_s']:.1f} s): {p['description']}; "
+                     f"+{p['information_gain']:.2f} nats on the unidentified")
+        lines += [f"     {n:36s} sigma {d['sigma_now'][n]:.3g} -> {p['sigma_after'][n]:.3g} ({p['shrink'][n]:.1f}x)"
+                  for n in (d["unidentified"] or list(p["shrink"]))]
+    if command_out is not None:
+        name = segment or (d["proposals"][0]["segment"] if d["proposals"] else None)
+        if name is None:
+            _fail(f"--command-out: no candidate segment to append for task {d['task']}")
+        try:
+            cmd = command_with(m, name)
+        except ValueError as exc:
+            _fail(f"--segment: {exc}")
+        save_command(cmd, command_out, info={"appended_segment": name, "source": str(data)})
+        d["command_out"] = {"path": str(command_out), "segment": name, "duration_s": float(cmd.t[-1])}
+        lines.append(f"wrote {command_out}: the recorded command + {name} ({cmd.t[-1]:.2f} s); record it with "
+                     f"`realgap measure --demo {command_out}` or on the robot, then identify on the new file")
+    _emit(d, as_json, "\n".join(lines))

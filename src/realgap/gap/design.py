@@ -1,0 +1,318 @@
+"""Experiment design: the motion to record next, and what these measurements cannot see.
+
+Information. With N repeated trials of per-sample noise s (the spread between trials), the
+trial mean's noise is v = s^2 / N, and the Fisher information of the fitted signal at the
+spec's mean (Phi*'s mu) is J^T J / v, J the central-difference Jacobian (one batched rollout
+of the stencil, steps of half the spec's sigma, as the least-squares fit takes). The fit's
+prior, widened by PRIOR_SCALE, is added. A candidate segment (the task's `segments` hook:
+short scripted motions that continue from the end of the recorded command) is appended to
+the command and the Jacobian taken over the whole appended record: the recorded part is
+simulated exactly as before, so this is the current information plus the segment's.
+The predicted posterior is inv(J_c^T J_c / v + P).
+
+Ranking (D-optimal on the unidentified subset U): candidates are ordered by the information
+they add about U, 1/2 log(det Sigma_U now / det Sigma_U after) in nats, taken on the marginal
+of U (so nuisance parameters the segment also excites are paid for). U holds the elements
+whose posterior sigma from the current data is not below NOT_IDENTIFIED of their prior sigma,
+and those that act through stick and slip (as `gap.uncertainty` flags them). The prediction
+assumes white noise; `identify`'s sigma also counts the residual's autocorrelation, so the
+sigma measured after recording is somewhat larger.
+
+Blind spots. A catalogued effect the spec lacks, or a free parameter of the spec, is a blind
+spot of these data when a plausible change of it (PLAUSIBLE catalogue spreads from where it
+is) changes no compared signal group by more than BLIND of that group's noise floor (RMS
+over the record). BLIND = sqrt(NOISE_OK^2 - 1): a change below it leaves diagnose's RMSE
+within NOISE_OK of the floor, so its verdict would be `noise` however real the effect is.
+For each blind spot the candidates are simulated with the same change; those that bring it
+above BLIND expose it, the largest first.
+
+Ties. Two effects that fit the data alike are simulated at their refitted values under each
+candidate; the candidate whose predictions differ most (RMS over the appended record, in
+noise floors) tells them apart.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+
+from realgap.gap.compare import compared_groups
+from realgap.gap.drift import reference
+from realgap.gap.noise import noise_floor_of
+from realgap.gap.sensitivity import jacobian
+from realgap.gap.uncertainty import NOT_IDENTIFIED, PRIOR_SCALE
+from realgap.sim.modes import comparison_mode
+from realgap.sim.segments import append
+from realgap.spec import ModelSpec, add_effect
+from realgap.tasks import resolve
+
+PLAUSIBLE = 3.0  # catalogue spreads: a plausible unseen change (the drift threshold's 3 spreads)
+NOISE_OK = 1.1  # diagnose's: an RMSE within this factor of the noise floor reads as noise
+BLIND = float(np.sqrt(NOISE_OK**2 - 1.0))  # RMS change / floor below which diagnose cannot see it
+
+
+# ---- candidates -----------------------------------------------------------------------------
+def segments(task, command) -> list:
+    """The task's candidate segments after `command` (objects with name, description, command)."""
+    hook = getattr(task, "segments", None)
+    return list(resolve(hook)(task, command)) if hook else []
+
+
+def _with_command(mode, command):
+    """The comparison mode replaying `command` instead of the recorded one."""
+    v = copy.copy(mode)
+    v.command = command
+    return v
+
+
+def extended(mode, segment):
+    """The mode replaying the recorded command with `segment` appended."""
+    return _with_command(mode, append(mode.command, segment.command))
+
+
+def command_with(measurements, name: str):
+    """The recorded command of `measurements` with candidate segment `name` appended: what to record next."""
+    mode = comparison_mode(measurements)
+    segs = {s.name: s for s in segments(mode.task, mode.command)}
+    if name not in segs:
+        raise ValueError(f"segment {name!r}: task {mode.task.name} has candidate segments "
+                         f"{', '.join(segs) or '(none)'}")
+    return append(mode.command, segs[name].command)
+
+
+def _replayed(mode, where: str):
+    if not hasattr(mode, "command"):
+        raise ValueError(f"{where}: experiment design appends motions to a replayed command; task "
+                         f"{mode.task.name} compares in {mode.name} mode")
+
+
+def _noise(mode, group: str | None = None) -> tuple[float, int]:
+    """Per-sample noise of one trial and the number of trials, of group (default: the fitted one)."""
+    y = mode.observed.get(group or mode.fit)
+    nf = noise_floor_of(y, mode.observed.t)
+    if not (np.isfinite(nf.sigma) and nf.sigma > 0):
+        raise ValueError(f"no noise floor for these measurements: {'; '.join(nf.notes)}")
+    return float(nf.sigma), int(y.shape[0])
+
+
+# ---- information and prediction ---------------------------------------------------------------
+def information(mode, spec: ModelSpec, x: np.ndarray, v: float, nthread: int | None = None) -> np.ndarray:
+    """Fisher information (p, p) of the fitted group's trial mean (noise variance v) at x."""
+    sim = mode.simulator(spec, nthread=nthread)
+    try:
+        J = jacobian(sim, x, 0.5 * spec.std(), mode.fit)
+    finally:
+        sim.close()
+    return J.T @ J / v
+
+
+def _logdet(S: np.ndarray) -> float:
+    return float(np.linalg.slogdet(S)[1]) if S.size else 0.0
+
+
+def rank(info_now: np.ndarray, info_after: dict[str, np.ndarray], prior_sd: np.ndarray, names: list[str],
+         unidentified: list[int], prior_scale: float = PRIOR_SCALE) -> list[dict]:
+    """Candidates ordered by the information they add about the elements `unidentified` (nats, on
+    their marginal); each with the predicted sigma of every element and its shrink factor."""
+    P = np.diag(1.0 / (prior_scale * np.asarray(prior_sd, float)) ** 2)
+    U = np.asarray(unidentified, int) if len(unidentified) else np.arange(len(names))
+    S0 = np.linalg.inv(info_now + P)
+    sd0 = np.sqrt(np.diag(S0))
+    out = []
+    for cand, info in info_after.items():
+        S1 = np.linalg.inv(info + P)
+        sd1 = np.sqrt(np.diag(S1))
+        gain = 0.5 * (_logdet(S0[np.ix_(U, U)]) - _logdet(S1[np.ix_(U, U)]))
+        out.append({"segment": cand, "information_gain": gain,
+                    "sigma_after": dict(zip(names, sd1.tolist())),
+                    "shrink": {names[k]: float(sd0[k] / sd1[k]) for k in U}})
+    out.sort(key=lambda r: -r["information_gain"])
+    return out
+
+
+def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str = "<measurements>") -> dict:
+    """Which candidate segment, recorded after the measured command, best identifies what these
+    measurements do not: the unidentified elements, the ranked candidates and each one's
+    predicted sigma (at the spec's mean, e.g. Phi*)."""
+    mode = comparison_mode(measurements)
+    _replayed(mode, where)
+    if not spec.free:
+        raise ValueError(f"{spec.source}: nothing to design for: no parameter of the spec is free")
+    s, N = _noise(mode)
+    v = s**2 / N
+    x, sd0, names = spec.mean(), spec.std(), spec.free_names
+    info_now = information(mode, spec, x, v, nthread)
+    P = np.diag(1.0 / (PRIOR_SCALE * sd0) ** 2)
+    sd_now = np.sqrt(np.diag(np.linalg.inv(info_now + P)))
+    U = [k for k, e in enumerate(spec.free) if sd_now[k] >= NOT_IDENTIFIED * sd0[k] or not e.smooth]
+    why = {names[k]: ("acts through stick and slip" if not spec.free[k].smooth else "") +
+           (", " if not spec.free[k].smooth and sd_now[k] >= NOT_IDENTIFIED * sd0[k] else "") +
+           (f"sigma {sd_now[k]:.3g} is {sd_now[k] / sd0[k]:.2f}x the prior's" if sd_now[k] >= NOT_IDENTIFIED * sd0[k]
+            else "") for k in U}
+    segs = segments(mode.task, mode.command)
+    out = {"task": mode.task.name, "noise_floor": s, "trials": N, "unit": mode.unit,
+           "unidentified": [names[k] for k in U], "why": why,
+           "sigma_now": dict(zip(names, sd_now.tolist())), "prior_sigma": dict(zip(names, sd0.tolist())),
+           "proposals": [], "method": "expected Fisher information at the spec's mean; D-optimal on the "
+                                     "unidentified elements; white-noise prediction"}
+    if not segs:
+        out["message"] = f"task {mode.task.name} has no candidate segments (Task.segments)"
+        return out
+    after = {seg.name: information(extended(mode, seg), spec, x, v, nthread) for seg in segs}
+    ranked = rank(info_now, after, sd0, names, U)
+    desc = {seg.name: (seg.description, float(seg.command.t[-1])) for seg in segs}
+    for r in ranked:
+        r["description"], r["duration_s"] = desc[r["segment"]]
+    out["proposals"] = ranked
+    return out
+
+
+# ---- blind spots --------------------------------------------------------------------------
+def _floors(mode) -> dict[str, float]:
+    out = {}
+    for g in compared_groups(mode):
+        nf = noise_floor_of(mode.observed.get(g), mode.observed.t)
+        if np.isfinite(nf.sigma) and nf.sigma > 0:
+            out[g] = float(nf.sigma)
+    return out
+
+
+def _probes(spec: ModelSpec) -> list[tuple[str, ModelSpec, list[int], np.ndarray]]:
+    """Per catalogued effect with something to vary: (effect, spec with it, its free elements,
+    rows: the spec's mean then each element moved by PLAUSIBLE catalogue spreads, inside its bounds)."""
+    out = []
+    for name, eff in spec.catalogue.items():
+        if not any(p.spread > 0 for p in eff.params):
+            continue
+        aug = spec if name in spec.effects else add_effect(spec, name)
+        idx = [k for k, e in enumerate(aug.free) if e.effect == name]
+        if not idx:
+            continue  # present with every value fixed: nothing uncertain to probe
+        _, spread, _ = reference(aug, [aug.free[k] for k in idx])
+        lo, hi = aug.bounds()
+        base = aug.mean()
+        X = np.repeat(base[None], 1 + len(idx), 0)
+        for r, (k, d) in enumerate(zip(idx, PLAUSIBLE * spread), start=1):
+            up = min(base[k] + d, hi[k])
+            X[r, k] = up if up > base[k] else max(base[k] - d, lo[k])
+        out.append((name, aug, idx, X))
+    return out
+
+
+def _changes(mode, aug: ModelSpec, X: np.ndarray, floors: dict[str, float], nthread) -> np.ndarray:
+    """Per changed row of X (rows 1..), the largest RMS change of a compared group over its floor."""
+    sim = mode.simulator(aug, nthread=nthread)
+    try:
+        sig = sim.simulate(X)
+    finally:
+        sim.close()
+    ratios = [np.sqrt(((sig[g][1:] - sig[g][:1]) ** 2).mean(axis=(1, 2))) / f for g, f in floors.items() if g in sig]
+    return np.max(ratios, axis=0)
+
+
+def blind_spots(spec: ModelSpec, mode, nthread: int | None = None) -> dict:
+    """The catalogued effects the spec lacks and the spec's free elements that these measurements
+    cannot see (module doc), each with the candidate segments that would expose it."""
+    floors = _floors(mode)
+    if not floors:
+        return {"effects": [], "parameters": [], "note": "no noise floor: blind spots not assessed"}
+    segs = segments(mode.task, mode.command) if hasattr(mode, "command") else []
+    effects, params = [], []
+    for name, aug, idx, X in _probes(spec):
+        ratio = _changes(mode, aug, X, floors, nthread)
+        blind = ratio < BLIND
+        own = name in spec.effects
+        if not blind.any() or (not own and not blind.all()):
+            continue
+        rows = np.concatenate([[0], 1 + np.flatnonzero(blind)])
+        expose = []
+        for seg in segs:
+            r = _changes(extended(mode, seg), aug, X[rows], floors, nthread)
+            if r.max() >= BLIND:
+                expose.append({"segment": seg.name, "description": seg.description, "change": float(r.max())})
+        expose.sort(key=lambda e: -e["change"])
+        names = [aug.free[idx[j]].name for j in np.flatnonzero(blind)]
+        entry = {"change": float(ratio[blind].max()), "expose": expose}
+        if own:
+            params += [{"parameter": n, "change": float(c), "expose": expose} for n, c in zip(names, ratio[blind])]
+        else:
+            effects.append({"effect": name, **entry})
+    return {"effects": effects, "parameters": params, "threshold": BLIND, "plausible_spreads": PLAUSIBLE,
+            "groups": list(floors)}
+
+
+def blind_text(b: dict) -> str:
+    """Blind spots in one sentence (empty when there are none)."""
+    items = [(e["effect"], e["expose"]) for e in b.get("effects", [])] + \
+            [(p["parameter"], p["expose"]) for p in b.get("parameters", [])]
+    if not items:
+        return ""
+    words = [n + (f" (record `{ex[0]['segment']}` to expose it)" if ex else " (no candidate motion exposes it)")
+             for n, ex in items]
+    return (f"blind spots: these measurements cannot see {', '.join(words)}: a change of {PLAUSIBLE:g} catalogue "
+            f"spreads stays below {BLIND:.2f}x the noise floor of every measured group ({', '.join(b['groups'])})")
+
+
+# ---- ties ------------------------------------------------------------------------------------
+def separation(spec: ModelSpec, mode, a: dict, b: dict, nthread: int | None = None) -> list[dict]:
+    """How far apart the refitted models of ranking entries a and b predict the fitted group, now and
+    under each candidate segment (RMS over the record, in noise floors), best separating first."""
+    floor, _ = _noise(mode)
+    models = []
+    for e in (a, b):
+        aug = add_effect(spec, e["effect"])
+        x = np.array([e["fitted"].get(el.name, el.mean) for el in aug.free])
+        models.append((aug, x))
+
+    def apart(m):
+        s = []
+        for aug, x in models:
+            sim = m.simulator(aug, nthread=nthread)
+            try:
+                s.append(sim.simulate(x[None])[m.fit][0])
+            finally:
+                sim.close()
+        return float(np.sqrt(((s[0] - s[1]) ** 2).mean()) / floor)
+
+    now = apart(mode)
+    out = [{"segment": seg.name, "description": seg.description, "separation": apart(extended(mode, seg)),
+            "separation_now": now} for seg in segments(mode.task, mode.command)]
+    return sorted(out, key=lambda r: -r["separation"])
+
+
+def annotate_diagnosis(d: dict, spec: ModelSpec, mode, nthread: int | None = None) -> None:
+    """Add to a diagnosis its blind spots (with the motions that expose them) and, for tied
+    candidates, the candidate motion that best tells them apart."""
+    if not hasattr(mode, "command"):
+        return
+    group = d.get("group", mode.fit)
+    view = mode if group == mode.fit else _fit_view(mode, group)
+    d["blind_spots"] = blind_spots(spec, mode, nthread)
+    text = blind_text(d["blind_spots"])
+    if text:
+        d["explanation"] += "; " + text
+    by = {e["effect"]: e for e in d["ranking"]}
+    done: dict[frozenset, list] = {}
+    for e in d["ranking"]:
+        for k, t in enumerate(e.get("ties", [])):
+            key = frozenset({e["effect"], t})
+            if key not in done:
+                done[key] = separation(spec, view, e, by[t], nthread) if t in by else []
+            best = done[key][0] if done[key] else None
+            if best is not None and best["separation"] > best["separation_now"]:
+                e.setdefault("tell_apart_motion", {})[t] = best
+                e["tell_apart"][k] = (f"record `{best['segment']}` ({best['description']}): the two refitted models "
+                                      f"then differ by {best['separation']:.2f}x the noise floor, "
+                                      f"{best['separation_now']:.2f}x now; " + e["tell_apart"][k])
+
+
+def _fit_view(mode, group: str):
+    """The mode with `group` as its fitted group (a diagnosis answered from another group)."""
+    import dataclasses
+
+    v = copy.copy(mode)
+    grp = mode.task.group(group)
+    v.fit, v.channels, v.unit = group, list(grp.channels), grp.unit
+    v.observed = dataclasses.replace(mode.observed, fit=group)
+    return v

@@ -1,0 +1,193 @@
+"""Experiment design (realgap.gap.design): the motion to record next, and the blind spots of diagnose.
+
+The toy with a known answer is a pendulum on a position servo, recorded while it hangs still:
+a still pendulum shows neither its joint damping (no velocity) nor its bob's mass (no gravity
+torque when hanging straight down). Of two candidate segments, holding still longer excites
+nothing and a swing excites both; the design step must prefer the swing."""
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from realgap import tasks
+from realgap.cli import app
+from realgap.effects import library as lib
+from realgap.gap import design as dz
+from realgap.gap.reality import Noise, Reality
+from realgap.measurements import write_measurements
+from realgap.sim.demo import load_command
+from realgap.sim.modes import comparison_mode
+from realgap.sim.replay import Command
+from realgap.sim.segments import Segment
+from realgap.spec import ModelSpec, plain_spec, with_values
+from realgap.tasks import SignalGroup, Task
+
+PENDULUM_XML = """
+<mujoco model="still_pendulum">
+  <option timestep="0.001" integrator="implicitfast"/>
+  <worldbody>
+    <body name="rod" pos="0 0 1">
+      <joint name="hinge" type="hinge" axis="0 1 0" damping="0.05"/>
+      <geom type="capsule" fromto="0 0 0 0 0 -0.5" size="0.01" mass="0.1" contype="0" conaffinity="0"/>
+      <body name="bob" pos="0 0 -0.5">
+        <geom type="sphere" size="0.04" mass="1.0" contype="0" conaffinity="0"/>
+      </body>
+    </body>
+  </worldbody>
+  <actuator><position name="servo" joint="hinge" kp="40" kv="2"/></actuator>
+  <sensor>
+    <jointpos name="q1" joint="hinge"/>
+    <jointvel name="dq1" joint="hinge"/>
+    <jointactuatorfrc name="tau1" joint="hinge"/>
+  </sensor>
+</mujoco>
+"""
+RATE = 1000.0
+
+
+def hold(task):
+    """The recorded command: hang still for 0.8 s."""
+    t = np.arange(0, 0.8 + 1e-9, 1 / RATE)
+    return Command(t=t, q_cmd=np.zeros_like(t))
+
+
+def toy_segments(task, command):
+    """Two candidates after the command: hold still longer (excites nothing), or swing (excites both)."""
+    t = np.arange(0, 1.0 + 1e-9, 1 / RATE)
+    q_end = float(command.q_cmd[-1, 0])
+    swing = q_end + 0.6 * np.sin(2 * np.pi * 1.0 * t) * np.minimum(1.0, t / 0.2)
+    return [Segment("still", "hold still for 1 s", Command(t=t, q_cmd=np.full_like(t, q_end))),
+            Segment("swing", "swing the pendulum +-0.6 rad at 1 Hz", Command(t=t, q_cmd=swing))]
+
+
+TOY = Task(
+    name="still_pendulum",
+    description="a pendulum on a position servo, recorded hanging still",
+    scene=PENDULUM_XML,
+    robot="pendulum",
+    joints=("hinge",),
+    groups=(SignalGroup("q", ("q1",), "rad", noise=1e-4), SignalGroup("dq", ("dq1",), "rad/s", noise=2e-3),
+            SignalGroup("tau", ("tau1",), "N·m", noise=0.02),
+            SignalGroup("q_cmd", ("q_cmd1",), "rad", kind="command")),
+    effects=(lib.dof_field("joint_damping", "viscous torque at the hinge", "dof_damping", "damping", "N·m·s/rad",
+                           ("hinge",), (0.05,), 0.0, 5.0, spread=0.05),
+             lib.dof_field("joint_friction", "Coulomb friction at the hinge", "dof_frictionloss", "frictionloss",
+                           "N·m", ("hinge",), (0.0,), 0.0, 5.0, spread=0.1),
+             lib.body_mass("bob_mass", "mass of the bob", ("bob",), (1.0,), 0.1, 5.0, spread=0.2)),
+    mode="replay",
+    plain={"joint_damping": {"damping": {"mean": 0.05, "std": 0.05}},
+           "bob_mass": {"mass": {"mean": 1.0, "std": 0.2}}},
+    variants={"still_pendulum": {"joint_damping": {"damping": {"value": 0.12}}, "bob_mass": {"mass": {"value": 1.15}}}},
+    command=hold,
+    segments=toy_segments,
+)
+
+
+@pytest.fixture(scope="module")
+def toy():
+    tasks.register(TOY)
+    yield TOY
+    tasks.unregister(TOY.name)
+
+
+def _measure(spec, command, seed=3, trials=5):
+    return Reality(spec, Noise(), seed=seed).measure(command, n_trials=trials)
+
+
+@pytest.fixture(scope="module")
+def still(toy):
+    """Hanging-still measurements of the toy's reality and the plain model."""
+    hidden = ModelSpec(toy.name, toy.variants[toy.name], source="reality:still_pendulum")
+    return _measure(hidden, hold(toy)), plain_spec(toy.name), hidden
+
+
+def test_rank_prefers_information_on_the_unidentified_subset():
+    """Linear toy with a known answer: the data see theta1 only; candidate B adds much more about
+    theta1, candidate A a little about theta2. D-optimal on {theta2} picks A, and A's predicted
+    sigma of theta2 is the closed form 1 / sqrt(a^2 / v + 1 / (10 sd)^2)."""
+    v, sd, a = 1e-4, np.array([1.0, 1.0]), 0.05
+    now = np.diag([1.0 / v, 0.0])
+    after = {"B": now + np.diag([100.0 / v, 0.0]), "A": now + np.diag([0.0, a**2 / v])}
+    r = dz.rank(now, after, sd, ["theta1", "theta2"], unidentified=[1])
+    assert [c["segment"] for c in r] == ["A", "B"]
+    assert r[0]["sigma_after"]["theta2"] == pytest.approx(1.0 / np.sqrt(a**2 / v + 1.0 / 100.0))
+    assert r[1]["shrink"]["theta2"] == pytest.approx(1.0) and r[1]["information_gain"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_design_prefers_the_motion_that_excites_the_unseen_parameters(still):
+    m, spec, _ = still
+    d = dz.design(spec, m, nthread=2)
+    assert set(d["unidentified"]) == set(spec.free_names)  # hanging still shows neither damping nor mass
+    best, other = d["proposals"]
+    assert best["segment"] == "swing" and other["segment"] == "still"
+    assert best["information_gain"] > 2.0 > abs(other["information_gain"])
+    for n in spec.free_names:  # the swing shrinks every sigma, holding still none
+        assert best["shrink"][n] > 5.0 and other["shrink"][n] == pytest.approx(1.0, abs=0.05)
+
+
+def test_recorded_segment_shrinks_the_measured_sigma_as_predicted(still, toy):
+    """Record the proposal in the stand-in, re-identify: sigma falls, the truth stays within 2 sigma."""
+    from realgap.gap.identify import IdentifyConfig, identify
+
+    m, spec, hidden = still
+    d = dz.design(spec, m, nthread=2)
+    cmd = dz.command_with(m, d["proposals"][0]["segment"])
+    m2 = _measure(hidden, cmd)
+    cfg = IdentifyConfig(max_iter=6, popsize=8, elite=3, nthread=2)
+    before, after = identify(spec, m, cfg, progress=False), identify(spec, m2, cfg, progress=False)
+    truth = {e.name: e.mean for e in hidden.elements()}
+    for k, n in enumerate(spec.free_names):
+        s0, s1 = before.uncertainty["sigma"][n], after.uncertainty["sigma"][n]
+        assert s0 / s1 > 3.0, (n, s0, s1)
+        assert abs(after.mu[k] - truth[n]) < 2 * s1, (n, after.mu[k], truth[n], s1)
+
+
+def test_blind_spots_name_what_the_data_cannot_see(still, toy):
+    m, spec, _ = still
+    b = dz.blind_spots(spec, comparison_mode(m), nthread=2)
+    params = {p["parameter"]: p for p in b["parameters"]}
+    assert set(params) == set(spec.free_names)  # neither damping nor mass moves anything at rest
+    assert [e["effect"] for e in b["effects"]] == ["joint_friction"]  # no motion, no friction
+    for entry in [*params.values(), *b["effects"]]:
+        assert entry["change"] < dz.BLIND and [x["segment"] for x in entry["expose"]] == ["swing"]
+
+
+def test_diagnose_lists_its_blind_spots(still, toy):
+    """A hidden friction the still data cannot see: the verdict is noise, and diagnose says it is blind there."""
+    from realgap.gap.diagnose import diagnose
+
+    _, spec, hidden = still
+    m = _measure(with_values(add_friction(hidden), ["joint_friction=0.2"]), hold(toy), seed=4)
+    d = diagnose(spec, m, nthread=2)
+    assert d["verdict"] == "noise"
+    assert "joint_friction" in [e["effect"] for e in d["blind_spots"]["effects"]]
+    assert "blind spots" in d["explanation"] and "joint_friction (record `swing`" in d["explanation"]
+
+
+def add_friction(spec):
+    from realgap.spec import add_effect
+
+    return add_effect(spec, "joint_friction")
+
+
+runner = CliRunner()
+
+
+def test_design_command_line(still, toy, tmp_path):
+    m, spec, _ = still
+    data, model, cmd = tmp_path / "m.parquet", tmp_path / "M.yaml", tmp_path / "next.parquet"
+    write_measurements(m, data)
+    spec.save(model)
+    r = runner.invoke(app, ["design", "--data", str(data), "--model", str(model), "--json", "--command-out", str(cmd)])
+    assert r.exit_code == 0, r.output
+    out = json.loads(r.output)
+    assert out["proposals"][0]["segment"] == "swing" and out["command_out"]["segment"] == "swing"
+    c = load_command(cmd)
+    assert len(c.t) == len(m.time()) + 1001 and np.all(np.diff(c.t) > 0)
+    text = runner.invoke(app, ["design", "--data", str(data), "--model", str(model)])
+    assert text.exit_code == 0 and "1. swing" in text.output and "not identified" in text.output
+    bad = runner.invoke(app, ["design", "--data", str(data), "--model", str(model), "--command-out", str(cmd),
+                              "--segment", "cartwheel"])
+    assert bad.exit_code == 2 and "cartwheel" in bad.output and "still, swing" in bad.output
