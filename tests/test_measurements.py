@@ -240,12 +240,31 @@ def test_time_not_increasing(tmp_path):
     assert "in trial 1 at row 70 (t=0.019 s)" in str(e.value)
 
 
-def test_trial_length_mismatch(tmp_path):
+def test_trials_of_unequal_length(tmp_path):
+    """Trials may differ in length (different motions); a (trials, samples, channels) array of them
+    is refused with the file, and each trial is read on its own."""
     df = make_df().drop(index=99).reset_index(drop=True)
     path = tmp_path / "x.parquet"
-    with pytest.raises(MeasurementError, match=err_pattern(path, "trial", "50 samples")) as e:
-        write_measurements(make_m(data=df), path)
-    assert "trial 1 has 49 samples" in str(e.value)
+    write_measurements(make_m(data=df), path)
+    m = read_measurements(path)
+    assert m.lengths == [50, 49] and not m.equal_lengths and make_m().equal_lengths
+    tau = m.arrays("tau")
+    assert [a.shape for a in tau] == [(50, 7), (49, 7)]
+    np.testing.assert_array_equal(tau[1][:, 2], df.loc[df.trial == 1, "tau3"])
+    with pytest.raises(MeasurementError, match=err_pattern(path, "trial", "trials of equal length")) as e:
+        m.array("tau")
+    assert "trial 0: 50, trial 1: 49 samples" in str(e.value)
+
+
+def test_gap_is_judged_against_the_trials_own_step():
+    """A trial logged at a tenth of the other's rate is not a gap; a dropout within it still is."""
+    fast, slow = make_df(n_trials=1, n=200), make_df(n_trials=1, n=30, rate=RATE / 10)
+    df = pd.concat([fast, slow.assign(trial=1)], ignore_index=True)
+    validate(make_m(data=df, sample_rate=None))
+    df.loc[df.index[-10:], "t"] += 0.2  # 20 steps of the slow trial
+    with pytest.raises(MeasurementError, match=err_pattern("<memory>", "t", "time steps of at most 10x")) as e:
+        validate(make_m(data=df, sample_rate=None))
+    assert "in trial 1" in str(e.value) and "21x the trial's median time step 0.01 s" in str(e.value)
 
 
 def test_wrong_unit_parquet(tmp_path):

@@ -283,8 +283,15 @@ def _write_revision(client, exp_id: str, rec: dict) -> None:
     client.set_terminated(run.info.run_id, end_time=t)
 
 
-def revisions(model: str | None = None) -> list[dict]:
-    """Model revisions in time order: when, command, effects, rmse (optionally for one model)."""
+CHANNEL_METRIC = "rmse_"  # metrics rmse_<channel>: the error of one channel of the fitted group
+
+
+def revisions(model: str | None = None, specs: bool = False) -> list[dict]:
+    """Model revisions in time order: when, command, effects, rmse and, where the command recorded
+    it, the RMSE of each channel (optionally for one model). `specs`: also each revision's model
+    spec (its artefact; None where it cannot be read)."""
+    import math
+
     import mlflow
 
     flush_pending()  # what commands spooled and the background writer has not stored yet
@@ -294,10 +301,34 @@ def revisions(model: str | None = None) -> list[dict]:
     if exp is None:
         return []
     runs = mlflow.search_runs([exp.experiment_id], order_by=["attributes.start_time ASC"])
+    per_channel = [c for c in runs.columns if c.startswith("metrics." + CHANNEL_METRIC)]
     out = []
     for _, r in runs.iterrows():
         if model and r.get("tags.model") != model:
             continue
-        out.append({"time": str(r["start_time"]), "command": r.get("tags.stage"), "model": r.get("tags.model"),
-                    "data": r.get("tags.data"), "effects": r.get("tags.effects") or "", "rmse": r.get("metrics.rmse")})
+        channels = {c[len("metrics." + CHANNEL_METRIC):]: float(r[c]) for c in per_channel
+                    if r[c] is not None and not math.isnan(r[c])}
+        rev = {"time": str(r["start_time"]), "command": r.get("tags.stage"), "model": r.get("tags.model"),
+               "data": r.get("tags.data"), "effects": r.get("tags.effects") or "", "rmse": r.get("metrics.rmse"),
+               "rmse_per_channel": channels}
+        if specs:
+            rev["spec"] = _revision_spec(r["artifact_uri"])
+        out.append(rev)
     return out
+
+
+def _revision_spec(artifact_uri: str) -> dict | None:
+    """A revision's model spec artefact; None where it cannot be read (the revision is still listed)."""
+    from urllib.parse import unquote, urlparse
+
+    import yaml
+
+    u = urlparse(artifact_uri)
+    try:
+        if u.scheme in ("", "file"):  # a local store: read the file (MLflow's download prints a progress bar)
+            return yaml.safe_load((Path(unquote(u.path)) / "model_spec.yaml").read_text())
+        import mlflow
+
+        return mlflow.artifacts.load_dict(f"{artifact_uri}/model_spec.yaml")
+    except Exception:  # noqa: BLE001
+        return None

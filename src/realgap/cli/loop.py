@@ -126,6 +126,8 @@ def identify(data: Path = typer.Option(..., help="measurements file, or a glob o
              seed: Optional[int] = typer.Option(None, help="overrides --params (default 0)"),
              threads: Optional[int] = typer.Option(None, min=1, help="simulation threads (default: all cores; "
                                                    "results do not depend on it)"),
+             point: bool = typer.Option(False, "--point", help="stop at the point estimate (least squares with "
+                                        "its sigma), skipping the CMA-ES search for the distribution Phi*"),
              each: bool = typer.Option(False, "--each", help="fleet mode: identify every file --data matches on "
                                        "its own (a glob, e.g. 'logs/*.parquet'); --out is then a folder"),
              ray: Optional[str] = typer.Option(None, "--ray", callback=_use_ray, help="run the batches on a Ray "
@@ -143,7 +145,7 @@ def identify(data: Path = typer.Option(..., help="measurements file, or a glob o
     except (TypeError, ValueError) as exc:
         _fail(str(exc))
     # threads only choose how the batch is spread over cores: they never change a result
-    cfg = dataclasses.replace(cfg, nthread=threads)
+    cfg = dataclasses.replace(cfg, nthread=threads, distribution=cfg.distribution and not point)
     if each:
         from realgap.cli.fleet import identify_each
 
@@ -163,8 +165,11 @@ def identify(data: Path = typer.Option(..., help="measurements file, or a glob o
     from realgap.gap.compare import channel_changes, compare as run_compare
 
     # every channel before and after: a fit of the total error may trade error between channels
-    s["per_channel_change"], s["worse_channels"] = channel_changes(run_compare(spec, m), run_compare(res.spec, m))
-    _log_revision(res.spec, data, m, "identify", {"cost_init": s["cost_init"], "cost_final": s["cost_final"]})
+    after = run_compare(res.spec, m)
+    s["per_channel_change"], s["worse_channels"] = channel_changes(run_compare(spec, m), after)
+    _log_revision(res.spec, data, m, "identify", {"cost_init": s["cost_init"], "cost_final": s["cost_final"],
+                                                  **{f"rmse_{c}": v for c, v in after["rmse_per_channel"].items()}},
+                  rmse=after["rmse"])
     lines = [f"cost {s['cost_init']:.4f} -> {s['cost_final']:.4f} N·m ({s['cost_reduction']:.0%} lower) "
              f"in {s['generations']} generations, {s['wall_time_s']:.1f} s; {s['stop_reason']}"]
     u = s["uncertainty"]  # sigma: what the data pin down (gap.uncertainty); Phi*'s spread is CMA-ES's
@@ -236,6 +241,8 @@ def _channel_text(r: dict, unit: str) -> str:
 def diagnose(data: Path = typer.Option(..., help="measurements file"),
              model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
              top: int = typer.Option(3, min=1, help="kept for compatibility: every candidate is refitted now"),
+             ray: Optional[str] = typer.Option(None, "--ray", callback=_use_ray, help="run the screen's batches on a "
+                                               "Ray cluster: auto, HOST:PORT, or local (results are identical)"),
              as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
     """Which catalogued effect is missing: ranked by the share of the squared error it removes."""
     from realgap.gap.diagnose import diagnose as run_diagnose
@@ -302,10 +309,13 @@ def report(data: Path = typer.Option(..., help="measurements file"),
 @app.command()
 def history(model: Optional[str] = typer.Option(None, help="only revisions of this spec (as given to --model)"),
             as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
-    """The error of every model revision, in order: watch it fall as effects are added."""
+    """The error of every model revision, in order: watch it fall as effects are added. Where the
+    per-channel error was recorded (compare, identify), each channel against the previous revision
+    on the same data, and the channels that got worse with the likely reason."""
     from realgap import tracking
+    from realgap.gap.revisions import channel_order, revision_changes
 
-    revs = tracking.revisions(model)
+    revs = revision_changes(tracking.revisions(model, specs=True))
     if as_json:
         typer.echo(json.dumps(revs, indent=2))
         return
@@ -315,4 +325,10 @@ def history(model: Optional[str] = typer.Option(None, help="only revisions of th
     top = max(r["rmse"] for r in revs if r["rmse"] is not None)
     for k, r in enumerate(revs):
         bar = "#" * int(round(40 * r["rmse"] / top)) if top else ""
-        typer.echo(f"{k:3d} {r['time'][:19]} {r['command']:9s} rmse {r['rmse']:.4f} N·m {bar}  [{r['effects']}]")
+        typer.echo(f"{k:3d} {r['time'][:19]} {r['command']:9s} rmse {r['rmse']:.4f} {bar}  [{r['effects']}]")
+        if "per_channel_change" in r:
+            ch = r["per_channel_change"]
+            typer.echo(f"      per channel against #{r['compared_with']}: " + ", ".join(
+                f"{c} {ch[c]['before']:.4f} -> {ch[c]['after']:.4f} ({ch[c]['change']:+.0%})" for c in channel_order(ch)))
+        for w in r.get("worse_channels", []):
+            typer.echo(f"      WORSE: {w['channel']} rose {w['rise']:.0%}: {w['reason']}")

@@ -8,8 +8,8 @@ Two estimators, one entry point (`noise_floor_of`):
   off the signal itself. A smooth motion's torque is band-limited and sensor noise is white, so
   the part of each sample that its neighbours cannot predict is noise. Each sample is predicted
   by the cubic through its two neighbours on either side, at their actual times (so irregular
-  sampling and gaps are handled exactly); the prediction error e_k has variance
-  sigma^2 (1 + |w_k|^2), w_k the four interpolation weights, plus the signal's fourth derivative
+  sampling, gaps and trials logged at different rates are handled exactly); the prediction error
+  e_k has variance sigma^2 (1 + |w_k|^2), w_k the four interpolation weights, plus the signal's fourth derivative
   times dt^4 (1e-4 of the torque scale at 200 Hz here). Sparse broadband events (friction steps
   at velocity reversals, collisions, dropouts) are left out by a 5-sigma clip around the
   median-absolute-deviation scale, and the floor is the RMS of the rest, to compare with RMSEs.
@@ -27,7 +27,8 @@ import numpy as np
 
 from realgap.gap.sensitivity import noise_floor as spread  # the repeated-trial estimate, unchanged
 
-MAX_SPAN = 6.0  # a prediction's 5 samples may span at most this many median steps (else a gap: skipped)
+MAX_SPAN = 6.0  # a prediction's 5 samples may span at most this many local steps (else a gap: skipped)
+LOCAL = 16  # steps either side of a sample that its local step is the median of
 CLIP = 5.0  # |e| beyond this many robust sigmas is an event, not noise
 BLOCKS = 8  # contiguous blocks for the standard error of the high-pass estimate
 WHITE_TOL = 1.25  # estimates at full and half rate further apart than this: the noise is not white
@@ -54,6 +55,17 @@ class NoiseFloor:
         return f"noise floor {self.sigma:.4f} {unit} ± {self.rel_error:.0%} ({how})".replace("  ", " ")
 
 
+def local_step(t: np.ndarray, half: int = LOCAL) -> np.ndarray:
+    """(T,) median of the 2*half time steps around each sample: the sampling interval of that
+    stretch of the record. Trials laid end to end may be logged at different rates, so a gap is
+    judged against its own stretch; on a uniform record this is the one step everywhere."""
+    steps = np.diff(t)
+    if len(steps) <= 2 * half:
+        return np.full(len(t), np.median(steps) if len(steps) else np.nan)
+    win = np.lib.stride_tricks.sliding_window_view(np.pad(steps, half, mode="edge"), 2 * half)
+    return np.median(win, axis=1)
+
+
 def _predictions(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Normalised leave-one-out cubic prediction errors (K, C) and the sample index of each (K,)."""
     T = len(t)
@@ -62,8 +74,7 @@ def _predictions(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     k = np.arange(2, T - 2)
     offs = np.array([-2, -1, 1, 2])
     tau = t[k[:, None] + offs] - t[k, None]  # (K, 4) neighbour times relative to the sample
-    dt = float(np.median(np.diff(t)))
-    ok = (np.diff(t)[k - 2] > 0) & (tau[:, -1] - tau[:, 0] <= MAX_SPAN * dt)
+    ok = (np.diff(t)[k - 2] > 0) & (tau[:, -1] - tau[:, 0] <= MAX_SPAN * local_step(t)[k])
     k, tau = k[ok], tau[ok]
     # Lagrange weights of the cubic through the 4 neighbours, evaluated at the sample's time
     w = np.ones_like(tau)

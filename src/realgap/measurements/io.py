@@ -53,7 +53,7 @@ def read_measurements(path, task: str | None = None) -> Measurements:
     if not task:
         raise MeasurementError(path, "no task in the file and no task= given",
                                f"a task, one of {', '.join(tasks.names())}")
-    m = Measurements(data=data, task=task, units=units,
+    m = Measurements(data=data, task=task, units=units, origin=str(path),
                      **{k: meta[k] for k in ("robot", "source", "sample_rate", "info") if k in meta})
     return validate(m, path)
 
@@ -167,7 +167,8 @@ def write_measurements(m: Measurements, path) -> None:
 
 def read_many(paths, task: str | None = None) -> Measurements:
     """Several files of one robot and task as one set of trials (trials renumbered in file order):
-    e.g. different excitation trajectories logged on different days identify one model together."""
+    e.g. different excitation trajectories logged on different days identify one model together.
+    Files may differ in length and sample rate (`sample_rate` of the set: 1/median step of all samples)."""
     paths = [Path(p) for p in paths]
     ms = [read_measurements(p, task=task) for p in paths]
     if len(ms) == 1:
@@ -185,6 +186,8 @@ def read_many(paths, task: str | None = None) -> Measurements:
         offset += len(codes)
         frames.append(d)
     data = pd.concat(frames, ignore_index=True)
-    out = Measurements(data=data, task=ms[0].task, robot=ms[0].robot, source=" + ".join(str(p) for p in paths),
-                       info={"files": [str(p) for p in paths]}, units=dict(ms[0].units))
-    return validate(out, path=" + ".join(str(p) for p in paths))
+    where = " + ".join(str(p) for p in paths)
+    out = Measurements(data=data, task=ms[0].task, robot=ms[0].robot, source=where, origin=where,
+                       info={"files": [str(p) for p in paths], "trials_per_file": [m.n_trials for m in ms]},
+                       units=dict(ms[0].units))
+    return validate(out, path=where)

@@ -58,6 +58,7 @@ class Measurements:
     sample_rate: float | None = None  # Hz; None -> inferred from the median dt by validate()
     info: dict = field(default_factory=dict)  # free-form JSON (e.g. hidden sim parameters)
     units: dict[str, str] = field(default_factory=dict)  # missing = canonical ("" for extras)
+    origin: str = ""  # where the data were read from, for errors (not written to files)
 
     def __post_init__(self):
         if not self.robot and self.task in tasks.names():
@@ -71,22 +72,61 @@ class Measurements:
     def n_trials(self) -> int:
         return len(self.trials)
 
-    def array(self, group: str) -> np.ndarray:
-        """The columns of signal group `group` of the task (or the single column `group`) ->
-        (n_trials, n_samples, channels)."""
+    @property
+    def lengths(self) -> list[int]:
+        """Samples of each trial, in trial order."""
+        return [int(n) for n in self.data["trial"].value_counts().sort_index()]
+
+    @property
+    def equal_lengths(self) -> bool:
+        return len(set(self.lengths)) <= 1
+
+    def trial_source(self, k: int) -> str:
+        """Where trial k came from: the file (and its own trial number) when several files were read together."""
+        files, per = self.info.get("files"), self.info.get("trials_per_file")
+        if isinstance(files, list) and isinstance(per, list) and len(files) == len(per):
+            first = 0
+            for f, n in zip(files, per):
+                if k < first + n:
+                    return f"{f}, trial {k - first}" + (f" (trial {k} of the set)" if first else "")
+                first += n
+        return f"{self.origin or '<measurements>'}, trial {k}"
+
+    def _columns(self, group: str) -> list[str]:
         task = tasks.get_task(self.task)
         cols = list(task.group(group).channels) if group in task.group_names else [group]
         missing = [c for c in cols if c not in self.data]
         if missing:
             raise KeyError(f"no column {missing[0]!r} of signal group {group!r} in the measurements")
+        return cols
+
+    def array(self, group: str) -> np.ndarray:
+        """The columns of signal group `group` of the task (or the single column `group`) ->
+        (n_trials, n_samples, channels); trials of unequal length: see `arrays`."""
+        cols = self._columns(group)
+        if not self.equal_lengths:
+            n = self.lengths
+            raise MeasurementError(self.origin or "<measurements>",
+                                   f"trials of unequal length ({', '.join(f'trial {k}: {v}' for k, v in enumerate(n[:4]))}"
+                                   f"{', ...' if len(n) > 4 else ''} samples) cannot be read as one "
+                                   "(trials, samples, channels) array",
+                                   "trials of equal length here (this use of the data needs repetitions of one motion)",
+                                   "trial")
         # Stable sort keeps each trial's sample order even if trials are interleaved.
         d = self.data.sort_values("trial", kind="stable")
         return d[cols].to_numpy(dtype=float).reshape(self.n_trials, -1, len(cols))
 
     channel = array
 
+    def arrays(self, group: str) -> list[np.ndarray]:
+        """Signal group `group` of every trial, (n_samples of the trial, channels) each: trials may differ in length."""
+        cols = self._columns(group)
+        d = self.data.sort_values("trial", kind="stable")
+        values, ends = d[cols].to_numpy(dtype=float), np.cumsum(self.lengths)[:-1]
+        return np.split(values, ends)
+
     def time(self) -> np.ndarray:
-        """Sample times of trial 0 (all trials have equal length after validation)."""
+        """Sample times of trial 0 (for trials of equal length: the time grid of `array`)."""
         return self.data.loc[self.data["trial"] == self.trials[0], "t"].to_numpy(dtype=float)
 
     def unit(self, column: str) -> str:
@@ -192,20 +232,18 @@ def validate(m: Measurements, path="<memory>") -> Measurements:
         raise err(f"time not strictly increasing in trial {int(trial.iloc[i])} at "
                   f"{_row_desc(df, i)}, previous t={df['t'].iloc[i] - dt.iloc[i]:g} s",
                   "strictly increasing time within each trial", "t")
-    counts = trial.value_counts().sort_index()
-    n0 = int(counts.iloc[0])
-    for k, n in counts.items():
-        if n != n0:
-            raise err(f"trial {int(k)} has {int(n)} samples", f"{n0} samples like trial 0",
-                      "trial")
-
-    median_dt = float(np.nanmedian(dt)) if n0 > 1 else math.nan
+    # Trials may differ in length (different excitations of one robot); what needs repetitions of
+    # one motion (replay of a command) refuses unequal trials itself.
+    counts = trial.value_counts()
+    median_dt = float(np.nanmedian(dt)) if (counts > 1).any() else math.nan
     if median_dt > 0:
-        long = (dt > MAX_STEP * median_dt).to_numpy()
+        # against each trial's own median step: trials may be logged at different rates
+        own = dt.groupby(trial, sort=False).transform("median").to_numpy()
+        long = (dt.to_numpy() > MAX_STEP * own)
         if long.any():
             i = int(np.argmax(long))
             raise err(f"gap of {dt.iloc[i]:g} s in trial {int(trial.iloc[i])} before {_row_desc(df, i)}, "
-                      f"{dt.iloc[i] / median_dt:.0f}x the median time step {median_dt:g} s",
+                      f"{dt.iloc[i] / own[i]:.0f}x the trial's median time step {own[i]:g} s",
                       f"time steps of at most {MAX_STEP:g}x the median (irregular steps are fine; cut the log "
                       "into trials at gaps)", "t")
     rate = m.sample_rate

@@ -85,12 +85,13 @@ def arm_motion(m, cfg: FilterConfig = FilterConfig(), where: str = "<measurement
     """Filter, differentiate, trim and decimate a free-motion log (see the module docstring).
 
     Regularly sampled trials that repeat one motion (or one trial) take the mean-motion path;
-    irregularly sampled logs and trials that are different motions take the per-trial path.
+    irregularly sampled logs and trials that are different motions take the per-trial path, and
+    so do trials of unequal length (`_unequal_trials`).
     """
+    if not m.equal_lengths:
+        return _unequal_trials(m, cfg)
     rate = float(m.sample_rate)
-    if cfg.cutoff >= 0.5 * rate:
-        raise MeasurementError(where, f"sample rate {rate:g} Hz is too low for the {cfg.cutoff:g} Hz low-pass",
-                               f"a sample rate above {2 * cfg.cutoff:g} Hz", "t")
+    _check_rate(rate, cfg, where)
     q, dq, tau = m.array("q"), m.array("dq"), m.array("tau")
     t_all = m.array("t")[:, :, 0]
     sos = signal.butter(cfg.order, cfg.cutoff, fs=rate, output="sos")
@@ -128,6 +129,34 @@ def arm_motion(m, cfg: FilterConfig = FilterConfig(), where: str = "<measurement
                      layout="repeated" if len(q_f) > 1 else "single")
 
 
+def _check_rate(rate: float, cfg: FilterConfig, where: str) -> None:
+    if not cfg.cutoff < 0.5 * rate:
+        raise MeasurementError(where, f"sample rate {rate:g} Hz is too low for the {cfg.cutoff:g} Hz low-pass",
+                               f"a sample rate above {2 * cfg.cutoff:g} Hz", "t")
+
+
+def _unequal_trials(m, cfg: FilterConfig) -> ArmMotion:
+    """Trials of different lengths (different excitations, from one file or several): each is its
+    own motion, filtered at its own sample rate (1/median step of the trial, so files logged at
+    different rates mix), through the irregular-trial path (on a regular trial its uniform grid is
+    the samples themselves), and the trials are laid end to end. The rows each trial contributes
+    are exactly those it would contribute alone."""
+    t, q, dq, tau = (m.arrays(g) for g in ("t", "q", "dq", "tau"))
+    parts, rates = [], []
+    for k, tk in enumerate(a[:, 0] for a in t):
+        where = m.trial_source(k)
+        rate = 1.0 / float(np.median(np.diff(tk))) if len(tk) > 1 else float(m.sample_rate)
+        _check_rate(rate, cfg, where)
+        sos = signal.butter(cfg.order, cfg.cutoff, fs=rate, output="sos")
+        parts.append(_irregular_trial(tk, q[k], dq[k], tau[k], rate, sos, cfg, where))
+        rates.append(rate)
+    lengths = ", ".join(f"{n}" for n in m.lengths[:6]) + (", ..." if m.n_trials > 6 else "")
+    note = (f"trials of unequal length ({lengths} samples) at {min(rates):.4g}-{max(rates):.4g} Hz: each trial "
+            "was low-passed at its own sample rate (q and dq linearly resampled onto a uniform grid at that rate "
+            "first; tau is not interpolated)")
+    return _independent(parts, cfg, [note, _SEPARATE])
+
+
 def not_stuck(dq: np.ndarray, v: float) -> np.ndarray:
     """(T,) samples where every joint that moves at all moves faster than v. A joint held still
     through the whole trial (slower than v throughout) never sticks and unsticks, so it does not
@@ -152,7 +181,8 @@ def _irregular_trial(t, q, dq, tau, rate, sos, cfg: FilterConfig, where: str):
     """One irregularly sampled trial: q and dq interpolated onto a uniform grid at `rate` for the
     low-pass (a Butterworth assumes uniform steps), the filtered signals read back at every k-th
     measured sample; tau stays as measured, so its noise stays white and its timing exact."""
-    tu = t[0] + np.arange(int(math.floor((t[-1] - t[0]) * rate)) + 1) / rate
+    # (the 1e-9: a regular trial's last sample lies on the grid despite rounding)
+    tu = t[0] + np.arange(int(math.floor((t[-1] - t[0]) * rate + 1e-9)) + 1) / rate
 
     def on_grid(x):
         return np.stack([np.interp(tu, t, x[:, j]) for j in range(x.shape[1])], axis=1)

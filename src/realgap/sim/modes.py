@@ -90,6 +90,7 @@ class ReplayMode(Mode):
     name = "replay"
 
     def __init__(self, m, where: str = "<measurements>"):
+        refuse_unequal_trials(m, self.name)
         super().__init__(m, where)
         self.command = Command.from_measurements(m)
         sig = {g.name: m.array(g.name) for g in self.task.groups_of("measured") if all(c in m.data for c in g.channels)}
@@ -112,6 +113,19 @@ class InverseDynamicsMode(Mode):
     def simulator(self, spec: ModelSpec, nthread: int | None = None) -> InverseDynamics:
         self._check(spec)
         return InverseDynamics(spec, self.motion, nthread=nthread)
+
+
+def refuse_unequal_trials(m, mode: str) -> None:
+    """Replay runs the measured command once and compares every trial with it sample by sample:
+    the trials must be repetitions of one command, so of one length. (Padding to the longest trial
+    would compare a trial with a command it never received.)"""
+    n = m.lengths
+    k = next((i for i, v in enumerate(n) if v != n[0]), None)
+    if k is not None:
+        raise MeasurementError(m.trial_source(k), f"{n[k]} samples, but {m.trial_source(0)} has {n[0]}",
+                               f"trials of equal length in {mode} mode (repetitions of one command, compared "
+                               "with one replay sample by sample); give different motions as separate files to "
+                               "compare one at a time", "trial")
 
 
 LIMIT_MARGIN = 0.2  # rad beyond a joint limit still accepted (noise, backlash, a controller overshoot)
