@@ -17,7 +17,7 @@ from realgap.sim.inverse import InverseDynamics, arm_motion
 from realgap.sim.modes import comparison_mode
 from realgap.spec import add_effect, plain_spec
 
-from test_reallog import HIDDEN, _json, real_log
+from test_reallog import HIDDEN, _cli, _json, real_log
 
 EFFECTS = ("link_inertia", "joint_friction", "sensor_bias")
 
@@ -108,23 +108,28 @@ def test_unequal_trials_are_refused_by_replay_mode_naming_file_and_trial(tmp_pat
     write_measurements(Measurements(df, task="door", sample_rate=1000.0), path)  # a valid file
     m = read_many([path])
     assert m.lengths == [60, 45]
-    with pytest.raises(MeasurementError, match=r"door\.parquet, trial 1: column 'trial': 45 samples, but .*door\.parquet, "
-                                               r"trial 0 has 60; expected trials of equal length in replay mode"):
+    with pytest.raises(MeasurementError, match=r"door\.parquet, trial 1: column 'trial': 45 samples, but "
+                                               r".*door\.parquet, trial 0 has 60; expected trials of equal length "
+                                               r"in replay mode"):
         comparison_mode(m)
 
 
 @pytest.mark.slow
-def test_cli_compare_diagnose_identify_on_two_files_of_unequal_length(logs, tmp_path):
+def test_cli_compare_diagnose_identify_report_on_two_files_of_unequal_length(logs, tmp_path):
+    """The loop's commands take the two files as `--data a --data b` or as one glob."""
     a, b = logs
     write_measurements(a, tmp_path / "run_a.parquet")
     write_measurements(b, tmp_path / "run_b.csv")
     model, out = tmp_path / "M.yaml", tmp_path / "M1.yaml"
     _spec().save(model)
-    data = tmp_path / "run_*"
-    before = _json("compare", "--model", model, "--data", data)
+    both, glob = ["--data", tmp_path / "run_a.parquet", "--data", tmp_path / "run_b.csv"], ["--data", tmp_path / "run_*"]
+    before = _json("compare", "--model", model, *both)
     assert before["trials"] == 2 and "unequal length" in before["notes"][0]
-    d = _json("diagnose", "--model", model, "--data", data)
+    assert _json("compare", "--model", model, *glob)["rmse"] == before["rmse"]
+    d = _json("diagnose", "--model", model, *glob)
     assert d["noise"]["method"] == "high_pass" and d["noise_floor"] == pytest.approx(0.05, rel=0.3)
-    _json("identify", "--model", model, "--data", data, "--max-iter", 3, "--out", out)
-    after = _json("compare", "--model", out, "--data", data)
+    _json("identify", "--model", model, *both, "--max-iter", 3, "--out", out)
+    after = _json("compare", "--model", out, *glob)
     assert after["rmse"] <= 0.4 * before["rmse"] and after["rmse"] <= 1.3 * after["noise_floor"]
+    code, text = _cli("report", "--model", out, *both, "--no-diagnose", "--out", tmp_path / "r.html")
+    assert code == 0 and "run_a.parquet + run_b.csv" in (tmp_path / "r.html").read_text()

@@ -13,6 +13,15 @@ from realgap.cli.common import (DEFAULT_MODEL, _emit, _fail, _log_revision, _par
                                 app)
 
 
+DATA_HELP = ("measurements file, or a glob of files ('logs/*.parquet'); repeat --data for several: all are read "
+             "together as one set of trials (of any lengths and sample rates in inverse-dynamics mode)")
+
+
+def _data(paths: list[Path]) -> Path | list[Path]:
+    """--data as given: one file or glob, or the list of several read together."""
+    return paths[0] if len(paths) == 1 else list(paths)
+
+
 @app.command()
 def demo(out: Path = typer.Option(..., help="Parquet file for the command (t, q_cmd1..7, gripper_cmd)"),
          start_pose: str = typer.Option("a", help="start pose: a (Fig. 5.3a) or b"),
@@ -115,7 +124,7 @@ def measure(out: Path = typer.Option(..., help="measurements file to write (.par
 
 
 @app.command()
-def identify(data: Path = typer.Option(..., help="measurements file, or a glob of files ('logs/*.parquet')"),
+def identify(data: list[Path] = typer.Option(..., help=DATA_HELP),
              model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
              out: Optional[Path] = typer.Option(None, help="write the identified spec here"),
              params: Optional[str] = typer.Option(None, "--params", help="settings from a params section FILE:KEY "
@@ -126,6 +135,8 @@ def identify(data: Path = typer.Option(..., help="measurements file, or a glob o
              seed: Optional[int] = typer.Option(None, help="overrides --params (default 0)"),
              threads: Optional[int] = typer.Option(None, min=1, help="simulation threads (default: all cores; "
                                                    "results do not depend on it)"),
+             point: bool = typer.Option(False, "--point", help="stop at the point estimate (least squares with "
+                                        "its sigma), skipping the CMA-ES search for the distribution Phi*"),
              each: bool = typer.Option(False, "--each", help="fleet mode: identify every file --data matches on "
                                        "its own (a glob, e.g. 'logs/*.parquet'); --out is then a folder"),
              ray: Optional[str] = typer.Option(None, "--ray", callback=_use_ray, help="run the batches on a Ray "
@@ -143,7 +154,8 @@ def identify(data: Path = typer.Option(..., help="measurements file, or a glob o
     except (TypeError, ValueError) as exc:
         _fail(str(exc))
     # threads only choose how the batch is spread over cores: they never change a result
-    cfg = dataclasses.replace(cfg, nthread=threads)
+    cfg = dataclasses.replace(cfg, nthread=threads, distribution=cfg.distribution and not point)
+    data = _data(data)
     if each:
         from realgap.cli.fleet import identify_each
 
@@ -192,7 +204,7 @@ def identify(data: Path = typer.Option(..., help="measurements file, or a glob o
 
 
 @app.command()
-def compare(data: Path = typer.Option(..., help="measurements file"),
+def compare(data: list[Path] = typer.Option(..., help=DATA_HELP),
             model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
             previous: Optional[str] = typer.Option(None, help="an earlier revision of the spec (FILE or FILE:key): "
                                                    "per-channel error before and after, channels that got worse flagged"),
@@ -203,6 +215,7 @@ def compare(data: Path = typer.Option(..., help="measurements file"),
     from realgap.gap.compare import compare as run_compare
     from realgap.gap.noise import NoiseFloor
 
+    data = _data(data)
     spec, m = _spec_and_data(model, data)
     r = run_compare(spec, m, previous=run_compare(_load_spec(previous), m) if previous else None)
     per_channel = {f"rmse_{c}": v for c, v in r["rmse_per_channel"].items()}  # recorded for later per-channel views
@@ -236,13 +249,16 @@ def _channel_text(r: dict, unit: str) -> str:
 
 
 @app.command()
-def diagnose(data: Path = typer.Option(..., help="measurements file"),
+def diagnose(data: list[Path] = typer.Option(..., help=DATA_HELP),
              model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
              top: int = typer.Option(3, min=1, help="kept for compatibility: every candidate is refitted now"),
+             ray: Optional[str] = typer.Option(None, "--ray", callback=_use_ray, help="run the screen's batches on a "
+                                               "Ray cluster: auto, HOST:PORT, or local (results are identical)"),
              as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
     """Which catalogued effect is missing: ranked by the share of the squared error it removes."""
     from realgap.gap.diagnose import diagnose as run_diagnose
 
+    data = _data(data)
     spec, m = _spec_and_data(model, data)
     try:
         d = run_diagnose(spec, m, top=top)
@@ -273,7 +289,7 @@ def diagnose(data: Path = typer.Option(..., help="measurements file"),
 
 
 @app.command()
-def report(data: Path = typer.Option(..., help="measurements file"),
+def report(data: list[Path] = typer.Option(..., help=DATA_HELP),
            model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
            out: Path = typer.Option(Path("report.html"), help="HTML file to write"),
            with_diagnosis: bool = typer.Option(True, "--diagnose/--no-diagnose", help="include the effect ranking"),
@@ -288,6 +304,7 @@ def report(data: Path = typer.Option(..., help="measurements file"),
 
     from realgap.cli.common import _load_spec
 
+    data = _data(data)
     spec, m = _spec_and_data(model, data)
     cmp = run_compare(spec, m, previous=run_compare(_load_spec(previous), m) if previous else None)
     diag, notes = None, []
@@ -298,7 +315,8 @@ def report(data: Path = typer.Option(..., help="measurements file"),
             notes.append(f"No diagnosis: {exc}.")
             typer.echo(f"{data}: {exc}; the report leaves the diagnosis out", err=True)
     revs = tracking.revisions(spec.source) if tracking.enabled() else []
-    atomic_write_text(out, render(spec, m, cmp, diag, revs, f"realgap report: {Path(data).name}", notes=tuple(notes)))
+    title = "realgap report: " + " + ".join(Path(p).name for p in ([data] if isinstance(data, Path) else data))
+    atomic_write_text(out, render(spec, m, cmp, diag, revs, title, notes=tuple(notes)))
     typer.echo(f"wrote {out}")
 
 
