@@ -179,8 +179,8 @@ def test_gap_loop_from_the_cli_on_a_single_trial_irregular_log(tmp_path):
 
 def test_different_excitations_in_one_file_identify_one_model_together():
     """Three trials, each a different excitation, in one file: each trial is its own motion (no
-    mean motion), and one spec fits them all to the noise. (Trials of unequal length are still
-    refused by the file validation.)"""
+    mean motion), and one spec fits them all to the noise. (Trials of unequal lengths and rates:
+    tests/test_unequal_trials.py.)"""
     m = real_log(HIDDEN, excitation_seeds=[1, 2, 3], duration=4.0)
     mode = comparison_mode(m)
     assert mode.motion.layout == "separate" and sorted(np.unique(mode.motion.trial)) == [0, 1, 2]

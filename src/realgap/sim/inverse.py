@@ -13,7 +13,8 @@ Measured signals are prepared once (`arm_motion`):
    without a low-pass: the spread between trials then measures the very noise the comparison
    sees, and Coulomb friction steps stay as sharp as the model's. One trial, or trials that are
    different motions: each trial is its own input, and the trials are laid end to end in time
-   (`layout` "single" / "separate"; the noise floor then comes from `realgap.gap.noise`);
+   (`layout` "single" / "separate"; the noise floor then comes from `realgap.gap.noise`); trials
+   of unequal length (and sample rate) always take this path, each filtered at its own rate;
 5. an irregularly sampled log (a real robot's, typically) is resampled onto a uniform grid for
    the filter, and the filtered motion is read back at the measured samples' own times, so tau is
    never interpolated (`notes` says so).
