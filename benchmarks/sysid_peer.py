@@ -12,6 +12,11 @@ Both get the same problem:
   * scorer:   the fitted parameter vector replayed by realgap's Replayer and scored with
               rmse_to_trials averaged over the 10 trials, for both tools alike.
 
+realgap runs twice with its defaults: the point estimate (`distribution=False`, i.e.
+`realgap identify --point`: least squares and its sigma) and the full identification of the
+distribution Phi* (the same least squares, then CMA-ES). Targets: point <= sysid's wall time at
+equal RMSE, Phi* <= 2x it.
+
 Run:  python benchmarks/sysid_peer.py [--nthread 2] [--weights matched|default] [--max-iters 200]
 """
 
@@ -139,12 +144,15 @@ def main():
         status, x_sysid = f"failed: {type(exc).__name__}: {exc}", mu0.copy()
     t_sysid = time.perf_counter() - t0
 
-    # --- realgap ------------------------------------------------------------------------------
+    # --- realgap: point estimate, then the distribution Phi* -----------------------------------
+    rp = identify(spec, meas, IdentifyConfig(nthread=args.nthread, distribution=False), progress=False)
     r = identify(spec, meas, IdentifyConfig(nthread=args.nthread), progress=False)
+    t_point, x_point = rp.wall_time, rp.mu
     t_ours, x_ours = r.wall_time, r.mu
 
     rmse = {k: score(rep, tau_real, x) for k, x in
-            (("mu_init", mu0), ("hidden truth", x_true), ("mujoco.sysid", x_sysid), ("realgap", x_ours))}
+            (("mu_init", mu0), ("hidden truth", x_true), ("mujoco.sysid", x_sysid), ("realgap point", x_point),
+             ("realgap", x_ours))}
     rep.close()
 
     print(f"\nsysid peer  (spec: {spec_src}; {len(names)} free; nthread={args.nthread}; "
@@ -159,12 +167,17 @@ def main():
     for k in ("mu_init", "hidden truth"):
         print(f"{k:22s} {'':>9s} {rmse[k]:11.4f}")
     print(f"{'mujoco.sysid':22s} {t_sysid:9.1f} {rmse['mujoco.sysid']:11.4f}")
-    print(f"{'realgap identify':22s} {t_ours:9.1f} {rmse['realgap']:11.4f}")
-    print(f"{'ratio realgap/sysid':22s} {t_ours / t_sysid:9.2f} {rmse['realgap'] / rmse['mujoco.sysid']:11.3f}")
+    print(f"{'realgap point':22s} {t_point:9.1f} {rmse['realgap point']:11.4f}")
+    print(f"{'realgap Phi*':22s} {t_ours:9.1f} {rmse['realgap']:11.4f}")
+    print(f"{'ratio point/sysid':22s} {t_point / t_sysid:9.2f} {rmse['realgap point'] / rmse['mujoco.sysid']:11.3f}"
+          "   (target <= 1 in time at equal RMSE)")
+    print(f"{'ratio Phi*/sysid':22s} {t_ours / t_sysid:9.2f} {rmse['realgap'] / rmse['mujoco.sysid']:11.3f}"
+          "   (target <= 2 in time)")
+    print(f"\nrealgap point: {rp.stop_reason}\nrealgap Phi*:  {r.stop_reason}")
 
-    print(f"\n{'parameter':36s} {'mu_init':>9s} {'truth':>9s} {'sysid':>9s} {'realgap':>9s}")
-    for n, a, b, c, d in zip(names, mu0, x_true, x_sysid, x_ours):
-        print(f"{n:36s} {a:9.4g} {b:9.4g} {c:9.4g} {d:9.4g}")
+    print(f"\n{'parameter':36s} {'mu_init':>9s} {'truth':>9s} {'sysid':>9s} {'point':>9s} {'Phi* mu':>9s}")
+    for n, a, b, c, d, e in zip(names, mu0, x_true, x_sysid, x_point, x_ours):
+        print(f"{n:36s} {a:9.4g} {b:9.4g} {c:9.4g} {d:9.4g} {e:9.4g}")
 
     path = write_json(f"sysid_peer{'' if args.weights == 'matched' else '_' + args.weights}", {
         "spec": spec_src, "nthread": args.nthread, "environment": environment(),
@@ -172,7 +185,11 @@ def main():
                   "status": status, "log_tail": tail, "wall_time_s": t_sysid, "rmse": rmse["mujoco.sysid"],
                   "x": dict(zip(names, x_sysid.tolist()))},
         "realgap": {"wall_time_s": t_ours, "rmse": rmse["realgap"], "x": dict(zip(names, x_ours.tolist())),
-                    "stop_reason": r.stop_reason},
+                    "stop_reason": r.stop_reason, "generations": len(r.trace)},
+        "realgap_point": {"wall_time_s": t_point, "rmse": rmse["realgap point"],
+                          "x": dict(zip(names, x_point.tolist())), "stop_reason": rp.stop_reason},
+        "ratio_wall_time_point_over_sysid": t_point / t_sysid,
+        "ratio_rmse_point_over_sysid": rmse["realgap point"] / rmse["mujoco.sysid"],
         "rmse_mu_init": rmse["mu_init"], "rmse_hidden_truth": rmse["hidden truth"],
         "ratio_wall_time_realgap_over_sysid": t_ours / t_sysid,
         "ratio_rmse_realgap_over_sysid": rmse["realgap"] / rmse["mujoco.sysid"],

@@ -91,6 +91,28 @@ def test_a_worker_killed_mid_generation_changes_nothing(data, ray_ex, local_resu
     _same(on_ray, local_result)
 
 
+def test_diagnosis_screen_batches_on_ray_equal_local(demo_a, ray_ex):
+    """The screen's physics-only path (rows sharing physics, differing in a sensor bias) fans out too."""
+    from realgap.gap.screen import simulate
+    from realgap.sim.replay import Replayer
+
+    spec = ModelSpec.from_dict({"task": "door", "effects": {
+        "hinge_friction": {"frictionloss": {"mean": 0.05, "std": 0.025}},
+        "sensor_bias": {"bias": {"mean": 0.0, "std": 0.1}}}})
+    rep = Replayer(spec, demo_a, nthread=1)
+    base = np.tile(spec.mean(), (6, 1))
+    base[:, 0] = [0.05, 0.05, 0.1, 0.1, 0.2, 0.2]  # 3 distinct physics ...
+    base[1::2, 1:] = 0.3  # ... each with and without a bias
+    try:
+        local = simulate(rep, base, "tau")
+        with executor.use(ray_ex):
+            on_ray = simulate(rep, base, "tau")
+    finally:
+        rep.close()
+    np.testing.assert_array_equal(on_ray, local)
+    np.testing.assert_allclose(local[1] - local[0], 0.3)  # the bias is applied after the shared rollout
+
+
 def test_chunks_cover_a_batch_in_order(ray_ex):
     for n in (1, 2, 7, 30):
         sl = ray_ex.chunks(n)

@@ -135,6 +135,8 @@ def identify(data: list[Path] = typer.Option(..., help=DATA_HELP),
              seed: Optional[int] = typer.Option(None, help="overrides --params (default 0)"),
              threads: Optional[int] = typer.Option(None, min=1, help="simulation threads (default: all cores; "
                                                    "results do not depend on it)"),
+             point: bool = typer.Option(False, "--point", help="stop at the point estimate (least squares with "
+                                        "its sigma), skipping the CMA-ES search for the distribution Phi*"),
              each: bool = typer.Option(False, "--each", help="fleet mode: identify every file --data matches on "
                                        "its own (a glob, e.g. 'logs/*.parquet'); --out is then a folder"),
              ray: Optional[str] = typer.Option(None, "--ray", callback=_use_ray, help="run the batches on a Ray "
@@ -152,7 +154,7 @@ def identify(data: list[Path] = typer.Option(..., help=DATA_HELP),
     except (TypeError, ValueError) as exc:
         _fail(str(exc))
     # threads only choose how the batch is spread over cores: they never change a result
-    cfg = dataclasses.replace(cfg, nthread=threads)
+    cfg = dataclasses.replace(cfg, nthread=threads, distribution=cfg.distribution and not point)
     data = _data(data)
     if each:
         from realgap.cli.fleet import identify_each
@@ -250,6 +252,8 @@ def _channel_text(r: dict, unit: str) -> str:
 def diagnose(data: list[Path] = typer.Option(..., help=DATA_HELP),
              model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),
              top: int = typer.Option(3, min=1, help="kept for compatibility: every candidate is refitted now"),
+             ray: Optional[str] = typer.Option(None, "--ray", callback=_use_ray, help="run the screen's batches on a "
+                                               "Ray cluster: auto, HOST:PORT, or local (results are identical)"),
              as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
     """Which catalogued effect is missing: ranked by the share of the squared error it removes."""
     from realgap.gap.diagnose import diagnose as run_diagnose

@@ -15,7 +15,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from realgap.gap.cost import droid_cost, grasp_phase
-from realgap.gap.leastsq import map_fit, trusted_elements
+from realgap.gap.leastsq import map_fit, trusted_jacobian
 from realgap.gap.linear import linear_fit
 from realgap.gap.noise import noise_floor_of
 from realgap.gap.uncertainty import calibrated
@@ -35,6 +35,9 @@ class IdentifyConfig:
     max_resample: int = 50
     warm_start: bool = True  # start CMA-ES at the regularised least-squares (MAP) estimate
     warm_iters: int = 10
+    # a least-squares fit stops once an iteration lowers its objective by less than this fraction
+    # (at the noise floor further iterations only trade noise); 0 runs all warm_iters
+    ls_tol: float = 1e-3
     # least-squares fits start with the untrusted (stick-slip) elements at mu_init + k sigma_init for
     # each k; the fit with the lowest cost wins (their cost surface has several narrow valleys)
     warm_starts: tuple[float, ...] = (0.0, 2.0)
@@ -45,6 +48,9 @@ class IdentifyConfig:
     # friction, damping, armature, sensor offsets and gains) solve for them by least squares
     # (gap.linear); CMA-ES then only runs when an element the torque is not affine in is left
     linear: bool = True
+    # False: stop at the point estimate (least squares, its sandwich sigma) without the CMA-ES search
+    # for the distribution Phi*; Phi*'s covariance is then the least-squares posterior
+    distribution: bool = True
     seed: int = 0
     nthread: int | None = None
 
@@ -168,9 +174,14 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
         lin = linear_fit(obj.replayer, obj.tau_real, floor, obj.fit) if cfg.linear and np.isfinite(floor) else None
         if lin is not None and lin.linear.all():  # nothing nonlinear: the solve is the identification
             return _linear_result(spec, obj, lin, cost_init, rng, cfg, t0)
-        if cfg.warm_start and np.isfinite(floor):
+        if (cfg.warm_start or not cfg.distribution) and np.isfinite(floor):
             x_map, post, start = (lin.x, lin.cov, 0.0) if lin is not None else _least_squares(obj, floor, cfg)
             centre, scale = x_map, np.minimum(sd0, 3.0 * np.sqrt(np.diag(post)))
+            if not cfg.distribution:
+                return _point_result(spec, obj, x_map, post, cost_init, rng, cfg, t0, start, lin)
+        elif not cfg.distribution:
+            raise ValueError("identify: a point estimate (distribution: false) needs a noise floor, and these "
+                             "measurements give none (one trial too short to estimate it from its own signal?)")
         es = cma.CMAEvolutionStrategy(np.zeros(len(free)), cfg.sigma0, {
             "popsize": cfg.popsize, "CMA_mu": cfg.elite, "seed": cfg.seed + 1, "maxiter": cfg.max_iter,
             "verbose": -9, "CMA_diagonal": False})
@@ -244,15 +255,37 @@ def _linear_result(spec: ModelSpec, obj: DroidObjective, lin, cost_init: float, 
                           lin.summary(spec.free_names))
 
 
+def _point_result(spec: ModelSpec, obj: DroidObjective, x: np.ndarray, cov: np.ndarray, cost_init: float, rng,
+                  cfg: IdentifyConfig, t0: float, start: float, lin) -> IdentifyResult:
+    """The point estimate x with its least-squares posterior: Phi* without the CMA-ES search."""
+    final_spec = spec.with_distribution(x, cov)
+    unc = calibrated(obj.replayer, obj.tau_real, x, obj.fit)
+    cost_final = float(obj(final_spec.sample(rng, cfg.popsize))[0].mean())
+    how = "linear" if lin is not None else f"from start {start:g}"
+    return IdentifyResult(final_spec, spec.free_names, [e.unit for e in spec.free], spec.mean(), spec.std(), x, cov,
+                          cost_init, cost_final, [], obj.steps, time.perf_counter() - t0,
+                          f"point estimate: least squares {how}; no CMA-ES (distribution: false)", unc,
+                          lin.summary(spec.free_names) if lin is not None else {})
+
+
 def _least_squares(obj: DroidObjective, floor: float, cfg: IdentifyConfig) -> tuple[np.ndarray, np.ndarray, float]:
-    """The least-squares fit from every start of `cfg.warm_starts`: (estimate, Laplace cov, start) of the cheapest."""
+    """The least-squares fit from the starts of `cfg.warm_starts`: (estimate, Laplace cov, start) of the cheapest.
+
+    Starts are tried in order; once a fit reproduces the trials within `floor_factor` of the noise
+    floor no later start can do meaningfully better, so the rest are skipped."""
     rep = obj.replayer
     mu0, sd0 = rep.spec.mean(), rep.spec.std()
-    trusted = trusted_elements(rep, obj.fit)
-    fits = [map_fit(rep, obj.tau_real.mean(axis=0), floor, cfg.warm_iters, group=obj.fit,
-                    x0=mu0 + k * sd0 * ~trusted, trusted=trusted)[:2] for k in cfg.warm_starts]
-    J = obj(np.array([x for x, _ in fits]))[0]
-    best = int(np.argmin(J))
+    lo, hi = rep.spec.bounds()
+    trusted, J_mu0 = trusted_jacobian(rep, obj.fit)
+    fits, costs = [], []
+    for k in cfg.warm_starts:
+        x0 = mu0 + k * sd0 * ~trusted
+        fits.append(map_fit(rep, obj.tau_real.mean(axis=0), floor, cfg.warm_iters, group=obj.fit, x0=x0,
+                            trusted=trusted, tol=cfg.ls_tol, J0=J_mu0 if np.array_equal(np.clip(x0, lo, hi), mu0) else None)[:2])
+        costs.append(float(obj(fits[-1][0][None])[0][0]))
+        if costs[-1] <= cfg.floor_factor * floor:
+            break
+    best = int(np.argmin(costs))
     return fits[best][0], fits[best][1], cfg.warm_starts[best]
 
 

@@ -57,7 +57,7 @@ def simulate(sim, X: np.ndarray, group: str) -> np.ndarray:
     raw = {}
     for k in range(0, len(first), CHUNK):  # physics only (no X: no sensor effects), per distinct row
         rows = X[first[k:k + CHUNK]]
-        for g, v in sim.simulate_models(sim.models(rows)).items():
+        for g, v in sim.simulate(rows, sensors=False).items():
             raw.setdefault(g, []).append(v)
     raw = {g: np.concatenate(v)[np.asarray(inverse).reshape(-1)] for g, v in raw.items()}
     out = apply_sensor_effects(spec, raw, X, sim.dt)[group]

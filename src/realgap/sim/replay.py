@@ -116,23 +116,26 @@ class Replayer:
         """One MjModel per row of X (free elements of the spec)."""
         return spec_models(self.base, self.spec, X, self._scratch)
 
-    def simulate(self, X: np.ndarray) -> dict[str, np.ndarray]:
+    def simulate(self, X: np.ndarray, sensors: bool = True) -> dict[str, np.ndarray]:
         """Signals per group, shape (B, T, channels), sampled at the command's times.
 
+        `sensors=False` returns the physics only: the scene's sensors without the spec's sensor
+        effects (bias, gain, delay, ...), which the caller then applies itself.
         Under a distributed executor (`realgap.exec.use`) the rows go out in chunks, one task per
         chunk; every row is simulated exactly as here, so the result is bit-identical.
         """
         X = np.atleast_2d(np.asarray(X, float))
         ex = executor.current()
         if ex.distributed and len(X) > 1:
-            return self._simulate_on(ex, X)
-        return self.simulate_models(self.models(X), X)
+            return self._simulate_on(ex, X, sensors)
+        return self.simulate_models(self.models(X), X if sensors else None)
 
-    def _simulate_on(self, ex, X: np.ndarray) -> dict[str, np.ndarray]:
+    def _simulate_on(self, ex, X: np.ndarray, sensors: bool = True) -> dict[str, np.ndarray]:
         if self._shared is None or self._shared[0] is not ex:
             recipe = (uuid.uuid4().hex, self.spec, self.command, get_task(self.spec.task), ex.threads_per_task)
             self._shared = (ex, ex.share(recipe))
-        parts = ex.map(_simulate_rows, [X[s] for s in ex.chunks(len(X))], shared=self._shared[1])
+        rows = _simulate_rows if sensors else _simulate_physics_rows
+        parts = ex.map(rows, [X[s] for s in ex.chunks(len(X))], shared=self._shared[1])
         self.steps += len(X) * self.nstep
         return {g: np.concatenate([p[g] for p in parts]) for g in parts[0]}
 
@@ -163,7 +166,7 @@ class Replayer:
 _WORKER_REPLAYERS: OrderedDict = OrderedDict()  # a worker process's replayers, newest last
 
 
-def _simulate_rows(recipe, X: np.ndarray) -> dict[str, np.ndarray]:
+def _simulate_rows(recipe, X: np.ndarray, sensors: bool = True) -> dict[str, np.ndarray]:
     """A chunk of rows simulated in a worker process (the replayer is built once per recipe)."""
     key, spec, command, task, nthread = recipe
     rep = _WORKER_REPLAYERS.get(key)
@@ -174,7 +177,12 @@ def _simulate_rows(recipe, X: np.ndarray) -> dict[str, np.ndarray]:
         while len(_WORKER_REPLAYERS) > 4:
             _WORKER_REPLAYERS.popitem(last=False)[1].close()
     with executor.use(executor.LocalExecutor(nthread)):
-        return rep.simulate(X)
+        return rep.simulate(X, sensors)
+
+
+def _simulate_physics_rows(recipe, X: np.ndarray) -> dict[str, np.ndarray]:
+    """`_simulate_rows` without the spec's sensor effects (`Replayer.simulate(sensors=False)`)."""
+    return _simulate_rows(recipe, X, sensors=False)
 
 
 def spec_models(base: mujoco.MjModel, spec: ModelSpec, X: np.ndarray, scratch: mujoco.MjData) -> list[mujoco.MjModel]:
