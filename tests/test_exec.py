@@ -113,6 +113,24 @@ def test_diagnosis_screen_batches_on_ray_equal_local(demo_a, ray_ex):
     np.testing.assert_allclose(local[1] - local[0], 0.3)  # the bias is applied after the shared rollout
 
 
+def test_a_policy_trained_on_ray_equals_the_local_one_bit_for_bit(tmp_path, ray_ex):
+    from realgap.droid.policy import TrainJob, train_many
+    from realgap.rl import algorithms
+
+    def job(where):
+        return TrainJob(name="p", spec=reality_spec("plain").to_dict(), env={"max_steps": 30},
+                        ppo={"total_timesteps": 256, "n_envs": 2, "n_steps": 64, "batch_size": 64, "n_epochs": 1},
+                        seed=5, out=str(tmp_path / f"{where}.zip"))
+
+    local = train_many([job("local")])
+    with executor.use(ray_ex):
+        remote = train_many([job("ray")])
+    assert [c["return_mean"] for c in local[0]["curve"]] == [c["return_mean"] for c in remote[0]["curve"]]
+    a, b = (algorithms.load(tmp_path / f"{w}.zip").policy.state_dict() for w in ("local", "ray"))
+    for k in a:
+        np.testing.assert_array_equal(a[k].numpy(), b[k].numpy(), err_msg=k)
+
+
 def test_chunks_cover_a_batch_in_order(ray_ex):
     for n in (1, 2, 7, 30):
         sl = ray_ex.chunks(n)
