@@ -33,6 +33,10 @@ def test_history_flags_a_channel_that_got_worse_with_the_parameter_that_moved(tm
     code, text = _cli("history")
     assert code == 0 and "per channel against #0: tau1 " in text
     assert "WORSE: tau3 rose" in text and "sensor_bias.bias[joint3] 0 -> -0.2" in text
+    # the report of M1 shows the same under its model revisions
+    page = tmp_path / "r.html"
+    assert _cli("report", "--model", m1, "--data", data, "--no-diagnose", "--out", page)[0] == 0
+    assert "revision 0 (compare): <b>tau3 got worse</b>" in page.read_text()
 
 
 def test_likely_reason_names_what_acts_on_the_channel_or_says_nothing_does():

@@ -314,7 +314,11 @@ def report(data: list[Path] = typer.Option(..., help=DATA_HELP),
         except ValueError as exc:  # e.g. one trial: no noise floor, so no diagnosis
             notes.append(f"No diagnosis: {exc}.")
             typer.echo(f"{data}: {exc}; the report leaves the diagnosis out", err=True)
-    revs = tracking.revisions(spec.source) if tracking.enabled() else []
+    # this spec's revisions, each against the revision before it on the same data (any spec file)
+    from realgap.gap.revisions import revision_changes
+
+    revs = [r for r in revision_changes(tracking.revisions(specs=True)) if r["model"] == spec.source] \
+        if tracking.enabled() else []
     title = "realgap report: " + " + ".join(Path(p).name for p in ([data] if isinstance(data, Path) else data))
     atomic_write_text(out, render(spec, m, cmp, diag, revs, title, notes=tuple(notes)))
     typer.echo(f"wrote {out}")

@@ -9,8 +9,8 @@ Two estimators, one entry point (`noise_floor_of`):
   the part of each sample that its neighbours cannot predict is noise. Each sample is predicted
   by the cubic through its two neighbours on either side, at their actual times (so irregular
   sampling, gaps and trials logged at different rates are handled exactly); the prediction error
-  e_k has variance sigma^2 (1 + |w_k|^2), w_k the four interpolation weights, plus the signal's fourth derivative
-  times dt^4 (1e-4 of the torque scale at 200 Hz here). Sparse broadband events (friction steps
+  e_k has variance sigma^2 (1 + |w_k|^2), w_k the four interpolation weights, plus the signal's
+  fourth derivative times dt^4 (1e-4 of the torque scale at 200 Hz here). Sparse broadband events (friction steps
   at velocity reversals, collisions, dropouts) are left out by a 5-sigma clip around the
   median-absolute-deviation scale, and the floor is the RMS of the rest, to compare with RMSEs.
 

@@ -106,9 +106,9 @@ class Measurements:
         cols = self._columns(group)
         if not self.equal_lengths:
             n = self.lengths
+            which = ", ".join(f"trial {k}: {v}" for k, v in enumerate(n[:4])) + (", ..." if len(n) > 4 else "")
             raise MeasurementError(self.origin or "<measurements>",
-                                   f"trials of unequal length ({', '.join(f'trial {k}: {v}' for k, v in enumerate(n[:4]))}"
-                                   f"{', ...' if len(n) > 4 else ''} samples) cannot be read as one "
+                                   f"trials of unequal length ({which} samples) cannot be read as one "
                                    "(trials, samples, channels) array",
                                    "trials of equal length here (this use of the data needs repetitions of one motion)",
                                    "trial")
