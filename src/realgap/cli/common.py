@@ -82,7 +82,8 @@ def _log_revision(spec, data: Path, m, command: str, extra: dict | None = None, 
 
         rmse = run_compare(spec, m)["rmse"]
     try:
-        tracking.log_revision(spec, str(Path(data).resolve()), rmse, command, extra)
+        files = [data] if isinstance(data, (str, Path)) else data  # several --data: one revision of their set
+        tracking.log_revision(spec, " + ".join(str(Path(p).resolve()) for p in files), rmse, command, extra)
     except Exception as exc:  # noqa: BLE001 - tracking must never lose the user's result
         typer.echo(f"warning: could not log to MLflow ({exc})", err=True)
 
@@ -98,7 +99,7 @@ def _spec_and_data(model: str, data: Path):
     if m.task != spec.task:
         _fail(f"{data}: measurements are for task {m.task!r} but the model spec {spec.source} is for {spec.task!r}")
     try:
-        comparison_mode(m, where=str(data))
+        comparison_mode(m, where=m.origin or str(data))  # the file(s) read, also for a glob or several --data
     except MeasurementError as exc:
         _fail(str(exc))
     return spec, m

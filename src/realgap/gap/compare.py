@@ -162,7 +162,7 @@ def compare(spec: ModelSpec, measurements, nthread: int | None = None, previous:
         "residual_correlation": corr,
         "unit": mode.unit,
         "mode": mode.name,
-        "trials": int(real.shape[0]),
+        "trials": int(measurements.n_trials),  # trials laid end to end count as what they are
         "samples": int(real.shape[1]),
         "effects": sorted(spec.effects),
         "notes": list(getattr(getattr(mode, "motion", None), "notes", [])),  # e.g. resampling of an irregular log

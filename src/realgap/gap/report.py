@@ -127,5 +127,9 @@ def render(spec, measurements, cmp: dict, diag: dict | None, revs: list[dict], t
     if revs:
         parts.append(f"<h2>Model revisions</h2><img id='revisions' alt='error per revision' "
                      f"src='data:image/png;base64,{_png(_revisions(revs, u))}'>")
+        # per channel against the revision before each on the same data (realgap.gap.revisions)
+        parts += [f"<p class='worse'>revision {k} ({esc(r['command'])}): <b>{esc(w['channel'])} got worse</b> "
+                  f"({w['before']:.4f} -> {w['after']:.4f}, {w['rise']:+.0%}): {esc(w['reason'])}</p>"
+                  for k, r in enumerate(revs) for w in r.get("worse_channels", [])]
     parts.append("</body></html>")
     return "\n".join(parts)
