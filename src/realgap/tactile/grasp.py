@@ -1,0 +1,160 @@
+"""Grasp episodes on the hand scene: setup (object placement, "vision" error), the MPPI expert with
+privileged state, the recorded transitions and the success test (thesis §6.2.4, §6.3.2).
+
+An episode: the object stands at a random position of the workspace; "vision" estimates it with an
+error of up to `vision_error` (uniform in a disc); the hand starts with its fingertips at the
+object's centre height over the estimate, fingers opened. The expert plans from the full physics
+state (privileged: the true object pose, velocities, contacts) and the cost of Eq. 6.2. Success:
+the object's centre at least `lift` above its start for `hold` seconds without a break.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from realgap.rl.mppi import MPPI, MPPIConfig, advance
+from realgap.tactile import grasp_scene as GS
+from realgap.tactile import sensor as S
+from realgap.tactile.grasp_cost import GraspCost, Layout, reward
+
+TIP_DROP = 0.092  # m from the palm to the fingertip crowns with straight fingers (scene geometry)
+
+
+@dataclass(frozen=True)
+class Episode:
+    duration: float = 3.0  # s
+    control: float = 0.04  # s per planning step (the action is held)
+    vision_error: float = 0.02  # m: thesis "errors of up to 2 cm"
+    workspace: float = 0.03  # m: object xy uniform in +- this
+    open: float = -0.35  # rad: initial flexion of the fingers' first joint (open hand)
+    lift: float = 0.05  # m: success lift of the object's centre
+    hold: float = 1.0  # s: success hold
+    settle: float = 0.1  # s of physics before the episode (object at rest on the table)
+
+    def __post_init__(self):
+        if self.duration < self.hold:
+            raise ValueError(f"episode duration {self.duration} s is shorter than the success hold {self.hold} s")
+        if self.control < GS.TIMESTEP:
+            raise ValueError(f"control period {self.control} s is shorter than the timestep {GS.TIMESTEP} s")
+
+    @property
+    def substeps(self) -> int:
+        return int(round(self.control / GS.TIMESTEP))
+
+    @property
+    def steps(self) -> int:
+        return int(round(self.duration / self.control))
+
+
+def success(z: np.ndarray, z0: float, dt: float, lift: float, hold: float) -> bool:
+    """True when z stays >= z0 + lift for at least `hold` seconds in one run."""
+    up = np.concatenate([[0], (np.asarray(z) >= z0 + lift).astype(int), [0]])
+    edges = np.flatnonzero(np.diff(up))
+    runs = edges[1::2] - edges[0::2]
+    return bool(runs.size and runs.max() * dt >= hold - 1e-9)
+
+
+def dynamics_from_omega(mean: np.ndarray, params) -> S.Dynamics:
+    """Per-taxel means of Ω* (72, k) in `params` order -> the pads' Dynamics."""
+    col = {p: i for i, p in enumerate(params)}
+    missing = [p for p in S.PARAMS if p not in col]
+    if missing:
+        raise ValueError(f"Ω* lacks parameters {missing}; expected columns {', '.join(S.PARAMS)}")
+    return S.Dynamics(*(np.asarray(mean)[:, col[p]] for p in S.PARAMS))
+
+
+@dataclass
+class Setup:
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    layout: Layout
+    object_true: np.ndarray  # (3,) after settling
+    object_seen: np.ndarray  # (3,) the "vision" estimate
+    hand0: np.ndarray  # (3,)
+
+
+def setup(obj: GS.Object, ep: Episode, rng: np.random.Generator, dyn: S.Dynamics = S.NOMINAL) -> Setup:
+    """The scene with the object placed at random and the hand over its vision estimate."""
+    model = GS.hand_model(obj, dyn, height=obj.half_height + TIP_DROP)
+    data = mujoco.MjData(model)
+    xy = rng.uniform(-ep.workspace, ep.workspace, 2)
+    r, a = ep.vision_error * np.sqrt(rng.random()), rng.uniform(0, 2 * np.pi)
+    seen = xy + r * np.array([np.cos(a), np.sin(a)])
+    qpos = np.asarray(model.qpos0).copy()
+    j = lambda n: model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]  # noqa: E731
+    qpos[j("object"):j("object") + 2] = xy
+    qpos[[j("hand_x"), j("hand_y")]] = seen
+    for f in GS.FINGERS:
+        qpos[j(f"{f}_j1")] = ep.open
+    data.qpos[:] = qpos
+    ctrl = np.zeros(model.nu)
+    ctrl[:2] = seen
+    ctrl[[GS.ACTUATORS.index(f"{f}_j1") for f in GS.FINGERS]] = ep.open
+    data.ctrl[:] = ctrl
+    mujoco.mj_forward(model, data)
+    sens = advance(model, data, ctrl, int(round(ep.settle / GS.TIMESTEP)))
+    L = Layout.of(model)
+    return Setup(model, data, L, sens[-1, L.obj].copy(), np.r_[seen, sens[-1, L.obj][2]], sens[-1, L.hand].copy())
+
+
+def observe(model: mujoco.MjModel, data: mujoco.MjData, L: Layout) -> np.ndarray:
+    """The privileged state s (thesis §6.2.4): hand position, finger joints, object pose and the raw
+    taxels (velocities left out: the grasp is quasi-static)."""
+    jq = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)] for n in GS.JOINTS]
+    o = model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "object")]
+    s = data.sensordata
+    return np.concatenate([s[L.hand], data.qpos[jq], data.qpos[o:o + 7], s[L.index_taxels], s[L.thumb_taxels]])
+
+
+STATE_NAMES = (*(f"hand_{a}" for a in "xyz"), *(f"q_{j}" for j in GS.JOINTS),
+               *(f"object_{a}" for a in ("x", "y", "z", "qw", "qx", "qy", "qz")),
+               *(f"index_taxel{i + 1}" for i in range(S.N_TAXELS)), *(f"thumb_taxel{i + 1}" for i in range(S.N_TAXELS)))
+ACTION_NAMES = (*GS.ACTUATORS, "ungrasp")  # the student's action: 3 + 8 + the ungrasp bit
+
+
+@dataclass
+class Rollout:
+    """One expert episode: transitions (s, a, s', c, r, done) and its outcome."""
+
+    obs: np.ndarray
+    actions: np.ndarray
+    next_obs: np.ndarray
+    costs: np.ndarray
+    rewards: np.ndarray
+    dones: np.ndarray
+    success: bool
+    max_lift: float  # m
+    wall: float  # s
+    plan_calls: int
+
+
+def expert_episode(obj: GS.Object, ep: Episode, cfg: MPPIConfig, seed: int, taxel_scale: float,
+                   dyn: S.Dynamics = S.NOMINAL) -> Rollout:
+    """The MPPI expert grasps `obj` once; every planning step is one batched rollout."""
+    t0 = time.perf_counter()
+    rng = np.random.default_rng(seed)
+    st = setup(obj, ep, rng, dyn)
+    m, d, L = st.model, st.data, st.layout
+    cost = GraspCost(L, st.hand0, st.object_true, taxel_scale=taxel_scale)
+    cfg = MPPIConfig(**{**cfg.__dict__, "substeps": ep.substeps, "seed": seed})
+    obs, acts, costs, zs = [observe(m, d, L)], [], [], []
+    with MPPI(m, cost, cfg, nominal=d.ctrl.copy()) as mppi:
+        for _ in range(ep.steps):  # one planning step each: a batched rollout, then the action applied
+            a = mppi.step(d)
+            sens = advance(m, d, a, ep.substeps)
+            zs.append(sens[:, L.obj][:, 2])
+            costs.append(float(cost(None, sens[-1])))
+            acts.append(np.r_[a, 0.0])  # the expert never ungrasps
+            obs.append(observe(m, d, L))
+    z = np.concatenate(zs)
+    obs = np.array(obs)
+    dones = np.zeros(ep.steps, bool)
+    dones[-1] = True
+    costs = np.array(costs)
+    return Rollout(obs[:-1], np.array(acts), obs[1:], costs, reward(costs), dones,
+                   success(z, st.object_true[2], GS.TIMESTEP, ep.lift, ep.hold), float(z.max() - st.object_true[2]),
+                   time.perf_counter() - t0, ep.steps)
