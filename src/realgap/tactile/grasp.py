@@ -21,9 +21,6 @@ from realgap.tactile import grasp_scene as GS
 from realgap.tactile import sensor as S
 from realgap.tactile.grasp_cost import GraspCost, Layout, reward
 
-TIP_DROP = 0.092  # m from the palm to the fingertip crowns with straight fingers (scene geometry)
-
-
 @dataclass(frozen=True)
 class Episode:
     duration: float = 3.0  # s
@@ -79,7 +76,7 @@ class Setup:
 
 def setup(obj: GS.Object, ep: Episode, rng: np.random.Generator, dyn: S.Dynamics = S.NOMINAL) -> Setup:
     """The scene with the object placed at random and the hand over its vision estimate."""
-    model = GS.hand_model(obj, dyn, height=obj.half_height + TIP_DROP)
+    model = GS.hand_model(obj, dyn)
     data = mujoco.MjData(model)
     xy = rng.uniform(-ep.workspace, ep.workspace, 2)
     r, a = ep.vision_error * np.sqrt(rng.random()), rng.uniform(0, 2 * np.pi)

@@ -21,14 +21,14 @@ import mujoco
 import numpy as np
 
 from realgap.tactile import sensor as S
+from realgap.tasks.grasp import FINGERS, JOINTS
 
-FINGERS = ("index", "thumb")
-JOINTS = tuple(f"{f}_j{i}" for f in FINGERS for i in range(4))
-BASE = ("hand_x", "hand_y", "hand_z")
+BASE = ("hand_x", "hand_y", "hand_z")  # the base's slide joints and actuators
 ACTUATORS = BASE + JOINTS  # the action's order: 3 base positions [m], 8 finger joints [rad]
 LINKS = (0.04, 0.03, 0.02)  # m, proximal to distal (flexion links)
 SPREAD = 0.035  # m from the palm's centre to each finger's root
 BASE_RANGE = ((-0.08, 0.08), (-0.08, 0.08), (-0.05, 0.15))  # m: the base's reach about its start
+TIP_DROP = 0.092  # m from the palm down to the fingertip crowns with straight fingers
 TIMESTEP = 1e-3  # s: the taxel base contact needs tc >= 2 timesteps (tc ~ 2-3 ms identified)
 
 
@@ -162,10 +162,12 @@ def _pad_quat(sign: int) -> np.ndarray:
     return q
 
 
-def hand_spec(obj: Object, dyn: S.Dynamics = S.NOMINAL, height: float = 0.1, geo: S.Geometry = S.Geometry()) -> mujoco.MjSpec:
-    """The hand at `height` [m] above the table (its palm) with `obj` at the origin on the table;
-    both fingertips carry a pad with per-taxel dynamics `dyn` (touch sensors `index_taxel1..72`,
-    `thumb_taxel1..72`)."""
+def hand_spec(obj: Object, dyn: S.Dynamics = S.NOMINAL, height: float | None = None,
+              geo: S.Geometry = S.Geometry()) -> mujoco.MjSpec:
+    """The hand's palm at `height` [m] above the table (default: the fingertips at the object's
+    centre) with `obj` at the origin on the table; both fingertips carry a pad with per-taxel
+    dynamics `dyn` (touch sensors `index_taxel1..72`, `thumb_taxel1..72`)."""
+    height = obj.half_height + TIP_DROP if height is None else height
     spec = mujoco.MjSpec.from_string(_hand_xml(obj, height))
     for name, sign in zip(FINGERS, (1, -1)):
         tip = spec.body(f"{name}_tip")
@@ -178,5 +180,19 @@ def hand_spec(obj: Object, dyn: S.Dynamics = S.NOMINAL, height: float = 0.1, geo
     return spec
 
 
-def hand_model(obj: Object, dyn: S.Dynamics = S.NOMINAL, height: float = 0.1) -> mujoco.MjModel:
+def hand_model(obj: Object, dyn: S.Dynamics = S.NOMINAL, height: float | None = None) -> mujoco.MjModel:
     return hand_spec(obj, dyn, height).compile()
+
+
+def shipped_xml() -> str:
+    """The task `grasp`'s scene file: the hand with the first training object, nominal taxels."""
+    return hand_spec(TRAIN[0]).to_xml()
+
+
+if __name__ == "__main__":  # regenerate the shipped scene: python -m realgap.tactile.grasp_scene
+    from importlib import resources
+
+    path = resources.files("realgap.sim").joinpath("scenes/tactile_hand.xml")
+    with open(path, "w") as f:
+        f.write(shipped_xml())
+    print(f"wrote {path}")
