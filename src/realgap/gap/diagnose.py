@@ -240,7 +240,7 @@ def _diagnose_group(spec: ModelSpec, mode, nthread: int | None = None):
             fits += new
             # shadowed effects get an augmented spec of their own, until none is left or none is visible
             todo, invisible = (shadowed, []) if len(shadowed) < len(todo) else ([], shadowed)
-        pinned = _pinned_refits(groups, cur, fits)
+        pinned = _pinned_refits(groups, cur, fits, err, SAME * floor)
     finally:
         for g in groups:
             g.rep.close()
@@ -280,22 +280,28 @@ def _diagnose_group(spec: ModelSpec, mode, nthread: int | None = None):
     return out, base_sig, refs
 
 
-def _pinned_refits(groups: list[_Group], cur: Fit, fits: list[Fit]) -> dict[str, np.ndarray]:
+def _pinned_refits(groups: list[_Group], cur: Fit, fits: list[Fit], err, same: float) -> dict[str, np.ndarray]:
     """Does a candidate let drifted values return? Every fit refitted with the drifted own elements
-    held at their catalogue values (the widened prior alone pulls nothing back): name -> signal."""
+    held at their catalogue values (the widened prior alone pulls nothing back): name -> signal.
+    Re-identification is refitted so first: if it fits as well with them held (within `same`), the
+    drift is no evidence (`_verdict`) and the candidates' pinned refits would decide nothing."""
     g0 = cur.group
     own = np.flatnonzero(g0.own)
     names = {d["element"] for d in drifted(g0.aug, [g0.elems[i] for i in own], cur.x[own])}
-    out = {}
-    for g in groups if names else []:
+    if not names:
+        return {}
+
+    def pinned(g: _Group, todo: list[Fit]) -> dict[str, np.ndarray]:
         pin = np.array([e.name in names for e in g.elems])
-        new = []
-        for f in [cur] + fits:
-            if f.group is g:
-                nf = Fit(f.name, f.mask & ~pin, [np.where(pin, g.nom, f.x)], group=g)
-                new.append(nf)
+        new = [Fit(f.name, f.mask & ~pin, [np.where(pin, g.nom, f.x)], group=g) for f in todo]
         g.scr.run(new, g.J, iters=ITERS, lambdas=LAMBDAS)
-        out.update({f.name: f.sim for f in new})
+        return {f.name: f.sim for f in new}
+
+    out = pinned(g0, [cur])
+    if np.sqrt(err(out[cur.name])) <= np.sqrt(err(cur.sim)) + same:
+        return out
+    for g in groups:
+        out.update(pinned(g, [f for f in fits if f.group is g]))
     return out
 
 
