@@ -108,3 +108,34 @@ def test_an_estimate_the_fit_would_still_move_is_flagged_not_converged():
     assert set(u["not_identified"]) == {"hinge_damping.damping"}
     assert u["not_identified"]["hinge_damping.damping"].startswith("not converged")
     assert u["combinations"] == []
+
+
+def test_a_misfit_confined_to_a_stretch_of_the_record_enters_sigma_as_a_systematic_term():
+    """Inverse dynamics on filtered motion misfits an excitation's fast start-up: the same error
+    in every trial, on every channel, in a short stretch; the fit absorbs part of it, where the
+    residual no longer shows it. The stretch is found, the estimate without it lies on the truth,
+    and that shift enters sigma: the interval holds the truth."""
+    from realgap.gap.uncertainty import with_systematic
+
+    rng = np.random.default_rng(3)
+    N, T, C = 10, 1000, 2
+    t = np.linspace(0, 5, T)
+    A = np.column_stack([np.sin(2 * np.pi * 0.4 * t), np.cos(2 * np.pi * 1.0 * t)])
+    J = np.einsum("tp,c->tcp", A, np.ones(C)).reshape(T * C, 2)
+    truth, prior_sd = np.array([1.0, 0.5]), np.ones(2)
+    burst = np.zeros((T, C))
+    burst[40:90] = 0.06  # the start-up, on both channels
+    for with_burst in (True, False):
+        obs = (J @ truth).reshape(T, C)[None] + with_burst * burst[None] + 0.05 * rng.standard_normal((N, T, C))
+        x, *_ = np.linalg.lstsq(J, obs.mean(axis=0).reshape(-1), rcond=None)
+        resid = obs.mean(axis=0) - (J @ x).reshape(T, C)
+        cov, _, _ = posterior(J, resid, prior_sd)
+        cov2, shift, bad = with_systematic(J, resid, obs, cov, prior_sd)
+        if not with_burst:  # no misfit stretch: nothing is added
+            assert not bad.any() and np.array_equal(cov2, cov)
+            continue
+        sd = np.sqrt(np.diag(cov))
+        assert 0.0 < bad.mean() < 0.2 and bad[40:90].mean() > 0.5, bad.mean()
+        assert np.all(np.abs(x + shift - truth) <= 2 * sd), (x + shift, truth, sd)
+        assert np.abs(x + shift - truth)[0] < 0.5 * np.abs(x - truth)[0]  # the shift removes the bias
+        assert np.all(np.diag(cov2) >= np.diag(cov)) and np.all(np.abs(x - truth) <= 2 * np.sqrt(np.diag(cov2)))

@@ -43,6 +43,10 @@ def simulate(sim, X: np.ndarray, group: str) -> np.ndarray:
     their Jacobian columns, their refits' trials with the physics held) share one rollout: the
     physics is simulated once per distinct physical row and each row's sensors are applied to it."""
     X = np.atleast_2d(X)
+    # identical rows (every fit's start at the shared base point) are simulated once
+    uniq, back = np.unique(X, axis=0, return_inverse=True)
+    if len(uniq) < len(X):
+        return simulate(sim, uniq, group)[np.asarray(back).reshape(-1)]
     spec = sim.spec
     sensors = {e.name for e in spec.sensor_effects()}
     # a replay on its own time grid: sensor effects act on the rollout's samples directly

@@ -17,8 +17,11 @@ An element is "not identified" when its posterior sigma is not well below its pr
 (ratio >= NOT_IDENTIFIED), when its model is stick-slip (no local sensitivity holds there), when
 it sits at a bound, or when the fit has not converged for it (the Gauss-Newton step from the
 estimate exceeds its sigma: an early stop leaves the estimate away from the optimum), or when
-most of what pins it down comes from channels the model does not fit to the noise (`misfit`:
-a systematic misfit, e.g. of inverse dynamics on filtered motion, biases beyond any sigma).
+most of what pins it down comes from channels the model does not fit to the noise over most of
+the record (`misfit`: a systematic misfit biases beyond any sigma). A misfit confined to some
+stretches of the record (inverse dynamics on filtered motion misses an excitation's fast
+start-up) is instead measured: the estimate's shift when they are left out enters sigma as a
+systematic term (`with_systematic`).
 Among the not identified ones, the principal directions of the posterior
 (in prior-scaled coordinates) that the data do pin down are reported as identified combinations,
 e.g. a door's and its knob's mass through the inertia about the hinge.
@@ -36,6 +39,7 @@ BOUND_TOL = 1e-3  # of the bound interval: "at a bound"
 LAG_SHARE = 0.2  # Newey-West window: a fifth of the record (see `posterior`)
 MISFIT = 1.2  # a channel's residual this many times the noise of the trial mean: the model misfits it
 MISFIT_SHARE = 0.5  # an element that takes more than this share of its information from misfit channels
+BLOCKS = 16  # contiguous time blocks of the block sandwich (see `posterior`); chosen on development seeds
 
 
 def autocorr_time(r: np.ndarray) -> float:
@@ -68,6 +72,13 @@ def _long_run_form(a: np.ndarray, r: np.ndarray, lags: int) -> np.ndarray:
     return ((A.conj().T * K) @ A).real / n
 
 
+def _block_scores(Jc: np.ndarray, resid: np.ndarray, blocks: int) -> np.ndarray:
+    """(B, p): per contiguous time block, J^T r over its samples and every channel."""
+    T = len(resid)
+    edges = np.linspace(0, T, min(blocks, T) + 1).astype(int)
+    return np.stack([np.einsum("tcp,tc->p", Jc[a:b], resid[a:b]) for a, b in zip(edges[:-1], edges[1:])])
+
+
 def posterior(J: np.ndarray, resid: np.ndarray, prior_sd: np.ndarray, prior_scale: float = PRIOR_SCALE
               ) -> tuple[np.ndarray, np.ndarray, dict]:
     """Posterior covariance (p, p) of the least-squares estimate from the Jacobian J (T*C, p) of the
@@ -94,9 +105,16 @@ def posterior(J: np.ndarray, resid: np.ndarray, prior_sd: np.ndarray, prior_scal
     short = Hi @ (np.einsum("tcp,tcq,c->pq", Jc, Jc, s2 * tau) / v**2 + P) @ Hi
     lags = max(1, int(LAG_SHARE * T))
     long = Hi @ (sum(_long_run_form(Jc[:, c], resid[:, c], lags) for c in range(C)) / v**2 + P) @ Hi
+    # a third reading for a misfit that is neither stationary nor confined to one channel (inverse
+    # dynamics on filtered motion misses the fast start-up of an excitation on every joint at once):
+    # the scores of contiguous time blocks, all channels summed, so both are kept
+    G = _block_scores(Jc, resid, BLOCKS)
+    block = Hi @ (G.T @ G / v**2 + P) @ Hi
     sd_long = np.sqrt(np.clip(np.diag(long), 1e-300, None))
-    sd = np.maximum(np.sqrt(np.clip(np.diag(short), 0.0, None)), sd_long)
-    cov = long / np.outer(sd_long, sd_long) * np.outer(sd, sd)
+    sd_block = np.sqrt(np.clip(np.diag(block), 1e-300, None))
+    sd = np.maximum.reduce([np.sqrt(np.clip(np.diag(short), 0.0, None)), sd_long, sd_block])
+    ref, sd_ref = (block, sd_block) if np.median(sd_block / sd_long) > 1.0 else (long, sd_long)
+    cov = ref / np.outer(sd_ref, sd_ref) * np.outer(sd, sd)
     step = Hi @ (J.T @ resid.reshape(-1)) / v  # where the unweighted fit would still go
     return cov, step, {"residual_rms": np.sqrt(s2).tolist(), "autocorr_time": tau.tolist(),
                        "effective_samples": (T / tau).tolist()}
@@ -174,8 +192,49 @@ def misfit(J: np.ndarray, resid: np.ndarray, observed: np.ndarray) -> tuple[np.n
     return ratio, share
 
 
+def misfit_blocks(resid: np.ndarray, observed: np.ndarray, blocks: int = BLOCKS) -> np.ndarray:
+    """(T,) bool: samples in contiguous time blocks where the residual's mean square exceeds MISFIT^2
+    times the noise of the trial mean (per channel, the trials' spread / sqrt N), i.e. where the
+    model systematically misfits (e.g. inverse dynamics on filtered motion at an excitation's
+    start-up). One trial: nothing can be told from noise, no block is marked."""
+    N, T, C = observed.shape
+    if N < 2:
+        return np.zeros(T, bool)
+    spread = np.sqrt(((observed - observed.mean(axis=0)) ** 2).sum(axis=(0, 1)) / ((N - 1) * T))
+    z2 = (resid / np.maximum(spread / np.sqrt(N), 1e-300)) ** 2
+    edges = np.linspace(0, T, min(blocks, T) + 1).astype(int)
+    out = np.zeros(T, bool)
+    for a, b in zip(edges[:-1], edges[1:]):
+        out[a:b] = z2[a:b].mean() > MISFIT**2
+    return out
+
+
+def with_systematic(J: np.ndarray, resid: np.ndarray, observed: np.ndarray, cov: np.ndarray, prior_sd: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The covariance with the systematic term of misfit stretches (see `calibrated`), the
+    estimate's shift when they are left out (p,), and the misfit samples (T,)."""
+    T, C = resid.shape
+    bad = misfit_blocks(resid, observed)
+    shift = np.zeros(J.shape[1])
+    if not bad.any() or bad.mean() > 0.5:
+        return cov, shift, bad
+    Jt = J.reshape(T, C, -1)
+    cov_c, shift, _ = posterior(Jt[~bad].reshape(-1, J.shape[1]), resid[~bad], prior_sd)
+    sd = np.sqrt(np.maximum(np.diag(cov), np.diag(cov_c)))
+    sd_c = np.sqrt(np.clip(np.diag(cov_c), 1e-300, None))
+    return cov_c / np.outer(sd_c, sd_c) * np.outer(sd, sd) + np.outer(shift, shift), shift, bad
+
+
 def calibrated(replayer, observed: np.ndarray, x: np.ndarray, group: str = "tau") -> dict:
-    """`report` for the estimate x of the replayer's spec against the observed trials (N, T, C)."""
+    """`report` for the estimate x of the replayer's spec against the observed trials (N, T, C).
+
+    Where the model misfits some stretches of the record (`misfit_blocks`), the error there is
+    systematic: it biases the estimate along a direction the residual no longer shows (the fit
+    absorbed it), so no reading of the residual's noise covers it. The estimate's shift when
+    those stretches are left out (the Gauss-Newton step from x on the rest) measures that bias;
+    it enters the covariance as a rank-one systematic term, added to the posterior of the rest.
+    When most of the record misfits there is nothing clean to compare with: elements informed
+    mostly by misfit channels are then flagged "possibly biased"."""
     spec = replayer.spec
     sd0 = spec.std()
     J = jacobian(replayer, x, 0.5 * sd0, group)  # the step the least-squares fit uses
@@ -183,12 +242,15 @@ def calibrated(replayer, observed: np.ndarray, x: np.ndarray, group: str = "tau"
     resid = observed.mean(axis=0) - sim
     cov, step, extra = posterior(J, resid, sd0)
     ratio, share = misfit(J, resid, observed)
+    cov, shift, bad = with_systematic(J, resid, observed, cov, sd0)
+    extra["misfit_share_of_record"] = float(bad.mean())
+    extra["systematic_shift"] = dict(zip(spec.free_names, shift.tolist()))
     out = report(spec, x, cov, {**extra, "gauss_newton_step": dict(zip(spec.free_names, step.tolist())),
                                 "misfit_per_channel": ratio.tolist()}, step)
     for k, e in enumerate(spec.free):
-        if share[k] > MISFIT_SHARE and e.name not in out["not_identified"]:
-            bad = ", ".join(f"{c + 1}" for c in np.flatnonzero(ratio > MISFIT))
+        if bad.mean() > 0.5 and share[k] > MISFIT_SHARE and e.name not in out["not_identified"]:
+            bad_ch = ", ".join(f"{c + 1}" for c in np.flatnonzero(ratio > MISFIT))
             out["not_identified"][e.name] = (f"possibly biased: {share[k]:.0%} of what pins it down comes from "
-                                             f"channel(s) {bad} that the model does not fit to the noise "
+                                             f"channel(s) {bad_ch} that the model does not fit to the noise "
                                              f"(residual up to {ratio.max():.2f}x the noise of the trial mean)")
     return out
