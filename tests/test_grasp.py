@@ -78,7 +78,8 @@ def test_bad_inputs_are_refused_clearly(tmp_path):
 
 
 TINY = {"workers": 1, "expert": {"objects": ["sphere_mid"], "episodes": 2, "seed": 0, "taxel_scale": 0.05,
-                                 "mppi": {"samples": 4, "horizon": 2, "temperature": 0.1, "noise": 0.15, "smoothing": 0.6},
+                                 "mppi": {"samples": 4, "horizon": 2, "temperature": 0.1, "noise": 0.15,
+                                          "smoothing": 0.6},
                                  "episode": {"duration": 0.12, "control": 0.04, "vision_error": 0.02, "workspace": 0.03,
                                              "open": -0.35, "lift": 0.05, "hold": 0.1}}}
 
@@ -101,3 +102,54 @@ def test_expert_stage_end_to_end_tiny(tmp_path):
         ST.stage_expert({**TINY, "expert": {**TINY["expert"], "objects": ["box_tall"]}}, None,
                         tmp_path / "data", tmp_path / "reports")
     assert (tmp_path / "reports" / "expert.json").read_bytes() == before
+
+
+class _Spaces:
+    """A stand-in environment with the student's spaces (the grasp environment is not built yet)."""
+
+    @staticmethod
+    def make(low, high, n_obs):
+        import gymnasium as gym
+
+        class Env(gym.Env):
+            observation_space = gym.spaces.Box(-np.inf, np.inf, (n_obs,), np.float32)
+            action_space = gym.spaces.Box(low.astype(np.float32), high.astype(np.float32))
+
+            def reset(self, seed=None, options=None):
+                return np.zeros(n_obs, np.float32), {}
+
+            def step(self, action):
+                return np.zeros(n_obs, np.float32), 0.0, False, False, {}
+
+        return Env()
+
+
+def test_td3_buffer_seeding_puts_the_expert_transitions_in_the_buffer():
+    from stable_baselines3 import TD3
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from realgap.rl.seeding import replay_seed, seed_buffer
+
+    model = GS.hand_model(GS.TRAIN[0])
+    low, high = np.r_[model.actuator_ctrlrange[:, 0], 0.0], np.r_[model.actuator_ctrlrange[:, 1], 1.0]
+    rng = np.random.default_rng(0)
+    n, n_obs = 7, len(G.STATE_NAMES)
+    tr = {"obs": rng.normal(size=(n, n_obs)), "actions": rng.uniform(low, high, (n, 12)), "rewards": rng.normal(size=n),
+          "next_obs": rng.normal(size=(n, n_obs)), "dones": np.r_[np.zeros(n - 1), 1.0]}
+    venv = DummyVecEnv([lambda: _Spaces.make(low, high, n_obs)] * 2)
+    td3 = TD3("MlpPolicy", venv, buffer_size=100, learning_starts=0, seed=0, device="cpu",
+              policy_kwargs={"net_arch": [8]})
+    replay_seed({**tr, "timeouts": tr["dones"]}, timeouts_key="timeouts")(td3)
+    buf = td3.replay_buffer
+    assert buf.pos == 4  # 7 transitions in rows of 2 environments, the last row completed by the first
+    stored = buf.observations[:4].reshape(-1, n_obs)[:n]
+    assert np.allclose(stored, tr["obs"])
+    assert np.allclose(buf.next_observations[:4].reshape(-1, n_obs)[:n], tr["next_obs"])
+    actions = td3.policy.unscale_action(buf.actions[:4].reshape(-1, 12)[:n])
+    assert np.allclose(actions, tr["actions"], atol=1e-5) and np.all(np.abs(buf.actions[:4]) <= 1 + 1e-6)
+    assert np.allclose(buf.rewards[:4].ravel()[:n], tr["rewards"]) and buf.dones[:4].ravel()[n - 1] == 1
+    assert buf.timeouts[:4].ravel()[n - 1] == 1  # a time limit, not a terminal state
+    td3.learn(total_timesteps=4)  # the learner then adds its own steps after the expert's
+    assert buf.pos == 6 and np.allclose(buf.observations[:4].reshape(-1, n_obs)[:n], tr["obs"])
+    with pytest.raises(ValueError, match="actions has shape"):
+        seed_buffer(td3, tr["obs"], tr["actions"][:, :11], tr["rewards"], tr["next_obs"], tr["dones"])

@@ -9,7 +9,8 @@ from realgap.rl.mppi import MPPI, MPPIConfig, advance, get_state
 # A 1-DoF slide pushed by a bounded motor; the optimum drives x to TARGET and stops there.
 SLIDE = """<mujoco><option timestep="0.01"/><worldbody><body><joint name="x" type="slide" axis="1 0 0" damping="0.5"/>
 <geom type="sphere" size="0.05" mass="1"/></body></worldbody>
-<actuator><motor joint="x" ctrlrange="-1 1"/></actuator><sensor><jointpos joint="x"/><jointvel joint="x"/></sensor></mujoco>"""
+<actuator><motor joint="x" ctrlrange="-1 1"/></actuator>
+<sensor><jointpos joint="x"/><jointvel joint="x"/></sensor></mujoco>"""
 TARGET = 0.5
 
 

@@ -61,7 +61,8 @@ def read_transitions(path: Path) -> dict[str, np.ndarray]:
     with np.load(path) as d:
         missing = [k for k in TRANSITIONS if k not in d.files]
         if missing:
-            raise ValueError(f"{path}: missing arrays {missing}; expected {', '.join(TRANSITIONS)} (tactile-expert's output)")
+            raise ValueError(f"{path}: missing arrays {missing}; expected {', '.join(TRANSITIONS)} "
+                             "(tactile-expert's output)")
         return {k: d[k] for k in d.files}
 
 
@@ -74,8 +75,9 @@ def stage_expert(p, omega_file: Path | None, out_dir: Path, report_dir: Path) ->
     clamped = int(np.sum(np.asarray(dyn.tc) < 2 * GS.TIMESTEP))
     n_ep, seed, scale = int(e["episodes"]), int(e["seed"]), float(e["taxel_scale"])
     t0 = time.perf_counter()
-    with tracking.stage_run(PIPELINE, "tactile-expert", {**{f"mppi.{k}": v for k, v in e["mppi"].items()},
-                                                        "episodes": n_ep, "objects": ",".join(o.name for o in objects)}) as run:
+    logged = {**{f"mppi.{k}": v for k, v in e["mppi"].items()}, "episodes": n_ep,
+              "objects": ",".join(o.name for o in objects)}
+    with tracking.stage_run(PIPELINE, "tactile-expert", logged) as run:
         rollouts, names, per_object = [], [], {}
         for i, obj in enumerate(objects):
             outs = [G.expert_episode(obj, ep, cfg, seed * 1000 + 100 * i + k, scale, dyn) for k in range(n_ep)]

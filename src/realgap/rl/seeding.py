@@ -1,0 +1,72 @@
+"""Seed an off-policy learner's replay buffer with demonstration transitions before it learns
+(thesis §6.2.4: the expert's {o, a, o', r, d} go into the student's TD3 buffer).
+
+Use it through `realgap.rl.algorithms.train(..., replay_seed=replay_seed(transitions))`, or call
+`seed_buffer(model, ...)` on any SB3 off-policy model. Actions are given in the environment's
+units and scaled to the policy's [-1, 1] as SB3 stores its own (TD3, SAC, DDPG do).
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+FIELDS = ("obs", "actions", "rewards", "next_obs", "dones")
+
+
+def _checked(obs, actions, rewards, next_obs, dones, timeouts, buffer) -> tuple[np.ndarray, ...]:
+    obs, next_obs = np.asarray(obs, np.float32), np.asarray(next_obs, np.float32)
+    actions = np.asarray(actions, np.float32)
+    rewards, dones = np.asarray(rewards, np.float32).ravel(), np.asarray(dones, bool).ravel()
+    timeouts = np.zeros_like(dones) if timeouts is None else np.asarray(timeouts, bool).ravel()
+    n = len(obs)
+    want = {"obs": (n, *buffer.obs_shape), "next_obs": (n, *buffer.obs_shape), "actions": (n, buffer.action_dim),
+            "rewards": (n,), "dones": (n,), "timeouts": (n,)}
+    got = {"obs": obs.shape, "next_obs": next_obs.shape, "actions": actions.shape, "rewards": rewards.shape,
+           "dones": dones.shape, "timeouts": timeouts.shape}
+    for k in want:
+        if got[k] != want[k]:
+            raise ValueError(f"replay seeding: {k} has shape {got[k]}; expected {want[k]} (the learner's spaces)")
+    for k, v in (("obs", obs), ("next_obs", next_obs), ("actions", actions), ("rewards", rewards)):
+        if not np.all(np.isfinite(v)):
+            raise ValueError(f"replay seeding: {k} holds NaN or inf; expected finite transitions")
+    return obs, actions, rewards, next_obs, dones, timeouts
+
+
+def seed_buffer(model, obs, actions, rewards, next_obs, dones, timeouts=None) -> int:
+    """Put transitions (n, ·) into `model.replay_buffer`; returns the number of buffer rows used.
+
+    `timeouts` marks episodes cut by a time limit (not terminal: the learner bootstraps there).
+    SB3 stores one row per step of its n_envs environments and samples any environment's column
+    of a filled row, so transitions go in rows of n_envs; an incomplete last row is completed with
+    the first transitions again (at most n_envs - 1 repeated).
+    """
+    buf = getattr(model, "replay_buffer", None)
+    if buf is None or not hasattr(buf, "add"):
+        raise ValueError(f"replay seeding: {type(model).__name__} has no replay buffer (an off-policy algorithm has)")
+    if getattr(buf, "optimize_memory_usage", False):
+        raise ValueError("replay seeding: optimize_memory_usage buffers keep next_obs in the next row; "
+                         "expected a buffer with next_observations")
+    obs, actions, rewards, next_obs, dones, timeouts = _checked(obs, actions, rewards, next_obs, dones, timeouts, buf)
+    scaled = model.policy.scale_action(actions) if hasattr(model.policy, "scale_action") else actions
+    k = buf.n_envs
+    idx = np.arange(-(-len(obs) // k) * k) % len(obs)  # rows of k, the last completed from the start
+    for row in idx.reshape(-1, k):
+        buf.add(obs[row], next_obs[row], scaled[row], rewards[row], dones[row],
+                [{"TimeLimit.truncated": bool(t)} for t in timeouts[row]])
+    return len(idx) // k
+
+
+def replay_seed(transitions: dict, timeouts_key: str | None = None) -> Callable:
+    """The `replay_seed` hook of `realgap.rl.algorithms.train` for a dict with FIELDS (and, by
+    `timeouts_key`, an array saying which `dones` are time limits)."""
+    missing = [f for f in FIELDS if f not in transitions]
+    if missing:
+        raise ValueError(f"replay seeding: transitions lack {missing}; expected {', '.join(FIELDS)}")
+
+    def hook(model) -> None:
+        seed_buffer(model, *(transitions[f] for f in FIELDS),
+                    timeouts=None if timeouts_key is None else transitions[timeouts_key])
+
+    return hook
