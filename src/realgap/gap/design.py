@@ -211,13 +211,14 @@ def _changes(mode, aug: ModelSpec, X: np.ndarray, floors: dict[str, float], nthr
     return np.max(ratios, axis=0)
 
 
-def blind_spots(spec: ModelSpec, mode, nthread: int | None = None) -> dict:
+def blind_spots(spec: ModelSpec, mode, nthread: int | None = None, segs: list | None = None) -> dict:
     """The catalogued effects the spec lacks and the spec's free elements that these measurements
-    cannot see (module doc), each with the candidate segments that would expose it."""
+    cannot see (module doc), each with the candidate segments (default: the task's) that would expose it."""
     floors = _floors(mode)
     if not floors:
         return {"effects": [], "parameters": [], "note": "no noise floor: blind spots not assessed"}
-    segs = segments(mode.task, mode.command) if hasattr(mode, "command") else []
+    if segs is None:
+        segs = segments(mode.task, mode.command) if hasattr(mode, "command") else []
     effects, params = [], []
     for name, aug, idx, X in _probes(spec):
         ratio = _changes(mode, aug, X, floors, nthread)
@@ -255,7 +256,8 @@ def blind_text(b: dict) -> str:
 
 
 # ---- ties ------------------------------------------------------------------------------------
-def separation(spec: ModelSpec, mode, a: dict, b: dict, nthread: int | None = None) -> list[dict]:
+def separation(spec: ModelSpec, mode, a: dict, b: dict, nthread: int | None = None, segs: list | None = None
+               ) -> list[dict]:
     """How far apart the refitted models of ranking entries a and b predict the fitted group, now and
     under each candidate segment (RMS over the record, in noise floors), best separating first."""
     floor, _ = _noise(mode)
@@ -277,7 +279,7 @@ def separation(spec: ModelSpec, mode, a: dict, b: dict, nthread: int | None = No
 
     now = apart(mode)
     out = [{"segment": seg.name, "description": seg.description, "separation": apart(extended(mode, seg)),
-            "separation_now": now} for seg in segments(mode.task, mode.command)]
+            "separation_now": now} for seg in (segments(mode.task, mode.command) if segs is None else segs)]
     return sorted(out, key=lambda r: -r["separation"])
 
 
@@ -288,7 +290,8 @@ def annotate_diagnosis(d: dict, spec: ModelSpec, mode, nthread: int | None = Non
         return
     group = d.get("group", mode.fit)
     view = mode if group == mode.fit else _fit_view(mode, group)
-    d["blind_spots"] = blind_spots(spec, mode, nthread)
+    segs = segments(mode.task, mode.command)  # IK of every candidate: built once for the whole diagnosis
+    d["blind_spots"] = blind_spots(spec, mode, nthread, segs)
     text = blind_text(d["blind_spots"])
     if text:
         d["explanation"] += "; " + text
@@ -298,7 +301,7 @@ def annotate_diagnosis(d: dict, spec: ModelSpec, mode, nthread: int | None = Non
         for k, t in enumerate(e.get("ties", [])):
             key = frozenset({e["effect"], t})
             if key not in done:
-                done[key] = separation(spec, view, e, by[t], nthread) if t in by else []
+                done[key] = separation(spec, view, e, by[t], nthread, segs) if t in by else []
             best = done[key][0] if done[key] else None
             if best is not None and best["separation"] > best["separation_now"]:
                 e.setdefault("tell_apart_motion", {})[t] = best

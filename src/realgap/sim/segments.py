@@ -59,8 +59,9 @@ DOOR_MOTIONS = (
     Motion("pause", "hold the knob still for 1.5 s (nothing new moves)", 1.5, lambda t: (_zero(t), _zero(t), _zero(t))),
     Motion("slide", "slide the closed hand 3 cm up the knob bar and back (the pads slide on it)", 2.0,
            lambda t: (_zero(t), _there_and_back(0.03, 0.8, 0.2)(t), _zero(t))),
-    Motion("twist", "turn the closed hand 20 deg about the fingers' closing axis and back (the pads twist)", 2.0,
-           lambda t: (_zero(t), _zero(t), _there_and_back(np.deg2rad(20.0), 0.8, 0.2)(t))),
+    # 5 deg: at 20 deg the pads slip and catch on the bar and the replay's fit fails (default reality)
+    Motion("twist", "turn the closed hand 5 deg about the fingers' closing axis and back (the pads twist)", 2.0,
+           lambda t: (_zero(t), _zero(t), _there_and_back(np.deg2rad(5.0), 0.8, 0.2)(t))),
     Motion("pull_fast", "open the door a further 15 deg in 0.6 s, then hold", 1.5,
            lambda t: (np.deg2rad(15.0) * _minjerk(t / 0.6), _zero(t), _zero(t))),
     Motion("push", "push the door back 15 deg and return (the grasp loaded the other way)", 2.0,
@@ -91,8 +92,12 @@ def motion_command(end: Command, motion: Motion, model: mujoco.MjModel, rate: fl
     rate = rate or 1.0 / float(np.median(np.diff(end.t)))
     tw = np.arange(0.0, motion.duration + 1e-9, waypoint_dt)
     dangle, dz, twist = (np.broadcast_to(np.asarray(v, float), tw.shape) for v in motion.path(tw))
-    q, qs, worst = q_end, [], 0.0
+    q, qs, worst, last = q_end, [], 0.0, None
     for a, h, w in zip(dangle, dz, twist):
+        if last is not None and np.allclose((a, h, w), last, rtol=0.0, atol=1e-12):
+            qs.append(q)  # a hold: the same pose, the same joints
+            continue
+        last = (a, h, w)
         Rh = _rot(z, a)  # about the hinge: opens (a > 0) or closes the door with the knob in the hand
         pos = Rh @ (pos0 - hinge) + hinge + h * z  # shifted along the hinge axis: up the vertical bar
         rot = Rh @ _rot(rot0[:, 1], w) @ rot0  # twist about the fingers' closing axis (the site's y)

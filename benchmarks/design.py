@@ -1,0 +1,111 @@
+"""Experiment design end to end: does the proposed segment identify what the demonstration does not?
+
+Per reality (the default `door` and sampled held-out realities `Task.sample_reality(seed)`):
+1. measure the droid demonstration (droid.demo, droid.measure's trials and noise) and identify
+   Phi* with droid.identify's settings (params.yaml), from Phi_init (droid.model);
+2. `realgap.gap.design` at Phi*: the unidentified elements and the ranked candidate segments;
+3. record the demonstration + the first proposal in the same reality (same noise settings) and
+   identify again from Phi_init;
+4. per element: identify's sigma (`gap.uncertainty`, what the data pin down) before and after,
+   the factor it fell by, the design's predicted sigma, and whether the hidden value lies
+   within mu +- 2 sigma.
+Target (issue 12): the finger frictions' sigma falls by >= 3x and the hidden values lie within 2 sigma.
+
+Run:  python benchmarks/design.py [--seeds 1 2] [--threads 2]   (results/design.json)
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from _common import droid_params, environment, load_spec, write_json
+
+from realgap.gap.design import command_with, design
+from realgap.gap.identify import IdentifyConfig, identify
+from realgap.gap.reality import Noise, Reality, reality_spec, sampled_reality_spec
+from realgap.sim.demo import DemoConfig, make_demo
+
+FOCUS = "finger_friction"  # the effect the demonstration's torques do not identify (issue 12)
+
+
+def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int) -> dict:
+    mp = p["measure"]
+    cfg = IdentifyConfig.from_params(p, nthread=threads)
+    demo = make_demo(DemoConfig(start_pose=p["demo"]["start_pose"], open_angle_deg=p["demo"]["open_angle_deg"],
+                                rate=p["demo"]["rate"]))
+    reality = Reality(hidden, Noise(**mp["noise"]), mp["trial_jitter"], seed=seed)
+    truth = reality.hidden_values()
+    t0 = time.perf_counter()
+    m0 = reality.measure(demo, n_trials=mp["n_trials"], nthread=threads)
+    r0 = identify(spec, m0, cfg, progress=False)
+    t_id0 = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    d = design(r0.spec, m0, nthread=threads)
+    t_design = time.perf_counter() - t0
+    best = d["proposals"][0]
+    m1 = Reality(hidden, Noise(**mp["noise"]), mp["trial_jitter"], seed=seed + 1).measure(
+        command_with(m0, best["segment"]), n_trials=mp["n_trials"], nthread=threads)
+    t0 = time.perf_counter()
+    r1 = identify(spec, m1, cfg, progress=False)
+    t_id1 = time.perf_counter() - t0
+    rows = []
+    for k, n in enumerate(spec.free_names):
+        h = _hidden(truth, n)
+        s0, s1 = r0.uncertainty["sigma"][n], r1.uncertainty["sigma"][n]
+        rows.append({"element": n, "hidden": h, "mu_before": float(r0.mu[k]), "sigma_before": s0,
+                     "mu_after": float(r1.mu[k]), "sigma_after": s1, "fall": s0 / s1 if s1 > 0 else float("inf"),
+                     "predicted_sigma_after": best["sigma_after"][n],
+                     "inside_2sigma_before": abs(r0.mu[k] - h) <= 2 * s0 if h is not None else None,
+                     "inside_2sigma_after": abs(r1.mu[k] - h) <= 2 * s1 if h is not None else None,
+                     "not_identified_after": r1.uncertainty["not_identified"].get(n)})
+    focus = [r for r in rows if r["element"].startswith(FOCUS)]
+    return {"reality": name, "unidentified": d["unidentified"],
+            "ranking": [{k: r[k] for k in ("segment", "information_gain")} for r in d["proposals"]],
+            "recorded": best["segment"], "elements": rows,
+            "focus_min_fall": min(r["fall"] for r in focus),
+            "focus_all_inside_2sigma": all(r["inside_2sigma_after"] for r in focus),
+            "cost": {"before": r0.cost_final, "after": r1.cost_final},
+            "wall_s": {"identify_demo": t_id0, "design": t_design, "identify_with_segment": t_id1}}
+
+
+def _hidden(truth: dict, element: str):
+    """The hidden value of a spec element (e.g. finger_friction.sliding[left]) from Reality.hidden_values()."""
+    return float(truth[element]) if element in truth else None
+
+
+def hash_seed(name: str) -> int:
+    """A noise seed per sampled reality that does not depend on which others run with it."""
+    return 1 + int(name.split("/")[1])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--seeds", type=int, nargs="*", default=[1, 2], help="sampled realities (Task.sample_reality)")
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--no-default", action="store_true", help="the sampled realities only")
+    ap.add_argument("--out", default="design", help="results/NAME.json")
+    a = ap.parse_args()
+    p = droid_params()
+    spec, source = load_spec()
+    cases = ([] if a.no_default else [("door", reality_spec("door"))]) + \
+        [(f"sample/{s}", sampled_reality_spec("door", s)) for s in a.seeds]
+    out = []
+    for k, (name, hidden) in enumerate(cases):
+        r = one_reality(name, hidden, p, spec, a.threads, seed=p["seed"] + 500 + 2 * (k if name == "door" else hash_seed(name)))
+        out.append(r)
+        print(f"{name}: recorded {r['recorded']} (ranking {', '.join(x['segment'] for x in r['ranking'])}); "
+              f"identify {r['wall_s']['identify_demo']:.0f} s + {r['wall_s']['identify_with_segment']:.0f} s, "
+              f"design {r['wall_s']['design']:.0f} s")
+        for e in r["elements"]:
+            if e["element"].startswith(FOCUS) or not e["inside_2sigma_after"]:
+                print(f"  {e['element']:34s} hidden {e['hidden']:.3f}: {e['mu_before']:.3f} ± {e['sigma_before']:.3g} -> "
+                      f"{e['mu_after']:.3f} ± {e['sigma_after']:.3g} (fell {e['fall']:.1f}x, predicted "
+                      f"± {e['predicted_sigma_after']:.3g}; inside 2σ: {e['inside_2sigma_before']} -> "
+                      f"{e['inside_2sigma_after']})")
+        write_json(a.out, {"spec": source, "cases": out, "environment": environment()})
+
+
+if __name__ == "__main__":
+    main()
