@@ -12,7 +12,10 @@ Cases: door (plain spec; plain + hinge spring) and arm (link masses + payload + 
 Seeds: the benchmark's cases use seeds from 200 up. Seeds 0-3 (`--dev`) and 100-104 were used
 while the method was written (the long Newey-West window of `gap.uncertainty` was added after
 door seed 100 fell outside 2 sigma with the short one alone); no case of seeds 200+ was looked at
-before the table was made.
+before the first table was made. The systematic term of `gap.uncertainty` (misfit stretches of
+the record, BLOCKS = 16 time blocks) was added after that table showed the arm's joint dampings
+outside 2 sigma; its block count was chosen on arm seeds 0-3 and 100-103 (8, 16, 32 and 64 blocks
+gave the same coverage there), then the benchmark's seeds were reassessed.
 Run:  python benchmarks/coverage.py [--cases 4] [--dev] [--reassess]
 """
 
@@ -192,6 +195,8 @@ def main():
     print(f"\nall elements: {honest:.1%} flagged or within 2 sigma (target >= 90 %); Phi*'s spread alone: "
           f"{sum(abs(r['z_phi']) <= 2 for r in el) / len(el):.1%}; load average {os.getloadavg()}")
     name = "coverage_dev" if args.dev else "coverage_reassessed" if args.reassess else "coverage"
+    if not args.reassess and args.setups != list(SETUPS):  # a share of the setups keeps the full record
+        name += "_" + "_".join(s.replace("+", "_") for s in args.setups)
     write_json(name, {"cases": cases, "table": rows, "honest": honest, "environment": environment()})
 
 

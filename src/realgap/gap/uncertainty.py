@@ -149,14 +149,17 @@ def combinations(cov: np.ndarray, prior_sd: np.ndarray, idx: np.ndarray, names: 
     return out
 
 
-def report(spec, x: np.ndarray, cov: np.ndarray, extra: dict | None = None, step: np.ndarray | None = None) -> dict:
+def report(spec, x: np.ndarray, cov: np.ndarray, extra: dict | None = None, step: np.ndarray | None = None,
+           step_sd: np.ndarray | None = None) -> dict:
     """Per element sigma and whether the data identify it, and the identified combinations. `step`:
-    the Gauss-Newton step from x; an element it would still move by more than its sigma is flagged
-    (sigma is the spread about the optimum, not the distance of an unconverged estimate from it)."""
+    the Gauss-Newton step from x; an element it would still move by more than its sigma (`step_sd`,
+    default sigma: the noise's part of it, without a systematic term) is flagged (sigma is the spread
+    about the optimum, not the distance of an unconverged estimate from it)."""
     free = spec.free
     names, units = [e.name for e in free], [e.unit for e in free]
     sd0 = spec.std()
     sd = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    conv = sd if step_sd is None else step_sd
     lo, hi = spec.bounds()
     tol = np.minimum(BOUND_TOL * (hi - lo), BOUND_TOL * sd0)
     why = {}
@@ -167,9 +170,9 @@ def report(spec, x: np.ndarray, cov: np.ndarray, extra: dict | None = None, step
             why[e.name] = f"at its {'lower' if x[k] <= lo[k] + tol[k] else 'upper'} bound"
         elif sd[k] >= NOT_IDENTIFIED * sd0[k]:
             why[e.name] = f"posterior sigma {sd[k]:.3g} is {sd[k] / sd0[k]:.2f}x the prior's {sd0[k]:.3g}"
-        elif step is not None and abs(step[k]) > sd[k]:
+        elif step is not None and abs(step[k]) > conv[k]:
             why[e.name] = (f"not converged: the least-squares fit would still move it by {step[k]:+.3g}, "
-                           f"more than its sigma {sd[k]:.3g}")
+                           f"more than its sigma {conv[k]:.3g}")
     loose = np.array([k for k, n in enumerate(names) if n in why and free[k].smooth
                       and not why[n].startswith("not converged")], int)
     return {"sigma": dict(zip(names, sd.tolist())), "prior_sigma": dict(zip(names, sd0.tolist())),
@@ -242,11 +245,12 @@ def calibrated(replayer, observed: np.ndarray, x: np.ndarray, group: str = "tau"
     resid = observed.mean(axis=0) - sim
     cov, step, extra = posterior(J, resid, sd0)
     ratio, share = misfit(J, resid, observed)
+    noise_sd = np.sqrt(np.clip(np.diag(cov), 0.0, None))  # convergence is judged against the noise alone
     cov, shift, bad = with_systematic(J, resid, observed, cov, sd0)
     extra["misfit_share_of_record"] = float(bad.mean())
     extra["systematic_shift"] = dict(zip(spec.free_names, shift.tolist()))
     out = report(spec, x, cov, {**extra, "gauss_newton_step": dict(zip(spec.free_names, step.tolist())),
-                                "misfit_per_channel": ratio.tolist()}, step)
+                                "misfit_per_channel": ratio.tolist()}, step, noise_sd)
     for k, e in enumerate(spec.free):
         if bad.mean() > 0.5 and share[k] > MISFIT_SHARE and e.name not in out["not_identified"]:
             bad_ch = ", ".join(f"{c + 1}" for c in np.flatnonzero(ratio > MISFIT))
