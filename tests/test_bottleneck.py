@@ -59,6 +59,35 @@ def test_eq_4_4_against_a_hand_computed_case():
     np.testing.assert_allclose(run_mu[:, 0], mean[:, 0, 1:])
 
 
+def test_aggregate_std_accounts_for_correlated_steps():
+    std = np.full((1, 100, 1), 0.004)
+    mean = np.zeros_like(std)
+    _, indep = es.running_inverse_variance(mean, std, 0.0)
+    _, shared = es.running_inverse_variance(mean, std, 1.0)
+    _, half = es.running_inverse_variance(mean, std, 0.5)
+    np.testing.assert_allclose(indep[0, -1], 0.004 / 10)  # sigma / sqrt(N)
+    np.testing.assert_allclose(shared[0, :, 0], 0.004)  # a shared error does not average out
+    # equicorrelated: Var = sigma^2 (1 + (N - 1) rho) / N; worth N / (1 + (N - 1) rho) independent steps
+    np.testing.assert_allclose(half[0, -1], 0.004 * np.sqrt((1 + 99 * 0.5) / 100))
+    np.testing.assert_allclose(es.effective_steps(std, 0.5), 100 / (1 + 99 * 0.5))
+
+
+def test_gp_episode_correlation_finds_errors_shared_within_episodes():
+    """Residuals shared by all steps of an episode (its own start) give a high within-episode
+    correlation; independent noise gives one near zero."""
+    rng = np.random.default_rng(1)
+    n_ep, length = 20, 10
+    x = rng.uniform(-1, 1, (n_ep * length, 2))
+    f = np.c_[np.sin(2 * x[:, 0]), x[:, 1], 0.5 * x[:, 0]]
+    shared = np.repeat(rng.normal(size=(n_ep, 3)) * 0.3, length, 0)
+    rhos = []
+    for y in (f + shared + rng.normal(size=f.shape) * 0.05, f + rng.normal(size=f.shape) * 0.3):
+        gp = es.GPEstimator(steps=1)
+        gp.fit(x, y, iters=60, lr=0.1, subset=len(x))
+        rhos.append(gp.episode_correlation(length))
+    assert (rhos[0] > 0.5).all() and (rhos[1] < 0.2).all(), rhos
+
+
 def test_history_stacks_the_last_steps_oldest_first():
     x = np.arange(2 * 4 * 1, dtype=float).reshape(2, 4, 1)
     h = es.history(x, 2)
@@ -96,6 +125,21 @@ def test_impedance_keeps_contact_force_bounded_at_the_set_stiffness(peg_cfg):
         assert abs(scene.tcp(sens)[0, -1, 2] - 0.30) < 0.001
 
 
+def test_a_sliding_peg_drops_into_the_hole_and_stays(peg_cfg):
+    """The slide wiggle: touched down 8 mm beside the hole, the peg slides towards a point 8 mm
+    past it, drops in on the way and stays in while the target moves on (held against the wall)."""
+    assert peg_cfg.wiggle_mode == "slide"
+    scene, motion = Scene("peg"), Motion()
+    obj = np.array([[0.46, 0.0, 0.30]])
+    batch = ep.begin(scene, motion, peg_cfg, obj, obj + [[-0.008, 0.0, 0.005]])
+    assert abs(batch.surface[0] - 0.30) < 0.0005  # the touch found the plate's surface
+    obs = ep.explore(scene, motion, peg_cfg, batch, np.array([[[0.016, 0.0], [0.024, 0.0]]]))
+    depth = obs["pose"][0, :, 2] + batch.start[0, 2] - 0.30
+    assert (depth < -0.002).all(), depth  # in the hole after the first slide, and after the second
+    xy = obs["pose"][0, :, :2] + batch.start[0, :2] - obj[0, :2]
+    assert (np.linalg.norm(xy, axis=1) < 0.0025).all(), xy  # within the 2 mm clearance of the axis
+
+
 def _explore_file(tmp_path, task="peg", label=True, **changes):
     obs = {"pose": np.zeros((2, 5, 3)), "rot": np.zeros((2, 5, 3)), "wrench": np.ones((2, 5, 6))}
     lab = np.array([[0.001, 0.002, -0.01], [0.0, -0.003, -0.012]])
@@ -127,7 +171,7 @@ def _tiny(params: dict) -> dict:
     b = p["bottleneck"]
     b["explore"] = {"steps": 40, "per_episode": 20}
     b["train"]["gp"].update(iters=5, subset=60)
-    b["train"]["mlp"].update(epochs=20)
+    b["train"]["mlp"].update(epochs=20, holdout_episodes=1, grid={"hidden": [8, 16], "lr": [1e-2]})
     b["ppo"] = {"episode_steps": 3, "hyper": {"total_timesteps": 12, "n_envs": 1, "n_steps": 6, "batch_size": 6,
                                                "n_epochs": 1}}
     b["execute"].update(trials=1, repetitions=3, steps=6, adaptive_min_steps=3, reality={"tests": 2, "steps": 4})
@@ -151,6 +195,8 @@ def test_tiny_end_to_end(tmp_path, params):
     pipeline.stage_explore(v("bottleneck-explore"), d["explore"])
     train = pipeline.stage_train(v("bottleneck-train"), d["explore"], d["est"], d["reports"])
     assert all(t["mlp_mse_last"] < t["mlp_mse_first"] for t in train.values())
+    assert all(len(t["mlp_grid"]) == 2 and t["mlp_chosen"]["hidden"] in (8, 16) for t in train.values())
+    assert all(0 <= r <= 1 for t in train.values() for r in t["gp"]["episode_correlation"])
     pipeline.stage_ppo(v("bottleneck-ppo"), d["ppo"], d["reports"])
     pipeline.stage_execute(v("bottleneck-execute"), d["demo"], d["est"], d["ppo"], d["execute"])
     m = report.stage_evaluate(v("bottleneck-evaluate"), d["execute"], d["reports"])

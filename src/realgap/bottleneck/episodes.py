@@ -1,9 +1,18 @@
 """Exploration, demonstration and execution episodes, a batch of episodes at a time.
 
-Exploration ("wiggling"): from the start pose s (reached above the vision estimate x0), each step
-lifts to s's height, moves to a point within `wiggle` of s in x-y and presses down by `press`
-below x0; the observation is taken at the end of the press: the tool pose relative to s and the
-wrist wrench tared in free space at s. The label is the bottleneck relative to s.
+Exploration ("wiggling"), one of two motions per task (`wiggle_mode`), each step to a random point
+within `wiggle` of the start pose s (reached above the vision estimate x0):
+
+* "press": lift to s's height, move over the point, press down to `press` below x0.
+* "slide": the thesis's wiggle, a lateral motion in contact. The tool is first lowered onto the
+  object at s (a guarded touch, which finds the surface), then every step slides it to the next
+  point `slide_depth` below that surface. A sliding peg sweeps a band of the plate rather than a
+  point and drops into the hole when it passes over it (a press only finds the hole when it lands
+  within the clearance); once in, it stays, held against the hole's wall.
+
+The observation is taken at the end of the step, held one more segment so the contact has
+settled: the tool pose relative to s and the wrist wrench tared in free space at s. The label is
+the bottleneck relative to s.
 
 Execution: lift, move over the estimate, descend onto it, replay the demonstration (stored in the
 tool frame at the bottleneck, so it replays from any estimate).
@@ -19,6 +28,7 @@ from scipy.spatial.transform import Rotation
 from realgap.bottleneck.sim import Motion, Scene
 
 REF_ROT = Rotation.from_quat([0, 1, 0, 0], scalar_first=True)  # the scenes' `ref_rot` site in the world
+WIGGLE_MODES = {"press": 3, "slide": 1}  # waypoint segments of one exploration step before its hold
 
 
 @dataclass(frozen=True)
@@ -36,6 +46,8 @@ class TaskConfig:
     demo: dict  # {"waypoints": [[x, y, z, yaw]...] in the tool frame, "arc": {...} or absent, "hold": steps}
     success: dict  # {"sensor", "index", "sign", "threshold"}: success when sign*sensor[index] >= threshold
     angle_sensor: str | None = None  # reported as the opening angle (degrees) when set
+    wiggle_mode: str = "press"  # "press" or "slide" (see the module doc)
+    slide_depth: float = 0.004  # "slide": the target this far below the touched surface [m]
 
     @classmethod
     def from_params(cls, p: dict) -> "TaskConfig":
@@ -44,9 +56,12 @@ class TaskConfig:
         if unknown:
             raise KeyError(f"bottleneck task settings: unknown key(s) {sorted(unknown)}; expected {sorted(fields)}")
         cfg = cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in p.items()})
-        for k in ("spread", "vision_error", "wiggle", "lift", "press", "clearance"):
+        for k in ("spread", "vision_error", "wiggle", "lift", "press", "clearance", "slide_depth"):
             if not float(getattr(cfg, k)) >= 0:
                 raise ValueError(f"bottleneck task settings: {k} = {getattr(cfg, k)!r}; expected a length >= 0 [m]")
+        if cfg.wiggle_mode not in WIGGLE_MODES:
+            raise ValueError(f"bottleneck task settings: wiggle_mode = {cfg.wiggle_mode!r}; expected one of "
+                             f"{list(WIGGLE_MODES)}")
         return cfg
 
     def bottleneck_of(self, obj: np.ndarray) -> np.ndarray:
@@ -82,11 +97,12 @@ class Batch:
     start: np.ndarray | None = None  # (B, 3) measured tool position at the start pose s
     start_rot: Rotation | None = None
     tare: np.ndarray | None = None  # (B, 6) free-space wrench at s
+    surface: np.ndarray | None = None  # (B,) tool height where the touch met the object ("slide")
 
     def take(self, idx) -> "Batch":
-        return Batch(self.state[idx], self.target[idx], self.obj[idx], None if self.start is None else self.start[idx],
-                     None if self.start_rot is None else self.start_rot[idx],
-                     None if self.tare is None else self.tare[idx])
+        pick = lambda a: None if a is None else a[idx]  # noqa: E731
+        return Batch(self.state[idx], self.target[idx], self.obj[idx], pick(self.start), pick(self.start_rot),
+                     pick(self.tare), pick(self.surface))
 
 
 def go(scene: Scene, motion: Motion, batch: Batch, waypoints: np.ndarray) -> np.ndarray:
@@ -109,14 +125,23 @@ def begin(scene: Scene, motion: Motion, cfg: TaskConfig, obj: np.ndarray, x0: np
     last = sens[:, -1]
     batch.start, batch.tare = scene.tcp(last), scene.wrench(last)
     batch.start_rot = Rotation.from_quat(scene.sensor(last, "tcp_quat"), scalar_first=True)
+    if cfg.wiggle_mode == "slide":  # the guarded touch: down at s until the object stops the tool
+        down = _with_yaw(s - [0.0, 0.0, cfg.lift + cfg.press])
+        sens = go(scene, motion, batch, np.stack([down, down], axis=1))
+        batch.surface = scene.tcp(sens[:, -1])[:, 2]
     return batch
 
 
 def wiggle_waypoints(batch: Batch, cfg: TaskConfig, offsets: np.ndarray, hold: int = 0) -> np.ndarray:
-    """(B, K, 2) x-y offsets from the start -> (B, (3 + hold)K, 4) waypoints: lift, traverse, press
-    (held `hold` more segments)."""
+    """(B, K, 2) x-y offsets from the start -> (B, (n + hold)K, 4) waypoints of the task's wiggle
+    (n = WIGGLE_MODES[mode] segments), each step's last waypoint held `hold` more segments.
+    "press": lift, traverse, press; "slide": one slide in contact."""
     s = batch.target if batch.start is None else batch.start
     sx = s[:, None, :2] + offsets
+    if cfg.wiggle_mode == "slide":
+        z = np.broadcast_to((batch.surface - cfg.slide_depth)[:, None], offsets.shape[:2])
+        slide = np.concatenate([sx, z[..., None]], axis=-1)
+        return _with_yaw(np.stack([slide] * (1 + hold), axis=2).reshape(len(s), -1, 3))
     z_hi = np.broadcast_to(s[:, None, 2], offsets.shape[:2])
     z_lo = z_hi - cfg.lift - cfg.press
     prev_xy = np.concatenate([batch.target[:, None, :2], sx[:, :-1]], axis=1)
@@ -125,6 +150,11 @@ def wiggle_waypoints(batch: Batch, cfg: TaskConfig, offsets: np.ndarray, hold: i
     press = np.concatenate([sx, z_lo[..., None]], axis=-1)
     wps = np.stack([lift, over, press] + [press] * hold, axis=2).reshape(len(s), -1, 3)
     return _with_yaw(wps)
+
+
+def step_seconds(cfg: TaskConfig, motion: Motion, timestep: float) -> float:
+    """Duration of one exploration step."""
+    return (WIGGLE_MODES[cfg.wiggle_mode] + motion.press_hold) * motion.segment * timestep
 
 
 def observe(scene: Scene, batch: Batch, sens: np.ndarray) -> dict:

@@ -11,6 +11,7 @@ newtons and newton-metres); predictions are returned in metres.
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +21,18 @@ from realgap.io import atomic_path
 
 FEATURES = ("pose", "rot", "wrench")  # per step: 3 + 3 + 6
 CHOLESKY = 5000  # exact solves (Cholesky) up to this many samples: GPyTorch's default switches to CG at 800
+
+
+@contextmanager
+def one_thread():
+    """Torch on one thread: on the shared 2-core machine its default pool oversubscribes the cores
+    (an MLP fit took 48 s on the default threads and 7 s on one, at a load average of 21)."""
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
 
 
 def step_features(obs: dict) -> np.ndarray:
@@ -51,6 +64,7 @@ class GPEstimator:
     def __init__(self, steps: int = 2):
         self.steps = steps
         self.model = self.likelihood = None
+        self.rho = np.zeros(3)  # within-episode correlation of the per-step errors (episode_correlation)
 
     def _build(self, x: torch.Tensor, y: torch.Tensor):
         import gpytorch
@@ -116,14 +130,40 @@ class GPEstimator:
         std = np.sqrt(np.maximum(var, 0)) * self.ys.std
         return mean.reshape(*x.shape[:-1], -1), std.reshape(*x.shape[:-1], -1)
 
+    def episode_correlation(self, episode_len: int) -> np.ndarray:
+        """Per output, the correlation of the GP's errors between steps of one episode, from
+        leave-one-episode-out residuals of the training data (consecutive blocks of
+        `episode_len` rows): r_b = (K^-1)_bb^-1 (K^-1 y)_b, covariance (K^-1)_bb^-1 (exact for
+        a GP). Steps of one episode share the start and the object, so their errors are not
+        independent, and an aggregate over steps that assumed so would be overconfident."""
+        import gpytorch
+
+        x, y = self.model.train_inputs[0], self.model.train_targets  # (n, d), (n, outputs)
+        with torch.no_grad(), gpytorch.settings.lazily_evaluate_kernels(False):
+            k = self.model.covar_module(x).to_dense()  # (outputs, n, n)
+            k = k + torch.diag_embed(self.likelihood.task_noises.detach()[:, None].expand(-1, len(x)))
+            kinv = torch.cholesky_inverse(torch.linalg.cholesky(k))
+            alpha = (kinv @ y.T.unsqueeze(-1)).squeeze(-1)  # (outputs, n)
+        n_blocks = len(x) // episode_len
+        num = den = 0.0
+        for b in range(n_blocks):  # one small solve per training episode (48 of them)
+            sl = slice(b * episode_len, (b + 1) * episode_len)
+            cov = torch.linalg.inv(kinv[:, sl, sl])
+            r = (cov @ alpha[:, sl].unsqueeze(-1)).squeeze(-1)
+            z = (r / torch.sqrt(torch.diagonal(cov, dim1=-2, dim2=-1))).numpy()  # (outputs, L)
+            num = num + z.sum(-1) ** 2 - (z ** 2).sum(-1)
+            den = den + (episode_len - 1) * (z ** 2).sum(-1)
+        self.rho = np.clip(num / den, 0.0, 1.0)
+        return self.rho
+
     def hyper(self) -> dict:
         k = self.model.covar_module
         return {"lengthscale": k.base_kernel.lengthscale.detach().squeeze(1).tolist(),
                 "outputscale": k.outputscale.detach().tolist(),
-                "noise": self.likelihood.task_noises.detach().tolist()}
+                "noise": self.likelihood.task_noises.detach().tolist(), "episode_correlation": self.rho.tolist()}
 
     def state(self) -> dict:
-        return {"steps": self.steps, "x": self.model.train_inputs[0], "y": self.model.train_targets,
+        return {"steps": self.steps, "rho": self.rho, "x": self.model.train_inputs[0], "y": self.model.train_targets,
                 "xs": (self.xs.mean, self.xs.std), "ys": (self.ys.mean, self.ys.std),
                 "model": self.model.state_dict(), "likelihood": self.likelihood.state_dict()}
 
@@ -184,6 +224,7 @@ def load(path: Path):
         est.model.double(), est.likelihood.double()
         est.model.load_state_dict(s["model"]), est.likelihood.load_state_dict(s["likelihood"])
         est.model.eval(), est.likelihood.eval()
+        est.rho = np.asarray(s.get("rho", np.zeros(3)))
         return est
     est = MLPEstimator(s["steps"], s["hidden"])
     est.xs = _Scaler.__new__(_Scaler)
@@ -209,8 +250,19 @@ def inverse_variance(mean: np.ndarray, std: np.ndarray) -> tuple[np.ndarray, np.
     return (w * mean).sum(-2) / w.sum(-2), 1.0 / np.sqrt(w.sum(-2))
 
 
-def running_inverse_variance(mean: np.ndarray, std: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The inverse-variance aggregate after each step: (B, N, 3) -> (B, N, 3), (B, N, 3)."""
-    w = 1.0 / np.maximum(std, 1e-9) ** 2
-    cw = np.cumsum(w, axis=-2)
-    return np.cumsum(w * mean, axis=-2) / cw, 1.0 / np.sqrt(cw)
+def running_inverse_variance(mean: np.ndarray, std: np.ndarray, rho=0.0) -> tuple[np.ndarray, np.ndarray]:
+    """The inverse-variance aggregate after each step and its standard deviation when the steps'
+    errors have correlation `rho` (per axis) with each other: with w = 1/sigma^2,
+    Var = (sum w + rho ((sum 1/sigma)^2 - sum w)) / (sum w)^2; rho = 0 is the independent case
+    (1/sqrt(sum w)), rho = 1 a fully shared error. (B, N, 3) -> (B, N, 3), (B, N, 3)."""
+    s = np.maximum(std, 1e-9)
+    w = 1.0 / s ** 2
+    cw, c1 = np.cumsum(w, axis=-2), np.cumsum(1.0 / s, axis=-2)
+    var = (cw + np.asarray(rho) * (c1 ** 2 - cw)) / cw ** 2
+    return np.cumsum(w * mean, axis=-2) / cw, np.sqrt(var)
+
+
+def effective_steps(std: np.ndarray, rho) -> np.ndarray:
+    """How many independent steps the aggregate of these N steps is worth: N (1/sum w) / Var."""
+    _, sd = running_inverse_variance(np.zeros_like(std), std, rho)
+    return std.shape[-2] / (np.sum(1.0 / np.maximum(std, 1e-9) ** 2, axis=-2) * sd[..., -1, :] ** 2)

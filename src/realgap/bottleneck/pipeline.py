@@ -58,13 +58,17 @@ def stage_demo(p, out_dir: Path) -> dict:
 
 
 # ---- bottleneck-explore ---------------------------------------------------------------------
-def collect(scene: Scene, motion: Motion, cfg: ep.TaskConfig, episodes: int, steps: int, rng) -> tuple[dict, np.ndarray]:
-    """Self-supervised data at the nominal object: random starts near the known bottleneck."""
-    obj = np.tile(np.asarray(cfg.object, dtype=float), (episodes, 1))
+def collect(scene: Scene, motion: Motion, cfg: ep.TaskConfig, episodes: int, steps: int, rng,
+            placed: bool = False) -> tuple[dict, np.ndarray, np.ndarray]:
+    """Self-supervised data: random starts near the known bottleneck, the object at its nominal
+    pose or (`placed`) put by the robot itself at a known random pose within the test spread, so
+    that the arm's postures (which shift the observed rotation and wrench) are those of the test."""
+    obj = (ep.sample_objects(cfg, episodes, rng) if placed
+           else np.tile(np.asarray(cfg.object, dtype=float), (episodes, 1)))
     b = cfg.bottleneck_of(obj)
     batch = ep.begin(scene, motion, cfg, obj, ep.sample_starts(cfg, b, rng))
     obs = ep.explore(scene, motion, cfg, batch, ep.random_offsets(cfg, episodes, steps, rng))
-    return obs, b - batch.start
+    return obs, b - batch.start, obj
 
 
 def stage_explore(p, out_dir: Path) -> dict:
@@ -73,10 +77,11 @@ def stage_explore(p, out_dir: Path) -> dict:
     with tracking.stage_run(PIPELINE, "bottleneck-explore", e) as run:
         for i, (name, cfg) in enumerate(_tasks(p).items()):
             rng = np.random.default_rng(_seed(p, i, 1))
-            obs, label = collect(_scene(p, name, _seed(p, i, 1)), motion, cfg, -(-total // per), per, rng)
-            dt = (3 + motion.press_hold) * motion.segment * 0.002
+            obs, label, obj = collect(_scene(p, name, _seed(p, i, 1)), motion, cfg, -(-total // per), per, rng,
+                                      placed=bool(e.get("placed_objects", False)))
+            dt = ep.step_seconds(cfg, motion, 0.002)
             data.write(name, obs, Path(out_dir) / f"{name}.parquet", dt, label=label, source="sim exploration",
-                       info={"nominal_object": list(cfg.object)})
+                       info={"objects": obj.tolist()})
             out[name] = {"episodes": len(label), "steps": int(label.shape[0] * per),
                          "label_spread_m": float(np.abs(label).max())}
             run.log_metrics({f"{name}_steps": out[name]["steps"]})
@@ -99,24 +104,48 @@ def training_set(obs: dict, label: np.ndarray, steps: int) -> tuple[np.ndarray, 
     return h.reshape(-1, h.shape[-1]), y.reshape(-1, label.shape[-1])
 
 
+def select_mlp(obs: dict, label: np.ndarray, m: dict, seed: int) -> tuple[dict, list]:
+    """The MLP's size and learning rate from `m["grid"]`, chosen by the error on the last
+    `m["holdout_episodes"]` training episodes of a fit on the others (never on test episodes)."""
+    steps, k = int(m["history"]), int(m["holdout_episodes"])
+    if not 0 < k < len(label):
+        raise ValueError(f"bottleneck.train.mlp.holdout_episodes = {k}; expected 1 .. {len(label) - 1} "
+                         f"(the exploration file has {len(label)} episodes)")
+    part = lambda sl: training_set({key: v[sl] for key, v in obs.items()}, label[sl], steps)  # noqa: E731
+    (xa, ya), (xb, yb) = part(slice(None, -k)), part(slice(-k, None))
+    scores = []
+    for hidden in m["grid"]["hidden"]:  # a handful of small fits: a settings loop, not a simulation loop
+        for lr in m["grid"]["lr"]:
+            net = es.MLPEstimator(steps, int(hidden))
+            net.fit(xa, ya, epochs=int(m["epochs"]), lr=float(lr), weight_decay=float(m["weight_decay"]), seed=seed)
+            rmse = float(np.sqrt(((net.predict(xb) - yb) ** 2).sum(-1).mean()))
+            scores.append({"hidden": int(hidden), "lr": float(lr), "holdout_rmse_m": rmse})
+    best = min(scores, key=lambda r: r["holdout_rmse_m"])
+    return {"hidden": best["hidden"], "lr": best["lr"]}, scores
+
+
 def stage_train(p, explore_dir: Path, models_dir: Path, reports: Path) -> dict:
     t, out = p["train"], {}
-    with tracking.stage_run(PIPELINE, "bottleneck-train", {"gp": t["gp"], "mlp": t["mlp"]}) as run:
+    with tracking.stage_run(PIPELINE, "bottleneck-train", {"gp": t["gp"], "mlp": t["mlp"]}) as run, es.one_thread():
         for i, name in enumerate(_tasks(p)):
             obs, label, _ = data.read(Path(explore_dir) / f"{name}.parquet", name, need_label=True)
             g, m = t["gp"], t["mlp"]
             gp = es.GPEstimator(int(g["history"]))
             x, y = training_set(obs, label, gp.steps)
             curve = gp.fit(x, y, iters=int(g["iters"]), lr=float(g["lr"]), subset=int(g["subset"]), seed=_seed(p, i, 2))
+            gp.episode_correlation(obs["pose"].shape[1] - gp.steps + 1)
             es.save(gp, Path(models_dir) / f"{name}_gp.pt")
-            mlp = es.MLPEstimator(int(m["history"]), int(m["hidden"]))
+            chosen, scores = select_mlp(obs, label, m, _seed(p, i, 2))
+            mlp = es.MLPEstimator(int(m["history"]), chosen["hidden"])
             x3, y3 = training_set(obs, label, mlp.steps)
-            mcurve = mlp.fit(x3, y3, epochs=int(m["epochs"]), lr=float(m["lr"]), weight_decay=float(m["weight_decay"]),
+            mcurve = mlp.fit(x3, y3, epochs=int(m["epochs"]), lr=chosen["lr"], weight_decay=float(m["weight_decay"]),
                              seed=_seed(p, i, 2))
             es.save(mlp, Path(models_dir) / f"{name}_mlp.pt")
             out[name] = {"gp_nll_first": curve[0], "gp_nll_last": curve[-1], "mlp_mse_first": mcurve[0],
-                         "mlp_mse_last": mcurve[-1], "gp": gp.hyper(), "samples": len(x)}
-            run.log_metrics({f"{name}_gp_nll": curve[-1], f"{name}_mlp_mse": mcurve[-1]})
+                         "mlp_mse_last": mcurve[-1], "gp": gp.hyper(), "samples": len(x),
+                         "mlp_chosen": chosen, "mlp_grid": scores}
+            run.log_metrics({f"{name}_gp_nll": curve[-1], f"{name}_mlp_mse": mcurve[-1],
+                             f"{name}_gp_episode_correlation": float(np.mean(gp.rho))})
         atomic_write_json(Path(reports) / "train.json", out)
     return out
 
@@ -167,8 +196,9 @@ def _run_methods(scene, motion, cfg, demo, gp, mlp, obj, x0, steps, rng, adaptiv
              "HD+GP (inverse variance)": start + es.inverse_variance(mu, sd)[0]}
     for name, est in final.items():
         res[name] = ep.execute(scene, motion, cfg, batch.take(np.arange(len(obj))), est, demo, every)
-    # adaptive stopping: the first step where the running aggregate's std is below the clearance
-    run_mu, run_sd = es.running_inverse_variance(mu, sd)
+    # adaptive stopping: the first step where the running aggregate's std, with the steps' errors
+    # correlated as the GP's leave-one-episode-out residuals are (gp.rho), is below the clearance
+    run_mu, run_sd = es.running_inverse_variance(mu, sd, gp.rho)
     below = run_sd[..., :2].max(-1) < cfg.clearance
     below[:, :max(0, adaptive_min - gp.steps)] = False
     k_stop = np.where(below.any(1), below.argmax(1), mu.shape[1] - 1)
@@ -223,7 +253,7 @@ def stage_execute(p, demo_dir: Path, estimators_dir: Path, ppo_dir: Path, out_di
     reality run, and the traces behind Fig. 4.3, 4.4 and the calibration plot."""
     x, motion, out = p["execute"], Motion(**p["motion"]), {}
     n = int(x["trials"]) * int(x["repetitions"])
-    with tracking.stage_run(PIPELINE, "bottleneck-execute", x) as run:
+    with tracking.stage_run(PIPELINE, "bottleneck-execute", x) as run, es.one_thread():
         for i, (name, cfg) in enumerate(_tasks(p).items()):
             rng = np.random.default_rng(_seed(p, i, 4))
             scene = _scene(p, name, _seed(p, i, 4))
