@@ -8,7 +8,7 @@ Per reality (the default `door` and sampled held-out realities `Task.sample_real
    identify again from Phi_init;
 4. per element: identify's sigma (`gap.uncertainty`, what the data pin down) before and after,
    the factor it fell by, the design's predicted sigma, and whether the hidden value lies
-   within mu +- 2 sigma.
+   within mu +- 2 sigma; and Eq. 5.1 on the second data set at the hidden values and at the estimate.
 Target (issue 12): the finger frictions' sigma falls by >= 3x and the hidden values lie within 2 sigma.
 
 Run:  python benchmarks/design.py [--seeds 1 2] [--threads 2]   (results/design.json)
@@ -23,7 +23,7 @@ import numpy as np
 from _common import droid_params, environment, load_spec, write_json
 
 from realgap.gap.design import command_with, design
-from realgap.gap.identify import IdentifyConfig, identify
+from realgap.gap.identify import DroidObjective, IdentifyConfig, identify
 from realgap.gap.reality import Noise, Reality, reality_spec, sampled_reality_spec
 from realgap.sim.demo import DemoConfig, make_demo
 
@@ -61,12 +61,20 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int) -> di
                      "inside_2sigma_after": abs(r1.mu[k] - h) <= 2 * s1 if h is not None else None,
                      "not_identified_after": r1.uncertainty["not_identified"].get(n)})
     focus = [r for r in rows if r["element"].startswith(FOCUS)]
+    # is a miss the optimiser's or the data's? Eq. 5.1 on demonstration + segment at the hidden values
+    # and at the estimate (one batched rollout)
+    obj = DroidObjective(spec, m1, cfg)
+    try:
+        at = obj(np.array([[_hidden(truth, n) for n in spec.free_names], r1.mu]))[0]
+    finally:
+        obj.close()
     return {"reality": name, "unidentified": d["unidentified"],
             "ranking": [{k: r[k] for k in ("segment", "information_gain")} for r in d["proposals"]],
             "recorded": best["segment"], "elements": rows,
             "focus_min_fall": min(r["fall"] for r in focus),
             "focus_all_inside_2sigma": all(r["inside_2sigma_after"] for r in focus),
-            "cost": {"before": r0.cost_final, "after": r1.cost_final},
+            "cost": {"before": r0.cost_final, "after": r1.cost_final, "after_at_hidden_values": float(at[0]),
+                     "after_at_estimate": float(at[1])},
             "wall_s": {"identify_demo": t_id0, "design": t_design, "identify_with_segment": t_id1}}
 
 
