@@ -145,11 +145,14 @@ def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str
     info_now = information(mode, spec, x, v, nthread)
     P = np.diag(1.0 / (PRIOR_SCALE * sd0) ** 2)
     sd_now = np.sqrt(np.diag(np.linalg.inv(info_now + P)))
-    U = [k for k, e in enumerate(spec.free) if sd_now[k] >= NOT_IDENTIFIED * sd0[k] or not e.smooth]
-    why = {names[k]: ("acts through stick and slip" if not spec.free[k].smooth else "") +
-           (", " if not spec.free[k].smooth and sd_now[k] >= NOT_IDENTIFIED * sd0[k] else "") +
-           (f"sigma {sd_now[k]:.3g} is {sd_now[k] / sd0[k]:.2f}x the prior's" if sd_now[k] >= NOT_IDENTIFIED * sd0[k]
-            else "") for k in U}
+    why = {}
+    for k, e in enumerate(spec.free):
+        reasons = ([] if e.smooth else ["acts through stick and slip"]) + (
+            [f"sigma {sd_now[k]:.3g} is {sd_now[k] / sd0[k]:.2f}x the prior's"] if sd_now[k] >= NOT_IDENTIFIED * sd0[k]
+            else [])
+        if reasons:
+            why[names[k]] = ", ".join(reasons)
+    U = [k for k, n in enumerate(names) if n in why]
     segs = segments(mode.task, mode.command)
     out = {"task": mode.task.name, "noise_floor": s, "trials": N, "unit": mode.unit,
            "unidentified": [names[k] for k in U], "why": why,
