@@ -12,7 +12,7 @@ from gymnasium.utils.env_checker import check_env
 
 from realgap.measurements import MeasurementError
 from realgap.params import view
-from realgap.sewing import demos, kinematics, lattice, pipeline, report, reward, space, trajectory
+from realgap.sewing import demos, evaluate, execute, kinematics, lattice, pipeline, report, reward, space, trajectory
 from realgap.sewing.env import ENV_ID, SewingEnv, length_ref
 from realgap.tracking import project_root
 
@@ -63,6 +63,49 @@ def test_dtw_recovers_a_known_warping():
     # t**1.6 strays up to ~36 samples from the diagonal: a band of 45 still holds the warp
     with_band, _ = trajectory.warp_onto(ref, copy, sakoe_chiba_radius=45)
     np.testing.assert_allclose(with_band, ref, atol=0.03)
+    # the pipeline's smoothed warp (window 10, point-reflected ends) still recovers it
+    smoothed, _ = trajectory.warp_onto(ref, copy, warp_window=10)
+    np.testing.assert_allclose(smoothed, ref, atol=0.03)
+
+
+def test_point_reflection_keeps_a_moving_signal_moving():
+    """End-value padding stops a ramp at its ends; point reflection leaves it a ramp (odd window)."""
+    x = np.linspace(0.0, 1.0, 30)[:, None]
+    np.testing.assert_allclose(trajectory.moving_average(x, 9, pad="reflect"), x, atol=1e-12)
+    edge = trajectory.moving_average(x, 9)
+    assert edge[0, 0] > x[1, 0] and edge[-1, 0] < x[-2, 0]
+    with pytest.raises(ValueError, match="reflect"):
+        trajectory.moving_average(x, 9, pad="mirror")
+
+
+def _corridor():
+    """A one-voxel-wide L-shaped corridor and a path along its centre, 1 mm steps, turning 90°."""
+    size = 0.002
+    free = np.zeros((24, 24, 3), dtype=bool)
+    free[1:22, 1, 1] = True
+    free[21, 1:22, 1] = True
+    sp = space.VoxelSpace(np.zeros(3), size, free)
+    c = sp.centre([1, 1, 1])
+    leg1 = c + np.linspace(0, 0.040, 41)[:, None] * [1, 0, 0]
+    leg2 = leg1[-1] + np.linspace(0, 0.040, 41)[1:, None] * [0, 1, 0]
+    pos = np.vstack([leg1, leg2])
+    return sp, np.hstack([pos, np.zeros_like(pos)])
+
+
+def test_executed_trajectory_never_leaves_the_space():
+    """Smoothing cuts the corridor's corner; the executed stitch is smoothed wherever it can be and
+    pulled back towards the roll-out where it must, keeps start, slot and end, and stays inside."""
+    sp, raw = _corridor()
+    assert sp.segments_free(raw[:-1, :3], raw[1:, :3]).all()
+    plain = execute.pinned_smooth(raw, 10)
+    assert not sp.segments_free(plain[:-1, :3], plain[1:, :3]).all()  # the corner is cut
+    x = execute.executed(raw, sp, 10)
+    assert x.segments_free.all() and sp.segments_free(x.pose[:-1, :3], x.pose[1:, :3]).all()
+    for k in execute.pins(raw[:, :3]):
+        np.testing.assert_allclose(x.pose[k], raw[k], atol=1e-12)
+    assert x.repairs > 0 and (x.alpha < 1).any() and (x.alpha[20:40] < 1).sum() < 20
+    assert np.isclose(x.alpha[:15], 1).all()  # away from the corner the smoothing is untouched
+    assert evaluate.jerk(x.pose[:, :3], 20.0) < evaluate.jerk(raw[:, :3], 20.0)
 
 
 @pytest.fixture(scope="module")
@@ -201,6 +244,29 @@ def test_env_passes_the_gymnasium_checks():
     assert envs.entry(ENV_ID).env_cls is SewingEnv and env.action_space.n == 126
 
 
+def test_replay_buffer_seeded_with_the_mean_and_double_dqn_trains():
+    """μ̄'s episodes go into the buffer before learning (every action 125, rewards as the env pays
+    them); the double-DQN target trains."""
+    from realgap.rl.algorithms import TrainConfig, train
+    from realgap.sewing import learn
+
+    seen = {}
+
+    def seed(m):
+        seen["added"] = learn.seed_with_mean(m, {"lattice": None}, 2)
+        seen["actions"] = m.replay_buffer.actions[: m.replay_buffer.pos].copy()
+        seen["rewards"] = m.replay_buffer.rewards[: m.replay_buffer.pos].copy()
+
+    hyper = {"total_timesteps": 64, "n_envs": 2, "learning_starts": 16, "batch_size": 8, "buffer_size": 1000,
+             "double_q": True}
+    model, _ = train(TrainConfig(ENV_ID, None, {}, "dqn", hyper, 0), replay_seed=seed)
+    env = SewingEnv(None, None)
+    mean_return, _ = _episode(env, lambda e: 125)
+    assert seen["added"] == (env.lat.n - 1) * 2 * 2 and (seen["actions"] == 125).all()
+    assert np.isclose(seen["rewards"][::2, 0].sum(), mean_return)
+    assert model.double_q and model._n_updates > 0
+
+
 def test_ik_reaches_the_stitch_and_detects_collisions():
     arm = kinematics.Arm.load()
     pos, rot = demos.ideal(np.linspace(0, 1, 30))
@@ -275,6 +341,9 @@ def test_tiny_budget_end_to_end(tmp_path, monkeypatch):
     out = report.stage_evaluate(v("sewing-evaluate"), d("smoothed"), d("align"), d("space"), d("models"), d("reports"))
     assert set(out) >= {"optimised", "best_demo", "mean_trajectory", "space_optimum"}
     assert set(out["optimised"]) >= {"ctraj_mean", "ctraj_std", "qtraj_mean", "qtraj_std", "smoothness_mean"}
+    assert out["optimised"]["segments_free_min"] == 1.0 and out["targets"]["executed_inside_space"]
+    executed = np.load(tmp_path / "reports" / "executed.npz")
+    assert {"trial_00_pose", "trial_00_q", "trial_01_alpha"} <= set(executed.files)
     assert json.loads((tmp_path / "reports" / "metrics.json").read_text()) == json.loads(json.dumps(out))
     for key, learner in (("w111", "dqn"), ("w3_0", "exact")):  # both learners of Tab. 3.2
         s["sensitivity"]["learner"] = learner

@@ -11,6 +11,7 @@ import hashlib
 import json
 import time
 from dataclasses import asdict, dataclass, field, fields
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Callable
 
@@ -102,6 +103,7 @@ class DQNConfig(OffPolicyConfig):
     exploration_fraction: float = 0.1
     target_update_interval: int = 10_000
     n_steps: int = 1  # n-step TD targets (1: the one-step target)
+    double_q: bool = False  # double DQN: the online network picks the next action, the target one values it
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "DQNConfig":
@@ -120,7 +122,49 @@ class DQNConfig(OffPolicyConfig):
         return {**super().kwargs(torch), "exploration_initial_eps": self.exploration_initial_eps,
                 "exploration_final_eps": self.exploration_final_eps,
                 "exploration_fraction": self.exploration_fraction,
-                "target_update_interval": self.target_update_interval, "n_steps": self.n_steps}
+                "target_update_interval": self.target_update_interval, "n_steps": self.n_steps,
+                "double_q": self.double_q}
+
+
+@lru_cache(maxsize=1)
+def _dqn_class():
+    """SB3's DQN with an optional double-DQN target (van Hasselt et al. 2016): max over the target
+    network's values overestimates when they are noisy; letting the online network choose the action
+    the target network values removes most of that bias. `double_q=False` is SB3's DQN unchanged."""
+    import torch as th
+    import torch.nn.functional as F
+    from stable_baselines3 import DQN
+
+    class DoubleDQN(DQN):
+        def __init__(self, *args, double_q: bool = False, **kwargs):
+            self.double_q = bool(double_q)
+            super().__init__(*args, **kwargs)
+
+        def train(self, gradient_steps: int, batch_size: int = 100) -> None:
+            if not self.double_q:
+                return super().train(gradient_steps, batch_size)
+            self.policy.set_training_mode(True)
+            self._update_learning_rate(self.policy.optimizer)
+            losses = []
+            for _ in range(gradient_steps):
+                data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)
+                discounts = data.discounts if data.discounts is not None else self.gamma
+                with th.no_grad():
+                    a_next = self.q_net(data.next_observations).argmax(dim=1, keepdim=True)
+                    next_q = th.gather(self.q_net_target(data.next_observations), 1, a_next)
+                    target = data.rewards + (1 - data.dones) * discounts * next_q
+                current = th.gather(self.q_net(data.observations), 1, data.actions.long())
+                loss = F.smooth_l1_loss(current, target)
+                losses.append(loss.item())
+                self.policy.optimizer.zero_grad()
+                loss.backward()
+                th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
+                self.policy.optimizer.step()
+            self._n_updates += gradient_steps
+            self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+            self.logger.record("train/loss", np.mean(losses))
+
+    return DoubleDQN
 
 
 @dataclass(frozen=True)
@@ -132,6 +176,8 @@ class Algorithm:
     def cls(self):
         import stable_baselines3
 
+        if self.sb3_class == "DQN":  # SB3's DQN, optionally with the double-DQN target
+            return _dqn_class()
         return getattr(stable_baselines3, self.sb3_class)
 
 
@@ -176,7 +222,8 @@ def _check_action_space(name: str, space) -> None:
 
 
 def train(config: TrainConfig, progress: Callable[[int], Any] | None = None, name: str = "policy",
-          checkpoint: str | Path | None = None, checkpoint_every: int = 0):
+          checkpoint: str | Path | None = None, checkpoint_every: int = 0,
+          replay_seed: Callable[[Any], None] | None = None):
     """Train one policy; return (SB3 model, learning curve).
 
     The curve has one entry per rollout (for off-policy algorithms: per `train_freq` collection), over
@@ -187,6 +234,9 @@ def train(config: TrainConfig, progress: Callable[[int], Any] | None = None, nam
     steps, and a training that finds one resumes from it instead of starting from zero (a worker
     killed mid-training loses at most `checkpoint_every` steps). A resumed policy is a valid
     training of the same budget but not bitwise the uninterrupted one: the environments restart.
+
+    `replay_seed(model)` (off-policy algorithms) is called on a new model before it learns, e.g. to
+    put demonstration transitions into its replay buffer; a resumed model already holds them.
     """
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
@@ -230,6 +280,8 @@ def train(config: TrainConfig, progress: Callable[[int], Any] | None = None, nam
         done = saved["timesteps"] = int(model.num_timesteps)
     else:
         model = algo.cls()("MlpPolicy", venv, seed=config.seed, device="cpu", verbose=0, **cfg.kwargs(torch))
+        if replay_seed is not None:
+            replay_seed(model)
 
     class Checkpoint(BaseCallback):
         def _on_rollout_end(self) -> None:

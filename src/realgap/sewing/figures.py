@@ -68,7 +68,7 @@ def fig_3_7(rows: list[dict], path: Path) -> Path:
     fig, axes = plt.subplots(1, 2, figsize=(13, 4.5))
     for ax, key, unit in ((axes[0], "ctraj", "m"), (axes[1], "qtraj", "rad")):
         v = np.array([r[key] for r in rows], dtype=float)
-        colors = ["tab:orange" if "held out" in n else "tab:green" if n == "optimised" else
+        colors = ["tab:orange" if "held out" in n else "tab:green" if n.startswith("optimised") else
                   "tab:red" if n == "mean" else "tab:purple" if n == "space optimum" else "tab:blue" for n in names]
         ax.bar(range(len(v)), np.nan_to_num(v), color=colors)
         ax.set_xticks(range(len(v)), names, rotation=70, fontsize=8)

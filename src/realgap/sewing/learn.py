@@ -22,18 +22,41 @@ def hyper(p: dict, n_steps: int) -> dict:
     """SB3 settings from params `sewing.dqn` for a tube of n_steps moves per episode."""
     d = dict(p)
     episodes = int(d.pop("episodes"))
+    d.pop("mean_episodes", None)  # the replay buffer's seeding, not an SB3 setting
     d["net_arch"] = tuple(d.get("net_arch", (400, 200)))
     d["total_timesteps"] = episodes * n_steps
     return d
 
 
+def seed_with_mean(model, env_config: dict, copies: int) -> int:
+    """Put `copies` episodes that follow μ̄ (action 125 at every step) into the model's replay buffer,
+    one per environment slot: the demonstrations' mean is where the constraint space comes from, so
+    it is a legitimate first episode (a demonstration, not the optimum), and it shows the learner
+    from the start what reaching μ̄_N is worth. Returns the number of transitions added."""
+    env = SewingEnv(None, env_config)
+    obs, _ = env.reset(seed=0)
+    n_envs, added, done = model.n_envs, 0, False
+    while not done:
+        nxt, r, term, trunc, info = env.step(lat_mod.N_ACTIONS - 1)
+        for _ in range(copies):
+            model.replay_buffer.add(np.repeat(obs[None], n_envs, 0), np.repeat(nxt[None], n_envs, 0),
+                                    np.full((n_envs, 1), lat_mod.N_ACTIONS - 1), np.full(n_envs, r, np.float32),
+                                    np.full(n_envs, term, np.float32), [dict(info) for _ in range(n_envs)])
+            added += n_envs
+        obs, done = nxt, term or trunc
+    return added
+
+
 def train_trial(lattice_path: str, weights, dqn: dict, seed: int, env: dict | None = None):
-    """Train on one trial's lattice; returns (SB3 model, learning curve)."""
+    """Train on one trial's lattice; returns (SB3 model, learning curve). `dqn["mean_episodes"]` > 0
+    seeds the replay buffer with that many μ̄ episodes per environment (`seed_with_mean`)."""
     lat = lat_mod.Lattice.load(lattice_path)
-    cfg = TrainConfig(env_id=ENV_ID, spec=None, env={"lattice": str(lattice_path), "weights": list(weights),
-                                                      **(env or {})},
-                      algorithm=ALGORITHM, hyper=hyper(dqn, lat.n - 1), seed=int(seed))
-    return train(cfg, name=f"sewing seed {seed}")
+    env_cfg = {"lattice": str(lattice_path), "weights": list(weights), **(env or {})}
+    cfg = TrainConfig(env_id=ENV_ID, spec=None, env=env_cfg, algorithm=ALGORITHM, hyper=hyper(dqn, lat.n - 1),
+                      seed=int(seed))
+    copies = int(dqn.get("mean_episodes", 0))
+    return train(cfg, name=f"sewing seed {seed}",
+                 replay_seed=(lambda m: seed_with_mean(m, env_cfg, copies)) if copies > 0 else None)
 
 
 def greedy(model, env: SewingEnv) -> dict:

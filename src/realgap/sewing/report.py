@@ -44,30 +44,29 @@ def _optimised_metrics(arm, lattice_path: Path, index, rate: float) -> tuple[dic
     return ev.metrics(pos, q, rate), pos, q
 
 
-def _executed_metrics(arm, lattice_path: Path, space_path: Path, index, rate: float, window: int) -> dict:
-    """The greedy waypoints as measured like the demonstrations: the same moving average (window
-    `smooth.window`) over the pose sequence, then IK and the metrics. The demonstrations are only
-    ever measured smoothed (raw tracking noise would dominate their jerk), and raw lattice
-    waypoints jump between grid points σ̄/2 apart, so raw-against-smoothed compares unlike
-    things. Reported beside the raw roll-out, with the share of its segments that stay in the free
-    voxels, whether any IK configuration collides, and what the smoothing costs the stitch: how much
-    farther from the slot (the mandrel frame's origin) its closest point lies than the roll-out's,
-    and how far its ends moved [m]."""
-    from realgap.sewing import trajectory as tr
+def _executed(arm, lattice_path: Path, space_path: Path, index, rate: float, window: int):
+    """The trajectory the robot executes (`realgap.sewing.execute`): the greedy waypoints smoothed
+    like the demonstrations (the same window), start, slot and end kept, every segment inside the
+    free voxels by construction. Its metrics, the final checks of its segments and IK configurations,
+    and how much the smoothing had to give way to stay inside the space."""
+    from realgap.sewing import execute
     from realgap.sewing.space import VoxelSpace
 
     with np.load(lattice_path) as d:
         pose = np.hstack([d["pos"][np.arange(len(index)), np.asarray(index)], d["mu"][:, 3:]])
-    x = tr.moving_average(pose, window)
-    q, _ = arm.ik_path(x[:, :3], x[:, 3:])
     with np.load(space_path) as d:
         vs = VoxelSpace.from_npz(d)
-    inside = vs.segments_free(x[:-1, :3], x[1:, :3])
+    x = execute.executed(pose, vs, window, arm)
     raw = pose[:, :3]
-    return {**ev.metrics(x[:, :3], q, rate), "segments_free": float(inside.mean()),
-            "collides": bool(any(arm.collides(c) for c in q)),
-            "slot_miss": float(np.linalg.norm(x[:, :3], axis=1).min() - np.linalg.norm(raw, axis=1).min()),
-            "end_miss": float(max(np.linalg.norm(x[0, :3] - raw[0]), np.linalg.norm(x[-1, :3] - raw[-1])))}
+    return {**ev.metrics(x.pose[:, :3], x.q, rate), "segments_free": float(x.segments_free.mean()),
+            "collides": bool(x.collides.any()), "alpha_min": float(x.alpha.min()),
+            "repaired_share": float((x.alpha < 1).mean()),
+            "slot_miss": float(np.linalg.norm(x.pose[:, :3], axis=1).min() - np.linalg.norm(raw, axis=1).min())}, x
+
+
+def _summary(trials: list[dict], prefix: str = "") -> dict:
+    return {f"{k}_{st}": v for k in ("ctraj", "qtraj", "smoothness", "ratio_to_optimum")
+            for st, v in zip(("mean", "std"), ev.summary(trials, prefix + k))}
 
 
 def stage_evaluate(p, smoothed_dir: Path, align_dir: Path, space_dir: Path, models_dir: Path, reports: Path) -> dict:
@@ -81,21 +80,23 @@ def stage_evaluate(p, smoothed_dir: Path, align_dir: Path, space_dir: Path, mode
     figs = Path(reports) / "figures"
     window = int(p["smooth"]["window"])
     with tracking.stage_run(PIPELINE, "sewing-evaluate", {"weights": p["reward"]["weights"], "window": window}) as run:
-        trials = []
+        trials, executed = [], {}
         for g in greedy:
-            m, pos, _ = _optimised_metrics(arm, Path(space_dir) / f"{g['trial']}_lattice.npz", g["index"], rate)
-            x = _executed_metrics(arm, Path(space_dir) / f"{g['trial']}_lattice.npz",
-                                  Path(space_dir) / f"{g['trial']}_space.npz", g["index"], rate, window)
+            lat_path, space_path = (Path(space_dir) / f"{g['trial']}_{k}.npz" for k in ("lattice", "space"))
+            m, _, _ = _optimised_metrics(arm, lat_path, g["index"], rate)
+            x, ex = _executed(arm, lat_path, space_path, g["index"], rate, window)
             opt = space[g["trial"]]["optimum"]
-            trials.append({"trial": g["trial"], **m, "space_optimum": opt, "astar": space[g["trial"]]["astar"],
-                           "ratio_to_optimum": m["ctraj"] / opt, "masked_steps": g["masked_steps"],
-                           **{k: g[k] for k in ("return", "best_return") if k in g},
-                           **{f"executed_{k}": v for k, v in x.items()}})
+            executed[g["trial"]] = ex
+            trials.append({"trial": g["trial"], **{f"raw_{k}": v for k, v in m.items()},
+                           "raw_ratio_to_optimum": m["ctraj"] / opt, **x, "ratio_to_optimum": x["ctraj"] / opt,
+                           "space_optimum": opt, "astar": space[g["trial"]]["astar"], "masked_steps": g["masked_steps"],
+                           **{k: g[k] for k in ("return", "best_return") if k in g}})
             with tracking.stage_run(PIPELINE, "sewing-evaluate", run_name=f"sewing-evaluate:{g['trial']}",
                                     nested=True) as sub:
-                sub.log_metrics({k: v for k, v in trials[-1].items() if k != "trial"})
-            if g["trial"] == _trial(0):
-                pos0 = pos
+                sub.log_metrics({k: float(v) for k, v in trials[-1].items() if k != "trial"})
+        with atomic_path(Path(reports) / "executed.npz") as tmp:  # what the robot runs: poses and joints per trial
+            np.savez_compressed(tmp, **{f"{n}_{k}": getattr(e, k) for n, e in executed.items()
+                                        for k in ("pose", "q", "alpha")})
         demos = split["demos"]
         test = split["test"]
         best = min(test, key=lambda i: (demos[i]["ctraj"], demos[i]["qtraj"]))
@@ -104,42 +105,39 @@ def stage_evaluate(p, smoothed_dir: Path, align_dir: Path, space_dir: Path, mode
         q_mean, _ = arm.ik_path(mu_all[:, :3], mu_all[:, 3:])
         mean_m = ev.metrics(mu_all[:, :3], q_mean, rate)
         out = {
-            "optimised": {"ctraj_mean": ev.summary(trials, "ctraj")[0], "ctraj_std": ev.summary(trials, "ctraj")[1],
-                          "qtraj_mean": ev.summary(trials, "qtraj")[0], "qtraj_std": ev.summary(trials, "qtraj")[1],
-                          "smoothness_mean": ev.summary(trials, "smoothness")[0],
-                          "smoothness_std": ev.summary(trials, "smoothness")[1],
-                          "ratio_to_optimum_mean": ev.summary(trials, "ratio_to_optimum")[0],
-                          "n_trials": len(trials)},
+            # the trajectory the robot executes (smoothed, inside the space); raw lattice waypoints below
+            "optimised": {**_summary(trials), "n_trials": len(trials),
+                          "segments_free_min": float(min(t["segments_free"] for t in trials)),
+                          "collisions": int(sum(t["collides"] for t in trials)),
+                          "repaired_share_mean": ev.summary(trials, "repaired_share")[0],
+                          "alpha_min": float(min(t["alpha_min"] for t in trials)),
+                          "slot_miss_max": float(max(t["slot_miss"] for t in trials))},
+            "optimised_raw": _summary(trials, "raw_"),
             "best_demo": {"index": best, "ctraj": demos[best]["ctraj"], "qtraj": demos[best]["qtraj"],
                           "smoothness": demos[best]["smoothness"],
                           "ratio_to_optimum_mean": float(np.mean([demos[best]["ctraj"] / t["space_optimum"] for t in trials]))},
-            "optimised_executed": {**{f"{k}_{st}": v for k in ("ctraj", "qtraj", "smoothness")
-                                      for st, v in zip(("mean", "std"), ev.summary(trials, f"executed_{k}"))},
-                                   "segments_free_mean": ev.summary(trials, "executed_segments_free")[0],
-                                   "slot_miss_max": float(max(t["executed_slot_miss"] for t in trials)),
-                                   "end_miss_max": float(max(t["executed_end_miss"] for t in trials)),
-                                   "collisions": int(sum(t["executed_collides"] for t in trials))},
             "mean_trajectory": {"ctraj": mean_m["ctraj"], "qtraj": mean_m["qtraj"], "smoothness": mean_m["smoothness"]},
             "space_optimum": {"ctraj": ev.summary(trials, "space_optimum")[0],
                               "ctraj_std": ev.summary(trials, "space_optimum")[1],
                               "astar_ctraj": ev.summary(trials, "astar")[0]},
-            "targets": {},
         }
-        o, b, x = out["optimised"], out["best_demo"], out["optimised_executed"]
-        if "best_return" in trials[0]:
-            o["return_gap_mean"] = float(np.mean([t["best_return"] - t["return"] for t in trials]))  # ≥ 0
-        out["targets"] = {"shorter_cartesian": o["ctraj_mean"] < b["ctraj"], "shorter_joint": o["qtraj_mean"] < b["qtraj"],
-                          "smoother": o["smoothness_mean"] < b["smoothness"],
-                          "within_15pct_of_optimum": o["ratio_to_optimum_mean"] <= 1.15,
-                          "executed_shorter_cartesian": x["ctraj_mean"] < b["ctraj"],
-                          "executed_shorter_joint": x["qtraj_mean"] < b["qtraj"],
-                          "executed_smoother": x["smoothness_mean"] < b["smoothness"]}
+        o, b, r = out["optimised"], out["best_demo"], out["optimised_raw"]
+        if "best_return" in trials[0]:  # ≥ 0: no roll-out beats the exact optimum of its reward
+            r["return_gap_mean"] = float(np.mean([t["best_return"] - t["return"] for t in trials]))
+        out["targets"] = {f"{pre}{name}": bool(d[f"{k}_mean"] < b[k]) for pre, d in (("", o), ("raw_", r))
+                          for name, k in (("shorter_cartesian", "ctraj"), ("shorter_joint", "qtraj"),
+                                          ("smoother", "smoothness"))}
+        out["targets"].update(within_15pct_of_optimum=bool(o["ratio_to_optimum_mean"] <= 1.15),
+                              raw_within_15pct_of_optimum=bool(r["ratio_to_optimum_mean"] <= 1.15),
+                              executed_inside_space=bool(o["segments_free_min"] == 1.0 and o["collisions"] == 0))
         atomic_write_json(Path(reports) / "metrics.json", out)
         rows = [{"trajectory": f"demo {i + 1}" + (" (held out)" if i in test else ""), "ctraj": d["ctraj"],
                  "qtraj": d["qtraj"], "smoothness": d["smoothness"]} for i, d in enumerate(demos)]
         rows += [{"trajectory": "mean", **{k: mean_m[k] for k in ("ctraj", "qtraj", "smoothness")}},
-                 {"trajectory": "optimised", "ctraj": o["ctraj_mean"], "qtraj": o["qtraj_mean"],
+                 {"trajectory": "optimised (executed)", "ctraj": o["ctraj_mean"], "qtraj": o["qtraj_mean"],
                   "smoothness": o["smoothness_mean"]},
+                 {"trajectory": "optimised (raw waypoints)", "ctraj": r["ctraj_mean"], "qtraj": r["qtraj_mean"],
+                  "smoothness": r["smoothness_mean"]},
                  {"trajectory": "space optimum", "ctraj": out["space_optimum"]["ctraj"], "qtraj": np.nan,
                   "smoothness": np.nan}]
         with atomic_path(Path(reports) / "lengths.csv") as tmp:
@@ -147,7 +145,7 @@ def stage_evaluate(p, smoothed_dir: Path, align_dir: Path, space_dir: Path, mode
         with atomic_path(Path(reports) / "trials.csv") as tmp:
             pd.DataFrame(trials).to_csv(tmp, index=False)
         best3 = sorted(test, key=lambda i: demos[i]["ctraj"])
-        for f in (figures.fig_3_6(pos0, [poses[i] for i in best3], [f"demo {i + 1}" for i in best3],
+        for f in (figures.fig_3_6(executed[_trial(0)].pose[:, :3], [poses[i] for i in best3], [f"demo {i + 1}" for i in best3],
                                   figs / "fig3_6_optimised_vs_best.png"),
                   figures.fig_3_7(rows, figs / "fig3_7_lengths.png")):
             run.log_artifact(f)

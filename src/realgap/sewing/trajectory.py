@@ -6,7 +6,8 @@ is aligned to it (`dtw_path`) and sampled along that path taken as a continuous 
 (`continuous_warp`): where DTW matches one demonstration sample to several reference indices, the
 sample is not repeated (a repeated sample is a stop-and-go staircase that makes μ̄ and every
 lattice path built on it jerky) but the demonstration is interpolated between its neighbours, and
-the warp is smoothed with the same moving average as the demonstrations (`warp_window`): a DTW
+the warp is smoothed with the demonstrations' moving average window (`warp_window`), padded by
+point reflection (end-value padding would slow the aligned demonstration at its ends): a DTW
 path is quantised to whole samples, and each kink of a piecewise-linear warp is a sudden change of
 speed in the aligned demonstration. The per-index mean over demonstrations is μ̄ and their standard deviation σ̄. The
 alignment uses the device positions only (the thesis aligns in Cartesian space); the rotations
@@ -22,14 +23,24 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 
-def moving_average(x: np.ndarray, window: int) -> np.ndarray:
-    """Centred moving average along axis 0, edges padded with the end values (length kept)."""
-    if window <= 1:
-        return np.asarray(x, dtype=float).copy()
+def moving_average(x: np.ndarray, window: int, pad: str = "edge") -> np.ndarray:
+    """Centred moving average along axis 0 (length kept). The edges are padded with the end values
+    (`pad="edge"`: a signal at rest at its ends, like a tracked demonstration) or by point
+    reflection about the end values (`pad="reflect"`: x₋ₖ = 2x₀ − xₖ, which continues a signal
+    that is moving at its ends, like a time warp or a lattice path, instead of stopping it)."""
     x = np.asarray(x, dtype=float)
+    if window <= 1:
+        return x.copy()
     lo, hi = (window - 1) // 2, window // 2
-    pad = np.concatenate([np.repeat(x[:1], lo, 0), x, np.repeat(x[-1:], hi, 0)])
-    c = np.cumsum(np.vstack([np.zeros((1, x.shape[1])), pad]), axis=0)
+    if pad == "edge":
+        head, tail = np.repeat(x[:1], lo, 0), np.repeat(x[-1:], hi, 0)
+    elif pad == "reflect":
+        if len(x) <= hi:
+            raise ValueError(f"moving_average: point reflection needs more than {hi} samples, got {len(x)}")
+        head, tail = 2 * x[:1] - x[lo:0:-1], 2 * x[-1:] - x[-2:-2 - hi:-1]
+    else:
+        raise ValueError(f"moving_average: pad {pad!r}; expected 'edge' or 'reflect'")
+    c = np.cumsum(np.vstack([np.zeros((1, x.shape[1])), head, x, tail]), axis=0)
     return (c[window:] - c[:-window]) / window
 
 
@@ -85,7 +96,7 @@ def continuous_warp(path, n_ref: int, window: int = 1) -> np.ndarray:
     """The DTW path [(i_ref, j_demo), ...] as a strictly increasing warp: the demonstration's
     (fractional) sample index at each reference index. Anchors: at each run of reference indices
     that share one mean matched sample, the run's middle index gets that sample; the warp is linear
-    between anchors, then (window > 1) smoothed by a centred moving average and mapped back onto
+    between anchors, then (window > 1) smoothed by a centred moving average (point-reflected ends) and mapped back onto
     the same ends (a moving average of an increasing sequence is increasing)."""
     i, j = np.asarray(path, dtype=float).T
     jbar = np.bincount(i.astype(int), weights=j, minlength=n_ref) / np.bincount(i.astype(int), minlength=n_ref)
@@ -98,7 +109,7 @@ def continuous_warp(path, n_ref: int, window: int = 1) -> np.ndarray:
     w = np.interp(np.arange(n_ref), anchor_i, anchor_j)
     if window <= 1 or n_ref < 3:
         return w
-    sm = moving_average(w[:, None], window)[:, 0]
+    sm = moving_average(w[:, None], window, pad="reflect")[:, 0]  # end values would stop the warp
     return w[0] + (sm - sm[0]) * (w[-1] - w[0]) / (sm[-1] - sm[0])
 
 
