@@ -467,6 +467,25 @@ stages:
     metrics:
       - reports/tactile/metrics.json:
           cache: false
+  tactile-expert:
+    cmd: python stages/tactile_expert.py
+    deps:
+      - stages/tactile_expert.py
+      - src/realgap/tactile/grasp_stage.py
+      - src/realgap/tactile/grasp.py
+      - src/realgap/tactile/grasp_scene.py
+      - src/realgap/tactile/grasp_cost.py
+      - src/realgap/tactile/sensor.py
+      - src/realgap/rl/mppi.py
+      - models/tactile/omega.npz
+    params:
+      - tactile.workers
+      - tactile.expert
+    outs:
+      - data/tactile/expert
+    metrics:
+      - reports/tactile/expert.json:
+          cache: false
 
   # ---- bottleneck (thesis ch. 4) ---------------------------------------------------------
   bottleneck-demo:

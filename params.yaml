@@ -201,6 +201,25 @@ tactile:
     sheets: 4                  # sheets drawn from Omega* that generate the autoencoder's frames
     threshold: 0.05            # a frame is used when some taxel exceeds this share of its scale
     seed: 0
+  expert:                      # MPPI expert on task grasp (thesis 6.2.4); M, N, lambda, filter: not in the thesis,
+    objects: [box_small, cylinder_mid, sphere_mid, capsule_mid]   # chosen on these training objects only (README)
+    episodes: 2                # per object
+    seed: 0
+    taxel_scale: 0.05          # N: touch force of an "activated" taxel (C_tactile's scaling)
+    mppi:
+      samples: 16              # M action sequences per planning step (one batched rollout)
+      horizon: 5               # N planning steps (0.2 s look-ahead at control 0.04 s)
+      temperature: 0.1         # lambda, as a share of the sample set's cost spread
+      noise: 0.15              # sampling std as a share of each action's half range
+      smoothing: 0.6           # low-pass AR(1) coefficient of the noise along the horizon
+    episode:
+      duration: 2.0            # s
+      control: 0.04            # s per planning step
+      vision_error: 0.02       # m, thesis: "errors of up to 2 cm"
+      workspace: 0.03          # m: object position uniform in +- this (x, y)
+      open: -0.35              # rad: initial flexion of the fingers' first joint
+      lift: 0.05               # success: object centre >= 5 cm up ...
+      hold: 1.0                # ... for 1 s
 
 bottleneck:               # thesis ch. 4 (realgap.bottleneck); lengths in metres
   seed: 0

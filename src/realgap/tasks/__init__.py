@@ -51,7 +51,7 @@ def variant_task(variant: str) -> Task:
 
 
 # Modules of realgap.tasks that define the shipped tasks; each exposes TASK (or TASKS, a tuple).
-_BUILTIN_MODULES = ("door", "arm", "sewing", "bottleneck", "taxel")
+_BUILTIN_MODULES = ("door", "arm", "sewing", "bottleneck", "taxel", "grasp")
 
 
 def _builtin() -> None:
