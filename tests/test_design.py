@@ -75,6 +75,8 @@ TOY = Task(
                            ("hinge",), (0.05,), 0.0, 5.0, spread=0.05),
              lib.dof_field("joint_friction", "Coulomb friction at the hinge", "dof_frictionloss", "frictionloss",
                            "N·m", ("hinge",), (0.0,), 0.0, 5.0, spread=0.1),
+             lib.dof_field("joint_armature", "rotor inertia at the hinge", "dof_armature", "armature", "kg·m²",
+                           ("hinge",), (0.0,), 0.0, 1.0, spread=0.02),
              lib.body_mass("bob_mass", "mass of the bob", ("bob",), (1.0,), 0.1, 5.0, spread=0.2)),
     mode="replay",
     plain={"joint_damping": {"damping": {"mean": 0.05, "std": 0.05}},
@@ -149,7 +151,7 @@ def test_blind_spots_name_what_the_data_cannot_see(still, toy):
     b = dz.blind_spots(spec, comparison_mode(m), nthread=2)
     params = {p["parameter"]: p for p in b["parameters"]}
     assert set(params) == set(spec.free_names)  # neither damping nor mass moves anything at rest
-    assert [e["effect"] for e in b["effects"]] == ["joint_friction"]  # no motion, no friction
+    assert {e["effect"] for e in b["effects"]} == {"joint_friction", "joint_armature"}  # no motion: neither acts
     for entry in [*params.values(), *b["effects"]]:
         assert entry["change"] < dz.BLIND and [x["segment"] for x in entry["expose"]] == ["swing"]
 
@@ -164,6 +166,16 @@ def test_diagnose_lists_its_blind_spots(still, toy):
     assert d["verdict"] == "noise"
     assert "joint_friction" in [e["effect"] for e in d["blind_spots"]["effects"]]
     assert "blind spots" in d["explanation"] and "joint_friction (record `swing`" in d["explanation"]
+
+
+def test_separation_proposes_the_motion_that_tells_tied_effects_apart(still, toy):
+    """Friction and rotor inertia fit still data alike; a swing separates them, holding still does not."""
+    m, spec, _ = still
+    a = {"effect": "joint_friction", "fitted": {"joint_friction.frictionloss": 0.2}}
+    b = {"effect": "joint_armature", "fitted": {"joint_armature.armature": 0.05}}
+    best, other = dz.separation(spec, comparison_mode(m), a, b, nthread=2)
+    assert best["segment"] == "swing" and best["separation"] > 1.0
+    assert best["separation_now"] < dz.BLIND and other["separation"] < dz.BLIND
 
 
 def add_friction(spec):
