@@ -1,6 +1,6 @@
 """Prefect flow over the tactile stage functions (the same ones `dvc repro --glob 'tactile-*'` runs).
 
-probe -> calibrate -> indent -> identify -> encode -> evaluate.
+probe -> calibrate -> indent -> identify -> encode -> evaluate; identify -> expert (MPPI on task grasp).
 
 Run once, offline (Prefect starts a temporary local API, ~15 s; outputs under the project):
     .venv/bin/python flows/tactile.py
@@ -18,7 +18,7 @@ from prefect import flow, task
 
 from realgap import params as params_view
 from realgap.io import folder as _dir
-from realgap.tactile import pipeline
+from realgap.tactile import grasp_stage, pipeline
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -71,15 +71,26 @@ def evaluate(p, root, probe_dir, calib, ind, omega, latent):
                                    _dir(root, "reports", "tactile"), Path(latent))
 
 
+@task
+def expert(p, root, omega):
+    report = _dir(root, "reports", "tactile")
+    grasp_stage.stage_expert(_view(p, "tactile-expert"), Path(omega), _dir(root, "data", "tactile", "expert"), report)
+    return str(report / "expert.json")
+
+
 @flow(name="tactile")
-def tactile_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = str(ROOT)) -> dict:
-    """The tactile pipeline, writing under `out_root` (default: the project)."""
+def tactile_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = str(ROOT), with_expert: bool = True) -> dict:
+    """The tactile pipeline, writing under `out_root` (default: the project); `with_expert=False`
+    skips the MPPI expert (the longest stage)."""
     p = yaml.safe_load(Path(params_file).read_text())
     pr = probe(p, out_root)
     cal = calibrate(out_root, pr)
     ind = indent(p, out_root, cal)
     omega = identify(p, out_root, cal, ind)
-    return evaluate(p, out_root, pr, cal, ind, omega, encode(p, out_root, cal, ind, omega))
+    out = evaluate(p, out_root, pr, cal, ind, omega, encode(p, out_root, cal, ind, omega))
+    if with_expert:
+        out = {**out, "expert": expert(p, out_root, omega)}
+    return out
 
 
 if __name__ == "__main__":
