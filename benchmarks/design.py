@@ -8,7 +8,9 @@ Per reality (the default `door` and sampled held-out realities `Task.sample_real
    identify again from Phi_init;
 4. per element: identify's sigma (`gap.uncertainty`, what the data pin down) before and after,
    the factor it fell by, the design's predicted sigma, and whether the hidden value lies
-   within mu +- 2 sigma; and Eq. 5.1 on the second data set at the hidden values and at the estimate.
+   within mu +- 2 sigma; and Eq. 5.1 on the second data set at the hidden values and at the estimate;
+5. a diagnostic beyond identify: POLISH Levenberg-Marquardt iterations from its estimate (every
+   element's Jacobian trusted) and the calibrated sigma there.
 Target (issue 12): the finger frictions' sigma falls by >= 3x and the hidden values lie within 2 sigma.
 
 Run:  python benchmarks/design.py [--seeds 1 2] [--threads 2]   (results/design.json)
@@ -24,10 +26,14 @@ from _common import droid_params, environment, load_spec, write_json
 
 from realgap.gap.design import command_with, design
 from realgap.gap.identify import DroidObjective, IdentifyConfig, identify
+from realgap.gap.leastsq import map_fit
+from realgap.gap.noise import noise_floor_of
+from realgap.gap.uncertainty import calibrated
 from realgap.gap.reality import Noise, Reality, reality_spec, sampled_reality_spec
 from realgap.sim.demo import DemoConfig, make_demo
 
 FOCUS = "finger_friction"  # the effect the demonstration's torques do not identify (issue 12)
+POLISH = 8  # Levenberg-Marquardt iterations of the diagnostic polish (fixed before it was run)
 
 
 def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int) -> dict:
@@ -63,9 +69,17 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int) -> di
     focus = [r for r in rows if r["element"].startswith(FOCUS)]
     # is a miss the optimiser's or the data's? Eq. 5.1 on demonstration + segment at the hidden values
     # and at the estimate (one batched rollout)
+    # and a diagnostic beyond identify: a Gauss-Newton polish from its estimate, every element trusted
     obj = DroidObjective(spec, m1, cfg)
     try:
         at = obj(np.array([[_hidden(truth, n) for n in spec.free_names], r1.mu]))[0]
+        x, _, _ = map_fit(obj.replayer, obj.tau_real.mean(axis=0), noise_floor_of(obj.tau_real, obj.t).sigma,
+                          POLISH, x0=r1.mu, trusted=np.ones(len(r1.mu), bool))
+        u = calibrated(obj.replayer, obj.tau_real, x)
+        polished = {"cost": float(obj(x[None])[0][0]), "iterations": POLISH,
+                    "elements": {n: {"mu": float(x[k]), "sigma": u["sigma"][n],
+                                     "off_sigmas": (float(x[k]) - _hidden(truth, n)) / u["sigma"][n]}
+                                 for k, n in enumerate(spec.free_names)}}
     finally:
         obj.close()
     return {"reality": name, "unidentified": d["unidentified"],
@@ -73,6 +87,7 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int) -> di
             "recorded": best["segment"], "elements": rows,
             "focus_min_fall": min(r["fall"] for r in focus),
             "focus_all_inside_2sigma": all(r["inside_2sigma_after"] for r in focus),
+            "polished": polished,
             "cost": {"before": r0.cost_final, "after": r1.cost_final, "after_at_hidden_values": float(at[0]),
                      "after_at_estimate": float(at[1])},
             "wall_s": {"identify_demo": t_id0, "design": t_design, "identify_with_segment": t_id1}}

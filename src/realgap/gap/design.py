@@ -289,10 +289,12 @@ def separation(spec: ModelSpec, mode, a: dict, b: dict, nthread: int | None = No
 def annotate_diagnosis(d: dict, spec: ModelSpec, mode, nthread: int | None = None) -> None:
     """Add to a diagnosis its blind spots (with the motions that expose them) and, for tied
     candidates, the candidate motion that best tells them apart."""
+    from realgap.gap.diagnose import _view  # the mode with another fitted group (a diagnosis answered from it)
+
     if not hasattr(mode, "command"):
         return
     group = d.get("group", mode.fit)
-    view = mode if group == mode.fit else _fit_view(mode, group)
+    view = mode if group == mode.fit else _view(mode, group)
     segs = segments(mode.task, mode.command)  # IK of every candidate: built once for the whole diagnosis
     d["blind_spots"] = blind_spots(spec, mode, nthread, segs)
     text = blind_text(d["blind_spots"])
@@ -311,14 +313,3 @@ def annotate_diagnosis(d: dict, spec: ModelSpec, mode, nthread: int | None = Non
                 e["tell_apart"][k] = (f"record `{best['segment']}` ({best['description']}): the two refitted models "
                                       f"then differ by {best['separation']:.2f}x the noise floor, "
                                       f"{best['separation_now']:.2f}x now; " + e["tell_apart"][k])
-
-
-def _fit_view(mode, group: str):
-    """The mode with `group` as its fitted group (a diagnosis answered from another group)."""
-    import dataclasses
-
-    v = copy.copy(mode)
-    grp = mode.task.group(group)
-    v.fit, v.channels, v.unit = group, list(grp.channels), grp.unit
-    v.observed = dataclasses.replace(mode.observed, fit=group)
-    return v
