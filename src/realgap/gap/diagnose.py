@@ -205,6 +205,9 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
                 out = sub
         groups[g] = e
     out["groups"] = groups
+    from realgap.gap.design import annotate_diagnosis  # blind spots; the motions that expose them or split ties
+
+    annotate_diagnosis(out, spec, mode, nthread)
     return out
 
 
