@@ -1,8 +1,8 @@
-"""The PPO baseline's environment: locate the bottleneck by pressing, without a demonstration.
+"""The PPO baseline's environment: locate the bottleneck by wiggling, without a demonstration.
 
-Observation: the last press's pose relative to the start and tared wrench (12 numbers, as the
-estimators see them) and the step fraction. Action: where to press next, within +-2 wiggle of the
-start in x and y. Reward exp(-d / 1 cm), d the distance of the pressed point from the bottleneck
+Observation: the last wiggle's pose relative to the start and tared wrench (12 numbers, as the
+estimators see them) and the step fraction. Action: where to wiggle to next (the task's own
+motion: a press or a slide in contact), within +-2 wiggle of the start in x and y. Reward exp(-d / 1 cm), d the distance of the pressed point from the bottleneck
 (the thesis's exp(-d) with d in centimetres: in metres it is ~1 everywhere). The episode ends
 after `episode_steps` presses; success is the task's own criterion during the last press.
 

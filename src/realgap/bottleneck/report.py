@@ -17,8 +17,11 @@ EXTRA = ("HD+GP (inverse variance)", "HD+GP (adaptive)")
 def calibration(trace) -> dict:
     """Fraction of per-step GP predictions whose 1σ / 2σ interval (per axis) holds the true bottleneck."""
     z = np.abs(trace["gp_mean"] - trace["label"][:, None]) / trace["gp_std"]
+    # the aggregate after all steps, its std with the steps' correlated errors (execute: gp.rho)
+    za = np.abs(trace["running_mean"][:, -1] - trace["label"]) / trace["running_std"][:, -1]
     return {"within_1sigma": float((z < 1).mean()), "within_2sigma": float((z < 2).mean()),
-            "levels": [float((z < k).mean()) for k in np.linspace(0.25, 3, 12)]}
+            "levels": [float((z < k).mean()) for k in np.linspace(0.25, 3, 12)],
+            "aggregate_within_2sigma": float((za < 2).mean())}
 
 
 def metrics(execute: dict, traces: dict, keys: dict) -> dict:
@@ -37,7 +40,8 @@ def metrics(execute: dict, traces: dict, keys: dict) -> dict:
     out["adaptive"] = {"steps_mean": float(np.mean([a["steps_mean"] for a in ad])),
                        "success": float(np.mean([a["success"] for a in ad]))}
     cal = [calibration(traces[t]) for t in keys.values()]
-    out["calibration"] = {k: float(np.mean([c[k] for c in cal])) for k in ("within_1sigma", "within_2sigma")}
+    out["calibration"] = {k: float(np.mean([c[k] for c in cal]))
+                          for k in ("within_1sigma", "within_2sigma", "aggregate_within_2sigma")}
     return out
 
 
