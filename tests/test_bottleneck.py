@@ -37,9 +37,10 @@ def test_gp_recovers_a_known_function_with_calibrated_variance():
     y = f(x) + rng.normal(size=(200, 3)) * noise
     yt = f(xt) + rng.normal(size=(400, 3)) * noise
     gp = es.GPEstimator(steps=1)
-    curve = gp.fit(x, y, iters=150, lr=0.1, subset=200)
+    with es.one_thread():  # as the stages run it (torch's default pool oversubscribes 2 shared cores)
+        curve = gp.fit(x, y, iters=150, lr=0.1, subset=200)
+        mu, sd = gp.predict(xt)
     assert curve[-1] < curve[0]
-    mu, sd = gp.predict(xt)
     rmse = np.sqrt(((mu - f(xt)) ** 2).mean(0))
     assert (rmse < 2 * noise + 0.02).all(), rmse
     inside = (np.abs(mu - yt) < 2 * sd).mean()
@@ -83,8 +84,9 @@ def test_gp_episode_correlation_finds_errors_shared_within_episodes():
     rhos = []
     for y in (f + shared + rng.normal(size=f.shape) * 0.05, f + rng.normal(size=f.shape) * 0.3):
         gp = es.GPEstimator(steps=1)
-        gp.fit(x, y, iters=60, lr=0.1, subset=len(x))
-        rhos.append(gp.episode_correlation(length))
+        with es.one_thread():
+            gp.fit(x, y, iters=60, lr=0.1, subset=len(x))
+            rhos.append(gp.episode_correlation(length))
     assert (rhos[0] > 0.5).all() and (rhos[1] < 0.2).all(), rhos
 
 
