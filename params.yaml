@@ -239,6 +239,8 @@ bottleneck:               # thesis ch. 4 (realgap.bottleneck); lengths in metres
       lift: 0.015
       press: 0.015
       clearance: 0.002    # radial: Ø 33 mm hole, Ø 29 mm peg
+      wiggle_mode: slide  # the thesis's wiggle: slide in contact (a press only finds the hole within 2 mm)
+      slide_depth: 0.004  # ~5 N on the plate while sliding (README: how it was chosen)
       demo: {waypoints: [[0.0, 0.0, 0.03, 0.0]], hold: 4}   # 3 cm down along the tool axis
       success: {sensor: tcp_in_object, index: 2, sign: -1, threshold: 0.015}   # 15 mm deep
       reality: {friction_scale: 1.4, geom_size: {peg: 0.0005}, ft_bias: [0.8, -0.5, 1.5, 0.03, -0.02, 0.01],
@@ -260,10 +262,12 @@ bottleneck:               # thesis ch. 4 (realgap.bottleneck); lengths in metres
                 ft_gain: 1.03, ft_noise: [0.3, 0.01]}
   explore:
     steps: 1200           # thesis: 1200 steps of self-supervised exploration
-    per_episode: 100
+    per_episode: 25       # 48 episodes: 48 different bottleneck offsets to learn from (README)
+    placed_objects: true  # each episode's object placed at a known random pose within the test spread
   train:
     gp: {history: 2, iters: 60, lr: 0.1, subset: 500}
-    mlp: {history: 3, hidden: 64, epochs: 2000, lr: 3.0e-3, weight_decay: 1.0e-4}
+    mlp: {history: 3, epochs: 2000, weight_decay: 1.0e-4, holdout_episodes: 12,   # hidden and lr: the grid point
+          grid: {hidden: [32, 64], lr: [3.0e-3, 1.0e-2]}}        # best on held-out training episodes
   ppo:
     episode_steps: 20
     hyper: {total_timesteps: 1200, n_envs: 1, n_steps: 120, batch_size: 60, n_epochs: 10, learning_rate: 1.0e-3}
