@@ -16,11 +16,10 @@ three properties the plain moving average lacks:
   spreads to the neighbours as a ramp back to 1 over `window`/2 samples, so the repair pulls the
   path back towards the roll-out gradually, not in one corner. At α = 0 a sample is the roll-out's
   own point, and the roll-out's segments are all free, so the repair ends, at the latest, there.
-  (Chosen on development data, seed 0's roll-outs of an earlier run: steps of 0.1 and a ramp of
-  window/2 kept S lowest; halving α, choosing a smaller window per sample or wider ramps gave
-  jerkier repairs.)
-* **Collision checked.** Samples whose IK configuration collides get the same treatment; the
-  roll-out's configurations do not collide (the lattice refuses them), so the repair ends there too.
+  (How `step` and the ramp were chosen: README, "The optimised trajectory".)
+* **Collision checked.** Samples whose IK configuration (the sequential IK the demonstrations get)
+  collides get the same treatment. The lattice refuses colliding roll-out points, so a roll-out
+  point should not collide; if one does under this IK, it is reported in `collides`, not hidden.
 """
 
 from __future__ import annotations
