@@ -277,6 +277,7 @@ stages:
       - stages/sewing_evaluate.py
       - src/realgap/sewing/evaluate.py
       - src/realgap/sewing/report.py
+      - src/realgap/sewing/execute.py
       - src/realgap/sewing/figures.py
       - src/realgap/sewing/kinematics.py
       - src/realgap/sewing/trajectory.py
@@ -295,6 +296,7 @@ stages:
           cache: true
       - reports/sewing/trials.csv:
           cache: true
+      - reports/sewing/executed.npz
     metrics:
       - reports/sewing/metrics.json:
           cache: true

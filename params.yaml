@@ -125,6 +125,8 @@ sewing:
     exploration_final_eps: 0.0
     exploration_fraction: 1.0
     net_arch: [400, 200]
+    mean_episodes: 1       # μ̄'s episode put into the replay buffer before learning (per environment; README)
+    double_q: true         # double-DQN target (chosen on development data: README)
   sensitivity:            # Tab. 3.2
     learner: exact         # "exact": each setting's best-return path (no learning); full profile: dqn
     trials: 1              # full profile: 10 (the thesis's)
