@@ -65,7 +65,8 @@ def test_unknown_identify_setting_is_refused(droid_params):
 
 
 def test_least_squares_keeps_the_cheapest_of_its_starts(demo_a, droid_params):
-    """Several least-squares starts (stick-slip parameters shifted): the fit that wins has the lowest Eq. 5.1 cost."""
+    """Several least-squares starts (stick-slip parameters shifted), tried in order: the first that fits within
+    floor_factor x the noise floor ends the search; otherwise the fit with the lowest Eq. 5.1 cost wins."""
     from realgap.gap.identify import DroidObjective, IdentifyConfig, _least_squares
     from realgap.gap.reality import Reality, reality_spec
     from realgap.gap.sensitivity import noise_floor
@@ -83,7 +84,10 @@ def test_least_squares_keeps_the_cheapest_of_its_starts(demo_a, droid_params):
     finally:
         obj.close()
     assert start in cfg.warm_starts
-    assert J[0] == pytest.approx(J[1:].min())
+    if J[1] <= cfg.floor_factor * floor:  # the first start already fits to the floor: the rest are skipped
+        assert start == cfg.warm_starts[0] and J[0] == J[1]
+    else:
+        assert J[0] == pytest.approx(J[1:].min())
     assert not np.allclose(single[0], single[1])  # the shifted start really is another fit
 
 
