@@ -5,6 +5,7 @@ a still pendulum shows neither its joint damping (no velocity) nor its bob's mas
 torque when hanging straight down). Of two candidate segments, holding still longer excites
 nothing and a swing excites both; the design step must prefer the swing."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -22,28 +23,8 @@ from realgap.sim.modes import comparison_mode
 from realgap.sim.replay import Command
 from realgap.sim.segments import Segment
 from realgap.spec import ModelSpec, plain_spec, with_values
-from realgap.tasks import SignalGroup, Task
+from test_example_task import PENDULUM
 
-PENDULUM_XML = """
-<mujoco model="still_pendulum">
-  <option timestep="0.001" integrator="implicitfast"/>
-  <worldbody>
-    <body name="rod" pos="0 0 1">
-      <joint name="hinge" type="hinge" axis="0 1 0" damping="0.05"/>
-      <geom type="capsule" fromto="0 0 0 0 0 -0.5" size="0.01" mass="0.1" contype="0" conaffinity="0"/>
-      <body name="bob" pos="0 0 -0.5">
-        <geom type="sphere" size="0.04" mass="1.0" contype="0" conaffinity="0"/>
-      </body>
-    </body>
-  </worldbody>
-  <actuator><position name="servo" joint="hinge" kp="40" kv="2"/></actuator>
-  <sensor>
-    <jointpos name="q1" joint="hinge"/>
-    <jointvel name="dq1" joint="hinge"/>
-    <jointactuatorfrc name="tau1" joint="hinge"/>
-  </sensor>
-</mujoco>
-"""
 RATE = 1000.0
 
 
@@ -62,26 +43,15 @@ def toy_segments(task, command):
             Segment("swing", "swing the pendulum +-0.6 rad at 1 Hz", Command(t=t, q_cmd=swing))]
 
 
-TOY = Task(
+# the example task's pendulum (tests/test_example_task.py), with rotor inertia in its catalogue
+TOY = dataclasses.replace(
+    PENDULUM,
     name="still_pendulum",
     description="a pendulum on a position servo, recorded hanging still",
-    scene=PENDULUM_XML,
-    robot="pendulum",
-    joints=("hinge",),
-    groups=(SignalGroup("q", ("q1",), "rad", noise=1e-4), SignalGroup("dq", ("dq1",), "rad/s", noise=2e-3),
-            SignalGroup("tau", ("tau1",), "N·m", noise=0.02),
-            SignalGroup("q_cmd", ("q_cmd1",), "rad", kind="command")),
-    effects=(lib.dof_field("joint_damping", "viscous torque at the hinge", "dof_damping", "damping", "N·m·s/rad",
-                           ("hinge",), (0.05,), 0.0, 5.0, spread=0.05),
-             lib.dof_field("joint_friction", "Coulomb friction at the hinge", "dof_frictionloss", "frictionloss",
-                           "N·m", ("hinge",), (0.0,), 0.0, 5.0, spread=0.1),
-             lib.dof_field("joint_armature", "rotor inertia at the hinge", "dof_armature", "armature", "kg·m²",
-                           ("hinge",), (0.0,), 0.0, 1.0, spread=0.02),
-             lib.body_mass("bob_mass", "mass of the bob", ("bob",), (1.0,), 0.1, 5.0, spread=0.2)),
-    mode="replay",
-    plain={"joint_damping": {"damping": {"mean": 0.05, "std": 0.05}},
-           "bob_mass": {"mass": {"mean": 1.0, "std": 0.2}}},
-    variants={"still_pendulum": {"joint_damping": {"damping": {"value": 0.12}}, "bob_mass": {"mass": {"value": 1.15}}}},
+    effects=PENDULUM.effects[:2] + (
+        lib.dof_field("joint_armature", "rotor inertia at the hinge", "dof_armature", "armature", "kg·m²",
+                      ("hinge",), (0.0,), 0.0, 1.0, spread=0.02),) + PENDULUM.effects[2:],
+    variants={"still_pendulum": PENDULUM.variants["pendulum"]},
     command=hold,
     segments=toy_segments,
 )
