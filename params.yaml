@@ -26,7 +26,7 @@ droid:
     min_iter: 5
     warm_start: true
     warm_starts: [0.0, 2.0]  # least-squares starts: stick-slip parameters at mu_init + k sigma_init
-    ls_tol: 0.0              # run all least-squares iterations (the default 1e-3 stops at the floor): keeps Phi* as published
+    ls_tol: 0.0              # every least-squares iteration of every start (the default 1e-3 stops at the floor): keeps Phi* as published
     floor_factor: 1.1
     penalty: 10.0            # c of Eq. 5.1
     nthread: 2

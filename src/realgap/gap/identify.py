@@ -36,7 +36,8 @@ class IdentifyConfig:
     warm_start: bool = True  # start CMA-ES at the regularised least-squares (MAP) estimate
     warm_iters: int = 10
     # a least-squares fit stops once an iteration lowers its objective by less than this fraction
-    # (at the noise floor further iterations only trade noise); 0 runs all warm_iters
+    # (at the noise floor further iterations only trade noise), and later starts are skipped once
+    # one fits to the floor; 0 runs all warm_iters of every start
     ls_tol: float = 1e-3
     # least-squares fits start with the untrusted (stick-slip) elements at mu_init + k sigma_init for
     # each k; the fit with the lowest cost wins (their cost surface has several narrow valleys)
@@ -272,7 +273,8 @@ def _least_squares(obj: DroidObjective, floor: float, cfg: IdentifyConfig) -> tu
     """The least-squares fit from the starts of `cfg.warm_starts`: (estimate, Laplace cov, start) of the cheapest.
 
     Starts are tried in order; once a fit reproduces the trials within `floor_factor` of the noise
-    floor no later start can do meaningfully better, so the rest are skipped."""
+    floor no later start can do meaningfully better, so the rest are skipped, unless `ls_tol` is 0
+    (the exhaustive fit: every iteration of every start, the cheapest wins)."""
     rep = obj.replayer
     mu0, sd0 = rep.spec.mean(), rep.spec.std()
     lo, hi = rep.spec.bounds()
@@ -283,7 +285,7 @@ def _least_squares(obj: DroidObjective, floor: float, cfg: IdentifyConfig) -> tu
         fits.append(map_fit(rep, obj.tau_real.mean(axis=0), floor, cfg.warm_iters, group=obj.fit, x0=x0,
                             trusted=trusted, tol=cfg.ls_tol, J0=J_mu0 if np.array_equal(np.clip(x0, lo, hi), mu0) else None)[:2])
         costs.append(float(obj(fits[-1][0][None])[0][0]))
-        if costs[-1] <= cfg.floor_factor * floor:
+        if cfg.ls_tol > 0 and costs[-1] <= cfg.floor_factor * floor:
             break
     best = int(np.argmin(costs))
     return fits[best][0], fits[best][1], cfg.warm_starts[best]
