@@ -82,6 +82,8 @@ class Reality:
         with noise, and the command groups as commanded.
         """
         task = get_task(self.spec.task)
+        if hasattr(command, "measure_stand_in"):  # a stand-in that is not a replay (taxel indentations)
+            return command.measure_stand_in(self.spec, self.noise.for_task(task), n_trials, self.seed, nthread)
         rng = np.random.default_rng(self.seed)
         # The hidden spec's parameters are all fixed; free them to jitter them per trial.
         hidden = _freed(self.spec, self.trial_jitter)

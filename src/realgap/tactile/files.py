@@ -42,22 +42,31 @@ class Indentations:
                             [k for k, m in zip(self.indenters, mask) if m], self.rate, self.info)
 
 
-def write_indentations(path, tips: np.ndarray, responses: np.ndarray, indenters: list[str], rate: float,
-                       source: str, info: dict | None = None) -> Path:
+def indentation_measurements(tips: np.ndarray, responses: np.ndarray, indenters: list[str], rate: float,
+                              source: str, info: dict | None = None) -> Measurements:
+    """Trials (tips (n, T, 3), responses (n, T, 72), one indenter each) as measurements of task taxel."""
     n, steps, _ = responses.shape
     t = np.tile((np.arange(steps) + 1) / rate, n)
     cols = {"t": t, "trial": np.repeat(np.arange(n), steps)}
     cols.update({c: responses[..., i].ravel() for i, c in enumerate(T.TAXELS)})
     cols.update({c: tips[..., i].ravel() for i, c in enumerate(T.TIP)})
-    m = Measurements(pd.DataFrame(cols), TASK, source=source, sample_rate=float(rate),
-                     info={**(info or {}), "indenters": list(indenters)})
-    write_measurements(m, path)
+    return Measurements(pd.DataFrame(cols), TASK, source=source, sample_rate=float(rate),
+                        info={**(info or {}), "indenters": list(indenters)})
+
+
+def write_indentations(path, tips: np.ndarray, responses: np.ndarray, indenters: list[str], rate: float,
+                       source: str, info: dict | None = None) -> Path:
+    write_measurements(indentation_measurements(tips, responses, indenters, rate, source, info), path)
     return Path(path)
 
 
 def read_indentations(path) -> Indentations:
     """Read, validate (the measurements schema, then the indenters and the tips) and reshape."""
-    m = read_measurements(path, task=TASK)
+    return indentations_of(read_measurements(path, task=TASK), path)
+
+
+def indentations_of(m: Measurements, path) -> Indentations:
+    """Validated trials of measurements already read (`path` names them in errors)."""
     if m.task != TASK:
         raise MeasurementError(path, f"file is of task {m.task!r}", f"an indentation file of task {TASK!r}")
     names = m.info.get("indenters")
