@@ -76,6 +76,7 @@ class OffPolicyConfig:
     gradient_steps: int = 1
     net_arch: tuple = (64, 64)
     torch_threads: int = 1
+    action_noise: float = 0.0  # TD3/SAC: std of Gaussian exploration noise on the [-1, 1] action; 0: SB3's default
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "OffPolicyConfig":
@@ -86,10 +87,15 @@ class OffPolicyConfig:
             raise ValueError(f"off-policy config: need learning_starts >= 0 and buffer_size >= batch_size >= 1, "
                              f"got {self.learning_starts}, {self.buffer_size}, {self.batch_size}")
 
-    def kwargs(self, torch) -> dict:
-        return dict(learning_rate=self.learning_rate, buffer_size=self.buffer_size, learning_starts=self.learning_starts,
-                    batch_size=self.batch_size, gamma=self.gamma, tau=self.tau, train_freq=self.train_freq,
-                    gradient_steps=self.gradient_steps, policy_kwargs=dict(net_arch=list(self.net_arch)))
+    def kwargs(self, torch, n_actions: int | None = None) -> dict:
+        out = dict(learning_rate=self.learning_rate, buffer_size=self.buffer_size, learning_starts=self.learning_starts,
+                   batch_size=self.batch_size, gamma=self.gamma, tau=self.tau, train_freq=self.train_freq,
+                   gradient_steps=self.gradient_steps, policy_kwargs=dict(net_arch=list(self.net_arch)))
+        if self.action_noise > 0:  # only when asked for: configs without it build exactly as before
+            from stable_baselines3.common.noise import NormalActionNoise
+
+            out["action_noise"] = NormalActionNoise(np.zeros(n_actions), np.full(n_actions, self.action_noise))
+        return out
 
 
 @dataclass(frozen=True)
@@ -111,6 +117,8 @@ class DQNConfig(OffPolicyConfig):
 
     def __post_init__(self):
         super().__post_init__()
+        if self.action_noise:
+            raise ValueError("dqn config: action_noise is for continuous actions; DQN explores by its epsilon schedule")
         if not (0 <= self.exploration_final_eps <= self.exploration_initial_eps <= 1
                 and 0 < self.exploration_fraction <= 1 and self.target_update_interval >= 1 and self.n_steps >= 1):
             raise ValueError("dqn config: need 0 <= exploration_final_eps <= exploration_initial_eps <= 1, "
@@ -279,7 +287,9 @@ def train(config: TrainConfig, progress: Callable[[int], Any] | None = None, nam
         curve[:] = state["curve"]
         done = saved["timesteps"] = int(model.num_timesteps)
     else:
-        model = algo.cls()("MlpPolicy", venv, seed=config.seed, device="cpu", verbose=0, **cfg.kwargs(torch))
+        extra = ({"n_actions": int(np.prod(venv.action_space.shape))}
+                 if getattr(cfg, "action_noise", 0) > 0 else {})  # the noise needs the action's size
+        model = algo.cls()("MlpPolicy", venv, seed=config.seed, device="cpu", verbose=0, **cfg.kwargs(torch, **extra))
         if replay_seed is not None:
             replay_seed(model)
 

@@ -113,3 +113,5 @@ DOOR_ID = "realgap/DoorOpen-v0"
 register(EnvEntry(DOOR_ID, door.TASK, door.default_config, door.DoorOpenEnv, _door_vector))
 SEWING_ID = "realgap/Sewing-v0"
 register_lazy(LazyEnvEntry(SEWING_ID, sewing_task.TASK.name, "realgap.sewing.env"))
+GRASP_ID = "realgap/TactileGrasp-v0"  # the tactile student's environment (realgap.tactile.student_env)
+register_lazy(LazyEnvEntry(GRASP_ID, "grasp", "realgap.tactile.student_env"))

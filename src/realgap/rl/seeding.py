@@ -70,3 +70,61 @@ def replay_seed(transitions: dict, timeouts_key: str | None = None) -> Callable:
                     timeouts=None if timeouts_key is None else transitions[timeouts_key])
 
     return hook
+
+
+def imitate(model, obs, actions, epochs: int, batch_size: int = 64, lr: float = 1e-3, seed: int = 0) -> list[float]:
+    """Behaviour cloning of a deterministic actor (TD3, DDPG) on demonstrations: MSE between the
+    actor's [-1, 1] output and the demonstrated actions scaled as SB3 scales its own; the target
+    actor is then set to the result. -> the loss per epoch. Off-policy learning from a seeded buffer
+    alone starts from a random actor that the first updates would follow; the thesis's student
+    "first imitated the expert", then improved by itself."""
+    import torch as th
+
+    actor = getattr(model, "actor", None)
+    if actor is None or not hasattr(model, "actor_target"):
+        raise ValueError(f"imitation: {type(model).__name__} has no deterministic actor (TD3 and DDPG have)")
+    X = th.as_tensor(np.asarray(obs, np.float32))
+    Y = th.as_tensor(np.asarray(model.policy.scale_action(np.asarray(actions, np.float32)), np.float32))
+    opt = th.optim.Adam(actor.parameters(), lr=lr)
+    g = th.Generator().manual_seed(seed)
+    losses = []
+    for _ in range(epochs):
+        perm, total = th.randperm(len(X), generator=g), 0.0
+        for i in range(0, len(X), batch_size):
+            idx = perm[i:i + batch_size]
+            loss = th.nn.functional.mse_loss(actor(X[idx]), Y[idx])
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            total += float(loss.detach()) * len(idx)
+        losses.append(total / len(X))
+    model.actor_target.load_state_dict(actor.state_dict())
+    return losses
+
+
+def evaluate_critic(model, steps: int, batch_size: int = 256) -> list[float]:
+    """TD3's critic updates alone (clipped double-Q targets of the current actor, target smoothing,
+    Polyak targets) on the replay buffer: the critic learns the imitated actor's values before the
+    actor follows its gradient. -> the loss per step."""
+    import torch as th
+    import torch.nn.functional as F
+    from stable_baselines3.common.utils import polyak_update
+
+    if not hasattr(model, "critic_target") or not hasattr(model, "target_policy_noise"):
+        raise ValueError(f"critic evaluation: {type(model).__name__} is not TD3")
+    losses = []
+    for _ in range(steps):
+        data = model.replay_buffer.sample(batch_size)
+        with th.no_grad():
+            noise = (th.randn_like(data.actions) * model.target_policy_noise).clamp(
+                -model.target_noise_clip, model.target_noise_clip)
+            nxt = (model.actor_target(data.next_observations) + noise).clamp(-1, 1)
+            q = th.min(th.cat(model.critic_target(data.next_observations, nxt), dim=1), dim=1, keepdim=True)[0]
+            target = data.rewards + (1 - data.dones) * model.gamma * q
+        loss = sum(F.mse_loss(c, target) for c in model.critic(data.observations, data.actions))
+        model.critic.optimizer.zero_grad()
+        loss.backward()
+        model.critic.optimizer.step()
+        polyak_update(model.critic.parameters(), model.critic_target.parameters(), model.tau)
+        losses.append(float(loss.detach()))
+    return losses

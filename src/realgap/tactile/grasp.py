@@ -74,9 +74,11 @@ class Setup:
     hand0: np.ndarray  # (3,)
 
 
-def setup(obj: GS.Object, ep: Episode, rng: np.random.Generator, dyn: S.Dynamics = S.NOMINAL) -> Setup:
-    """The scene with the object placed at random and the hand over its vision estimate."""
-    model = GS.hand_model(obj, dyn)
+def setup(obj: GS.Object, ep: Episode, rng: np.random.Generator, dyn: S.Dynamics = S.NOMINAL,
+          model: mujoco.MjModel | None = None) -> Setup:
+    """The scene with the object placed at random and the hand over its vision estimate
+    (`model`: a hand scene of `obj` already compiled, e.g. with other taxels; else built from `dyn`)."""
+    model = GS.hand_model(obj, dyn) if model is None else model
     data = mujoco.MjData(model)
     xy = rng.uniform(-ep.workspace, ep.workspace, 2)
     r, a = ep.vision_error * np.sqrt(rng.random()), rng.uniform(0, 2 * np.pi)
@@ -125,6 +127,7 @@ class Rollout:
     dones: np.ndarray
     success: bool
     max_lift: float  # m
+    seen: np.ndarray  # (3,) the episode's "vision" estimate of the object (what a student is told)
     wall: float  # s
     plan_calls: int
 
@@ -154,4 +157,4 @@ def expert_episode(obj: GS.Object, ep: Episode, cfg: MPPIConfig, seed: int, taxe
     costs = np.array(costs)
     return Rollout(obs[:-1], np.array(acts), obs[1:], costs, reward(costs), dones,
                    success(z, st.object_true[2], GS.TIMESTEP, ep.lift, ep.hold), float(z.max() - st.object_true[2]),
-                   time.perf_counter() - t0, ep.steps)
+                   st.object_seen.copy(), time.perf_counter() - t0, ep.steps)

@@ -142,10 +142,11 @@ def _hand_xml(obj: Object, height: float) -> str:
 </mujoco>"""
 
 
-def _pad_spec(dyn: S.Dynamics, geo: S.Geometry) -> mujoco.MjSpec:
+def _pad_spec(dyn: S.Dynamics, geo: S.Geometry, uv: np.ndarray | None = None) -> mujoco.MjSpec:
     """The calibration pad's MJCF without its indenters: the pad body carries bases and taxels
-    (attach_body brings their touch sensors along, prefixed like the bodies)."""
-    spec = mujoco.MjSpec.from_string(S.pad_xml(dyn, geo=geo))
+    (attach_body brings their touch sensors along, prefixed like the bodies); taxels at sheet
+    coordinates `uv` (72, 2), the drawing's grid by default."""
+    spec = mujoco.MjSpec.from_string(S.pad_xml(dyn, uv, geo=geo))
     for kind in S.INDENTERS:
         spec.delete(spec.body(f"indenter_{kind}"))
     spec.option.timestep, spec.option.gravity = TIMESTEP, [0.0, 0.0, -9.81]  # the hand's, so attach agrees
@@ -163,25 +164,27 @@ def _pad_quat(sign: int) -> np.ndarray:
 
 
 def hand_spec(obj: Object, dyn: S.Dynamics = S.NOMINAL, height: float | None = None,
-              geo: S.Geometry = S.Geometry()) -> mujoco.MjSpec:
+              geo: S.Geometry = S.Geometry(), uv: np.ndarray | None = None) -> mujoco.MjSpec:
     """The hand's palm at `height` [m] above the table (default: the fingertips at the object's
     centre) with `obj` at the origin on the table; both fingertips carry a pad with per-taxel
-    dynamics `dyn` (touch sensors `index_taxel1..72`, `thumb_taxel1..72`)."""
+    dynamics `dyn` and taxels at sheet coordinates `uv` (default: the drawing's grid; touch
+    sensors `index_taxel1..72`, `thumb_taxel1..72`)."""
     height = obj.half_height + TIP_DROP if height is None else height
     spec = mujoco.MjSpec.from_string(_hand_xml(obj, height))
     for name, sign in zip(FINGERS, (1, -1)):
         tip = spec.body(f"{name}_tip")
         # the pad's crown sits on the distal link's inner side, 2/3 down the link
         frame = tip.add_frame(pos=[-sign * 0.0075, 0, -0.6 * LINKS[-1]], quat=_pad_quat(sign))
-        frame.attach_body(_pad_spec(dyn, geo).body("pad"), f"{name}_", "")
+        frame.attach_body(_pad_spec(dyn, geo, uv).body("pad"), f"{name}_", "")
     for body in spec.bodies:
         if body.name != "object" and body.name != "world":
             body.gravcomp = 1.0
     return spec
 
 
-def hand_model(obj: Object, dyn: S.Dynamics = S.NOMINAL, height: float | None = None) -> mujoco.MjModel:
-    return hand_spec(obj, dyn, height).compile()
+def hand_model(obj: Object, dyn: S.Dynamics = S.NOMINAL, height: float | None = None,
+               uv: np.ndarray | None = None) -> mujoco.MjModel:
+    return hand_spec(obj, dyn, height, uv=uv).compile()
 
 
 def shipped_xml() -> str:

@@ -51,9 +51,10 @@ def pad_dynamics(omega_file: Path | None) -> S.Dynamics:
 def write_transitions(path: Path, rollouts: list[G.Rollout], objects: list[str]) -> None:
     arrays = {k: np.concatenate([getattr(r, k) for r in rollouts]) for k in TRANSITIONS}
     episode = np.concatenate([np.full(len(r.costs), i) for i, r in enumerate(rollouts)])
+    seen = np.concatenate([np.tile(r.seen, (len(r.costs), 1)) for r in rollouts])  # the student's vision input
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as f:  # a file object: savez would append .npz to the temporary name
-            np.savez_compressed(f, **arrays, episode=episode, episode_object=np.array(objects),
+            np.savez_compressed(f, **arrays, episode=episode, episode_object=np.array(objects), object_seen=seen,
                                 state_names=np.array(G.STATE_NAMES), action_names=np.array(G.ACTION_NAMES))
 
 

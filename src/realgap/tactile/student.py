@@ -1,0 +1,140 @@
+"""The TD3 student and the methods it is trained as (thesis §6.2.5, §6.3.2).
+
+Six methods share one policy structure and training; they differ in the skin they are trained on
+and in the tactile part of the observation (`METHODS`):
+
+  B1        no touch; hand-calibrated skin randomised in Ω_init (the thesis: "a simple DR")
+  B2        raw frames; hand-calibrated skin (μ_init) randomised in Ω_init
+  B3        raw frames; calibrated skin (calibrated positions, μ*), no randomisation
+  B4        sim encoder's latent (for real signals too); hand-calibrated skin randomised in Ω_init
+  B5        sim encoder's latent (for real signals too); calibrated skin, no randomisation
+  proposed  latent, real signals through the real encoder; calibrated skin randomised in Ω*
+
+Training: the expert's transitions, converted to the method's observations (`expert_observations`),
+go into TD3's replay buffer (`realgap.rl.seeding`); the actor first imitates them and the critic
+learns their values (the thesis: the student "first imitated the expert and then improved upon
+itself through self-exploratory training"), then TD3 learns in the method's environment through
+`realgap.rl.algorithms.train`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from realgap.rl import algorithms, envs, seeding
+from realgap.tactile import student_env as SE
+
+
+@dataclass(frozen=True)
+class Method:
+    tactile: str
+    model: str
+    randomise: bool
+    real_encoder: bool = False
+
+
+METHODS = {
+    "B1": Method("none", "init", True),
+    "B2": Method("raw", "init", True),
+    "B3": Method("raw", "calibrated", False),
+    "B4": Method("latent", "init", True),
+    "B5": Method("latent", "calibrated", False),
+    "proposed": Method("latent", "calibrated", True, real_encoder=True),
+}
+
+
+def method(name: str) -> Method:
+    try:
+        return METHODS[name]
+    except KeyError:
+        raise KeyError(f"unknown method {name!r}; expected one of {', '.join(METHODS)}") from None
+
+
+def env_config(name: str, base: dict, skins: str | None, encoders: str | None, reality: bool = False,
+               objects=None) -> SE.GraspEnvConfig:
+    """The method's environment: its skin and tactile part over the shared `base` settings
+    (episode, history, noise, objects); `reality`: the stand-in's skin instead."""
+    m = method(name)
+    d = {**dict(base), "tactile": m.tactile, "model": m.model, "randomise": m.randomise and not reality,
+         "real_encoder": m.real_encoder, "reality": reality, "skins": skins,
+         "encoders": encoders if m.tactile == "latent" else None}
+    if objects is not None:
+        d["objects"] = list(objects)
+    return SE.GraspEnvConfig.from_dict(d)
+
+
+def expert_observations(tr: dict, cfg: SE.GraspEnvConfig, seed: int) -> dict:
+    """tactile-expert's transitions (privileged states) -> the student's (obs, actions, rewards,
+    next_obs, dones) for environment `cfg`: the same noise, skin frames at the method's mean skin,
+    encoder and history as the environment's observations."""
+    if "object_seen" not in tr:
+        raise ValueError("expert transitions lack `object_seen` (the vision estimate the student is given); "
+                         "expected the output of the current tactile-expert stage: re-run it")
+    obs_ = SE.Observer(cfg)
+    x = None if obs_.skins is None else obs_.skins.sample(cfg.model, False, None)[1]
+    rng = np.random.default_rng(seed)
+    out = {k: [] for k in ("obs", "next_obs", "actions", "rewards", "dones")}
+    for e in np.unique(tr["episode"]):
+        k = np.flatnonzero(tr["episode"] == e)
+        states = np.concatenate([tr["obs"][k], tr["next_obs"][k[-1:]]])  # s_0 .. s_T
+        seen = tr["object_seen"][k[0]]
+        frames = obs_.frame(states, seen, x, None, rng)
+        hist = SE.histories(frames, cfg.history)
+        full = np.concatenate([hist, np.tile(seen / SE.POS_SCALE, (len(hist), 1))], axis=1).astype(np.float32)
+        out["obs"].append(full[:-1])
+        out["next_obs"].append(full[1:])
+        out["actions"].append(tr["actions"][k])
+        out["rewards"].append(tr["rewards"][k])
+        out["dones"].append(tr["dones"][k])
+    return {k: np.concatenate(v) for k, v in out.items()}
+
+
+@dataclass(frozen=True)
+class StudentConfig:
+    hyper: dict  # OffPolicyConfig fields (TD3)
+    imitation_epochs: int = 50
+    critic_steps: int = 200
+    seed: int = 0
+
+    @classmethod
+    def from_params(cls, p) -> "StudentConfig":
+        known = {"hyper", "imitation_epochs", "critic_steps", "seed"}
+        unknown = set(p) - known
+        if unknown:
+            raise ValueError(f"tactile.student.td3: unknown {sorted(unknown)}; expected some of {', '.join(sorted(known))}")
+        c = cls(dict(p["hyper"]), int(p.get("imitation_epochs", 50)), int(p.get("critic_steps", 200)),
+                int(p.get("seed", 0)))
+        algorithms.OffPolicyConfig.from_dict(c.hyper)  # refuses unknown or inconsistent TD3 settings now
+        if c.imitation_epochs < 0 or c.critic_steps < 0:
+            raise ValueError(f"tactile.student.td3: imitation_epochs and critic_steps must be >= 0, got {c}")
+        return c
+
+
+def train(name: str, cfg: SE.GraspEnvConfig, demos: dict, sc: StudentConfig):
+    """One method's TD3 student: buffer seeded with `demos` (its observations), imitation, critic
+    evaluation, then TD3 in its environment. -> (SB3 model, learning curve, seeding report)."""
+    report: dict = {}
+    hyper = {**sc.hyper}
+    if len(demos["obs"]) < int(hyper.get("batch_size", 256)):
+        hyper["batch_size"] = len(demos["obs"])  # a buffer of few demonstrations still trains
+
+    def hook(model) -> None:
+        report["buffer_rows"] = seeding.seed_buffer(model, *(demos[f] for f in seeding.FIELDS), timeouts=demos["dones"])
+        report["imitation_loss"] = seeding.imitate(model, demos["obs"], demos["actions"], sc.imitation_epochs,
+                                                   seed=sc.seed)
+        report["critic_loss"] = seeding.evaluate_critic(model, sc.critic_steps, int(hyper["batch_size"]))
+
+    tc = algorithms.TrainConfig(env_id=envs.GRASP_ID, env=cfg.to_dict(), algorithm="td3", hyper=hyper, seed=sc.seed)
+    model, curve = algorithms.train(tc, name=name, replay_seed=hook)
+    return model, curve, report
+
+
+def save(model, path: Path) -> Path:
+    return algorithms.save(model, path)
+
+
+def load(path: Path):
+    return algorithms.load(path, "td3")

@@ -1,0 +1,217 @@
+"""The tactile student: its environment's observation (latent, history, the real encoder in
+reality), the expert's transitions converted to exactly those observations, imitation, one tiny
+train + evaluate of two methods, and Tab. 6.1's statistics."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from realgap.rl import seeding
+from realgap.tactile import encoders as E
+from realgap.tactile import grasp as G
+from realgap.tactile import grasp_scene as GS
+from realgap.tactile import sensor as S
+from realgap.tactile import student as ST
+from realgap.tactile import student_env as SE
+from realgap.tactile import student_skin as SK
+from realgap.tactile import student_stage as SS
+
+ROOT = Path(__file__).resolve().parent.parent
+EPISODE = {"duration": 0.12, "control": 0.04, "hold": 0.04}  # three control steps
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    """A synthetic skins file (prior from params.yaml, a 'calibrated' skin and a hidden sheet
+    around it) and two encoders that differ, so the test can tell which one read a frame."""
+    import torch
+
+    d = tmp_path_factory.mktemp("student")
+    t = yaml.safe_load((ROOT / "params.yaml").read_text())["tactile"]
+    from realgap.tactile import identify as idf
+    from realgap.tactile import reality
+
+    prior = idf.Prior.from_params(t["prior"])
+    rng = np.random.default_rng(0)
+    mu = prior.mean * np.exp(0.1 * rng.standard_normal((S.N_TAXELS, 6)))
+    sheet = reality.make_sheet(t["reality"])
+    skins = SK.Skins(S.grid_uv(), prior.mean, prior.log_std, prior.lower, prior.upper, S.grid_uv(), mu, np.log(mu),
+                     np.tile(np.diag(0.1 * prior.log_std), (S.N_TAXELS, 1, 1)), np.full(S.N_TAXELS, 0.05),
+                     np.full(S.N_TAXELS, 0.04), np.full(S.N_TAXELS, 40.0), sheet.uv, sheet.dynamics, sheet.gain,
+                     sheet.baseline, sheet.saturation, sheet.noise).save(d / "skins.npz")
+    cfg = E.Config(latent=4, hidden=(8,), epochs=1)
+    torch.manual_seed(0)
+    sim, real = E.encoder(S.N_TAXELS, cfg), E.encoder(S.N_TAXELS, cfg)
+    enc = E.save(d / "encoders.pt", cfg, S.N_TAXELS, sim_encoder=sim, real_encoder=real,
+                 sim_decoder=E.decoder(S.N_TAXELS, cfg))
+    return {"skins": str(skins), "encoders": str(enc), "dir": d}
+
+
+def _cfg(files, **kw):
+    base = {"episode": EPISODE, "objects": ["sphere_mid"], "history": 2, "skins": files["skins"],
+            "encoders": files["encoders"], "tactile": "latent"}
+    return SE.GraspEnvConfig.from_dict({**base, **kw})
+
+
+def _closing(env):
+    """An action that closes both fingers on the object (the finger joints' flexions up)."""
+    a = np.r_[env.data.ctrl.copy(), 0.0]
+    a[[4, 5, 6, 8, 9, 10]] += [0.6, 0.6, 0.6, 0.6, 0.6, 0.6]
+    return a
+
+
+def test_the_observation_carries_the_encoders_latent_of_the_current_touch(files):
+    for reality, key in ((False, "sim_encoder"), (True, "real_encoder")):
+        cfg = _cfg(files, reality=reality, noise={"hand": 0.0, "fingers": 0.0})
+        env = SE.GraspEnv(None, cfg)
+        assert cfg.obs_dim == 2 * (3 + 8 + 2 * 4) + 3 and env.observation_space.shape == (cfg.obs_dim,)
+        env.reset(seed=1)
+        a = _closing(env)
+        for _ in range(3):
+            obs, r, term, trunc, info = env.step(a)
+        state = G.observe(env.model, env.data, env.layout)
+        force = state[SE.IDX["taxels"]]
+        assert force[:72].max() > 0 and force[72:].max() > 0, "the closed fingers touch the object"
+        assert trunc and not term and "success" in info and np.isfinite(r)
+        # the newest frame's tactile part: both fingertips' frames through the expected encoder
+        enc = SE._encoders(files["encoders"])[key]
+        if reality:  # the stand-in's counts, baseline removed, over reality's scale (the read-out is noisy)
+            frames = np.concatenate([(r_.counts(force[i * 72:(i + 1) * 72]) - r_.baseline) / 40.0
+                                     for i, r_ in enumerate(env.readout)])
+        else:
+            frames = SK.model_frames(force.reshape(2, 72), "calibrated", env._x, env.observer.skins).ravel()
+        z = E.encode(enc, frames.reshape(2, 72)).ravel()
+        newest = obs[cfg.frame_dim + 11: 2 * cfg.frame_dim]
+        tol = 0.05 if reality else 1e-5  # reality: a fresh draw of the read-out noise
+        assert np.allclose(newest, z, atol=tol), (reality, newest, z)
+        other = E.encode(SE._encoders(files["encoders"])["real_encoder" if not reality else "sim_encoder"],
+                         frames.reshape(2, 72)).ravel()
+        assert not np.allclose(newest, other, atol=tol)
+
+
+def test_expert_transitions_become_exactly_the_environments_observations(files):
+    """Privileged states recorded along an episode and converted give the env's own observations
+    (noise off): the student's seeded buffer holds what its policy will see."""
+    cfg = _cfg(files, noise={"hand": 0.0, "fingers": 0.0}, model="calibrated")
+    env = SE.GraspEnv(None, cfg)
+    obs, _ = env.reset(seed=2)
+    seen, a = env.setup_.object_seen.copy(), _closing(env)
+    states, seen_obs = [G.observe(env.model, env.data, env.layout)], [obs]
+    for _ in range(3):
+        o, *_ = env.step(a)
+        states.append(G.observe(env.model, env.data, env.layout))
+        seen_obs.append(o)
+    states = np.array(states)
+    tr = {"obs": states[:-1], "next_obs": states[1:], "actions": np.tile(a, (3, 1)), "rewards": np.zeros(3),
+          "costs": np.zeros(3), "dones": np.array([0, 0, 1.0]), "episode": np.zeros(3, int),
+          "object_seen": np.tile(seen, (3, 1))}
+    demos = ST.expert_observations(tr, cfg, seed=0)
+    assert np.allclose(demos["obs"], np.array(seen_obs[:-1]), atol=1e-5)
+    assert np.allclose(demos["next_obs"], np.array(seen_obs[1:]), atol=1e-5)
+    with pytest.raises(ValueError, match="object_seen"):
+        ST.expert_observations({k: v for k, v in tr.items() if k != "object_seen"}, cfg, seed=0)
+
+
+def test_imitation_brings_the_actor_to_the_demonstrated_actions():
+    import gymnasium as gym
+    from stable_baselines3 import TD3
+
+    class Env(gym.Env):
+        observation_space = gym.spaces.Box(-np.inf, np.inf, (3,), np.float32)
+        action_space = gym.spaces.Box(np.array([0.0, -2.0], np.float32), np.array([1.0, 2.0], np.float32))
+
+        def reset(self, seed=None, options=None):
+            return np.zeros(3, np.float32), {}
+
+        def step(self, action):
+            return np.zeros(3, np.float32), 0.0, False, True, {}
+
+    rng = np.random.default_rng(0)
+    obs = rng.normal(size=(64, 3)).astype(np.float32)
+    acts = np.c_[0.5 + 0.3 * np.tanh(obs[:, 0]), 1.5 * np.tanh(obs[:, 1])]
+    import torch
+
+    torch.set_num_threads(1)  # as the stages train (algorithms.OffPolicyConfig.torch_threads)
+    model = TD3("MlpPolicy", Env(), seed=0, device="cpu", learning_starts=0, buffer_size=100,
+                policy_kwargs={"net_arch": [32, 32]})
+    err = lambda: np.mean((model.predict(obs, deterministic=True)[0] - acts) ** 2)  # noqa: E731
+    before = err()
+    losses = seeding.imitate(model, obs, acts, epochs=150, lr=3e-3)
+    assert losses[-1] < 0.1 * losses[0] and err() < 0.1 * before
+
+    for p, q in zip(model.actor.parameters(), model.actor_target.parameters()):
+        assert torch.equal(p, q)
+
+
+def test_tiny_train_and_evaluate_of_two_methods(files, tmp_path):
+    """Demonstrations from three controlled steps, two methods trained for a few steps each,
+    evaluated in sim and on the stand-in's skin: the table's numbers follow from the runs."""
+    env = SE.GraspEnv(None, _cfg(files, tactile="none"))
+    env.reset(seed=3)
+    a = _closing(env)
+    states = [G.observe(env.model, env.data, env.layout)]
+    for _ in range(3):
+        env.step(a)
+        states.append(G.observe(env.model, env.data, env.layout))
+    states = np.array(states)
+    tr = {"obs": states[:-1], "next_obs": states[1:], "actions": np.tile(a, (3, 1)), "rewards": np.full(3, 1.0),
+          "costs": np.full(3, 40.0), "dones": np.array([0, 0, 1.0]), "episode": np.zeros(3, int),
+          "object_seen": np.tile(env.setup_.object_seen, (3, 1))}
+    student = {"methods": ["B1", "proposed"], "objects": ["sphere_mid"], "history": 2,
+               "noise": {"hand": 1e-3, "fingers": 5e-3}, "taxel_scale": 0.05, "episode": EPISODE,
+               "td3": {"seed": 0, "imitation_epochs": 3, "critic_steps": 2,
+                       "hyper": {"total_timesteps": 6, "learning_starts": 0, "batch_size": 3, "buffer_size": 100,
+                                 "action_noise": 0.1, "net_arch": [16, 16]}}}
+    sc = ST.StudentConfig.from_params(student["td3"])
+    model_dir = tmp_path / "students"
+    import shutil
+
+    model_dir.mkdir()
+    shutil.copy(files["skins"], model_dir / SS.SKINS)
+    for name in student["methods"]:
+        cfg = ST.env_config(name, {**SS._base(student), "objects": ["sphere_mid"]}, files["skins"], files["encoders"])
+        demos = ST.expert_observations(tr, cfg, 0)
+        model, curve, rep = ST.train(name, cfg, demos, sc)
+        assert rep["buffer_rows"] == 3 and model.replay_buffer.size() == 3 + 6
+        assert np.allclose(model.replay_buffer.observations[:3, 0], demos["obs"])  # the expert's, first
+        ST.save(model, model_dir / f"{name}.zip")
+    p = {"student": student, "evaluate": {"grasp": {"objects": ["sphere_small", "box_flat"], "sim_trials": 1,
+                                                    "real_trials": 1, "seed": 100}}}
+    res = SS.evaluate_students(p, model_dir, Path(files["encoders"]))
+    assert set(res["gap"]) == {"B1", "proposed"}
+    for g in res["gap"].values():
+        rows = g["objects"]
+        assert set(rows) == {"sphere_small", "box_flat"}
+        assert all(r["sim"]["n"] == 1 and r["real"]["n"] == 1 for r in rows.values())
+        gaps = [abs(r["sim"]["success"] - r["real"]["success"]) for r in rows.values()]
+        assert np.isclose(g["mean"], np.mean(gaps)) and np.isclose(g["std"], np.std(gaps))
+    from realgap.tactile import figures_grasp
+
+    figs = figures_grasp.fig_6_6_6_7(res["gap"], tmp_path)
+    assert all(f.stat().st_size > 1000 for f in figs)
+
+
+def test_binomial_intervals_and_the_gap_noise_alone_makes():
+    lo, hi = SS.clopper_pearson(3, 20)
+    assert lo < 3 / 20 < hi and SS.clopper_pearson(0, 20)[0] == 0 and SS.clopper_pearson(20, 20)[1] == 1
+    assert hi - lo > SS.clopper_pearson(30, 200)[1] - SS.clopper_pearson(30, 200)[0]  # narrower with more trials
+    rng = np.random.default_rng(0)
+    mc = np.mean(np.abs(rng.binomial(50, 0.8, 200_000) / 50 - rng.binomial(20, 0.8, 200_000) / 20))
+    assert abs(SS.chance_gap(0.8, 50, 20) - mc) < 0.003
+    assert SS.chance_gap(0.8, 500, 200) < SS.chance_gap(0.8, 50, 20) and SS.chance_gap(1.0, 50, 20) == 0
+
+
+def test_bad_settings_are_refused_clearly(files):
+    with pytest.raises(ValueError, match="tactile 'latent' needs `encoders`"):
+        SE.GraspEnvConfig.from_dict({"tactile": "latent"})
+    with pytest.raises(ValueError, match="unknown"):
+        SE.GraspEnvConfig.from_dict({"tactil": "raw"})
+    with pytest.raises(KeyError, match="unknown method"):
+        ST.method("B6")
+    with pytest.raises(ValueError, match="unknown"):
+        ST.StudentConfig.from_params({"hyper": {"total_timestep": 3}})
+    with pytest.raises(ValueError, match="test objects"):
+        SS.stage_train({"student": {"td3": {"hyper": {}}, "objects": ["box_tall"], "methods": ["B1"]}},
+                       *(Path("/nonexistent"),) * 7)
