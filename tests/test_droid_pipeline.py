@@ -96,3 +96,95 @@ def test_identify_config_refuses_an_empty_start_list():
 
     with pytest.raises(ValueError, match="warm_starts"):
         IdentifyConfig(warm_starts=[])
+
+
+# ---------------------------------------------------------------- held-out realities (issue 12)
+
+def _heldout_params(fresh_droid_params):
+    """The committed droid section with the working tree's droid.heldout (tiny budgets)."""
+    import yaml
+
+    from realgap.tracking import project_root
+
+    p = fresh_droid_params()
+    p["heldout"] = yaml.safe_load((project_root() / "params.yaml").read_text())["droid"]["heldout"]
+    p["measure"].update(n_trials=2)
+    p["identify"].update(popsize=8, elite=3, max_iter=2, min_iter=1, warm_start=False)
+    p["policy"].update(workers=2)
+    p["policy"]["ppo"].update(n_envs=2, n_steps=64, batch_size=64, n_epochs=1)
+    p["heldout"]["policy"].update(seeds=2, eval_runs=4, total_timesteps=256)
+    p["heldout"].update(bootstrap=200, realities=["sample1"], run=["heldout"])
+    return p
+
+
+def _template_view(p: dict, template: str, item: str):
+    """The params view stages/droid_heldout.py builds for `template@item` (dvc.yaml's foreach template)."""
+    import yaml
+
+    from realgap.params import view
+    from realgap.tracking import project_root
+
+    do = yaml.safe_load((project_root() / "dvc.yaml").read_text())["stages"][template]["do"]
+    return view({"droid": p}, [str(k).replace("${item}", item) for k in do["params"]], f"{template}@{item}")["droid"]
+
+
+def test_heldout_one_reality_end_to_end_tiny(tmp_path, demo_a, fresh_droid_params):
+    """measure -> identify (+ methods) -> train -> transfer -> table for one sampled reality, each stage
+    through the view of exactly what dvc.yaml declares for it."""
+    from realgap.droid import heldout
+    from realgap.sim.demo import save_command
+
+    p = _heldout_params(fresh_droid_params)
+    demo = tmp_path / "demo"
+    demo.mkdir()
+    save_command(demo_a, demo / "demo_a.parquet")
+    r = "sample1"
+    meas, models, rep = tmp_path / "data" / r, tmp_path / "models" / r, tmp_path / "reports"
+    heldout.stage_measure(_template_view(p, "droid-heldout-measure", r), r, demo, meas)
+    ident = heldout.stage_identify(_template_view(p, "droid-heldout-identify", r), r, meas, models, rep / r)
+    assert ident["role"] == "development" and np.isfinite(ident["cost_final"])
+    assert {n for n, e in ident["elements"].items() if e["sigma"] > 0} == set(ident["elements"])
+    assert "hinge_spring.rest_angle" in ident["elements"]  # the held-out prior frees the closer's rest angle
+    heldout.stage_train(_template_view(p, "droid-heldout-train", r), models, tmp_path / "pol" / r)
+    heldout.stage_train_dr(_template_view(p, "droid-heldout-dr", "heldout"), tmp_path / "pol" / "DR")
+    out = heldout.stage_transfer(_template_view(p, "droid-heldout-transfer", r), r, models, tmp_path / "pol" / "DR",
+                                 tmp_path / "pol" / r, rep / r / "transfer.json")
+    for m in heldout.METHODS:
+        for where in ("sim", "real"):
+            c = out["methods"][m][where]
+            assert c["runs"] == 4 and c["policies"] == 2
+            for lo, hi in (c["binomial95"], c["seeds_runs95"]):
+                assert lo <= c["rate"] <= hi
+    table = heldout.stage_table(_template_view(p, "droid-heldout-table", "heldout"), rep, [r],
+                                tmp_path / "table.md", tmp_path / "heldout.json")
+    assert set(table["mean"]) == {"all"}  # sample1 is a development reality: no evaluation mean
+    assert "| sample1 | development |" in (tmp_path / "table.md").read_text()
+
+
+def test_heldout_seeds_apart_and_realities_known(fresh_droid_params):
+    from realgap.droid import heldout
+
+    h = _heldout_params(fresh_droid_params)["heldout"]
+    heldout.check(h, ["door_2spring", f"sample{h['eval_seeds'][0]}"])
+    with pytest.raises(ValueError, match="field 'droid.heldout.eval_seeds'.*also a development seed"):
+        heldout.check({**h, "eval_seeds": [h["dev_seeds"][0]]}, [])
+    with pytest.raises(ValueError, match="field 'droid.heldout.realities'.*unknown reality 'dor'"):
+        heldout.check(h, ["dor"])
+    with pytest.raises(ValueError, match="sample999 is neither a development nor an evaluation seed"):
+        heldout.check(h, ["sample999"])
+
+
+def test_intervals_count_the_seeds():
+    """A training seed that fails everything widens the seeds-and-runs interval beyond the binomial one;
+    the Wilson interval holds the rate and narrows with more runs."""
+    from realgap.droid import intervals
+
+    lo10, hi10 = intervals.wilson(8, 10)
+    lo100, hi100 = intervals.wilson(80, 100)
+    assert lo10 < 0.8 < hi10 and lo10 < lo100 < 0.8 < hi100 < hi10
+    ok = np.r_[np.ones(20), np.zeros(10)].astype(bool)  # seeds 0 and 1 always succeed, seed 2 never
+    who = np.r_[np.zeros(10), np.ones(10), 2 * np.ones(10)]
+    s = intervals.summarise(ok, who, 2000, seed=0)
+    assert s["seeds_runs95"][0] < s["binomial95"][0] and s["seeds_runs95"][1] >= s["binomial95"][1] - 1e-9
+    spread = intervals.summarise(np.tile([True, True, False], 10), np.repeat(np.arange(3), 10), 2000, seed=0)  # every seed 2/3
+    assert spread["seeds_runs95"][1] - spread["seeds_runs95"][0] < s["seeds_runs95"][1] - s["seeds_runs95"][0]
