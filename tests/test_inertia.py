@@ -130,3 +130,18 @@ def test_a_sensor_gain_times_the_rest_is_found_by_relinearising():
     got = dict(zip(spec.free_names, fit.x))
     assert got["sensor_gain.gain[joint2]"] == pytest.approx(1.05, abs=1e-3)
     assert got["joint_friction.frictionloss[joint2]"] == pytest.approx(0.4, abs=1e-2)
+
+
+def test_least_squares_takes_a_first_step_on_log_cholesky_inertias():
+    """The Gauss-Newton step along the inertias' poorly seen directions is tens of prior widths,
+    where the exponential map is far from linear: none of the usual dampings lowers the objective
+    at the start, and the fit used to stop there with nothing moved. Heavier dampings are tried
+    at the start, so a gain the spec lacks, absorbed by every link's inertia, is still fitted."""
+    from realgap.gap.leastsq import map_fit
+
+    mode = comparison_mode(_measure([], duration=1.5))
+    truth = with_values(plain_spec("arm"), ["sensor_gain.gain=1.16,0.84,1.16,0.84,1.16,0.84,1.16"])
+    y = mode.simulator(truth).simulate(np.zeros((1, 0)))["tau"][0]
+    spec = add_effect(plain_spec("arm"), "link_inertia")
+    x, _, hist = map_fit(mode.simulator(spec), y, 0.05, iters=1)
+    assert len(hist) == 2 and hist[1] < 0.95 * hist[0], hist  # before: [792473] and x at the prior

@@ -13,6 +13,11 @@ from realgap.gap.sensitivity import jacobian
 from realgap.sim.modes import Simulator
 
 LAMBDAS = (1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0)
+# Tried only when no damping of LAMBDAS lowers the objective at the start: there that is not
+# convergence but a Gauss-Newton step trusted too far (log-Cholesky inertias on the arm: the step
+# along their poorly seen directions is tens of prior widths, where the exponential map is far
+# from linear, and only lambda >= 100 lowers the objective). Later iterations stop as before.
+FIRST_STEP_LAMBDAS = (1e2, 1e3, 1e4)
 
 
 def map_fit(replayer: Simulator, target: np.ndarray, sigma_noise: float, iters: int = 6,
@@ -24,7 +29,8 @@ def map_fit(replayer: Simulator, target: np.ndarray, sigma_noise: float, iters: 
     The search starts at `x0` (default: the prior mean). `trusted` is `trusted_elements(...)`,
     passed in when several fits share it. It stops after `iters` iterations, when no damping
     lowers the objective, or when an iteration lowers it by less than `tol` of its value (once the
-    fit is at the noise floor, further iterations only trade noise). `J0` is the Jacobian at `x0`
+    fit is at the noise floor, further iterations only trade noise). If no damping lowers the
+    objective at the start, heavier dampings (FIRST_STEP_LAMBDAS) are tried first. `J0` is the Jacobian at `x0`
     with the fit's step (0.5 sigma_init) when the caller already has it (`trusted_jacobian`).
 
     The prior is widened by `prior_scale` for elements whose simulated torques respond smoothly:
@@ -57,10 +63,15 @@ def map_fit(replayer: Simulator, target: np.ndarray, sigma_noise: float, iters: 
         H = Jw.T @ Jw + np.diag(1.0 / sd0**2)
         g = Jw.T @ ((sim - y) / sigma_noise) + (x - mu0) / sd0**2
         D = np.diag(np.diag(H))
-        cands = np.array([np.clip(x - np.linalg.solve(H + lam * D, g), lo, hi) for lam in LAMBDAS])
-        sims = replayer.simulate(cands)[group].reshape(len(cands), -1)
-        fs = [objective(s_, c) for s_, c in zip(sims, cands)]
-        k = int(np.argmin(fs))
+        lams = LAMBDAS
+        while True:
+            cands = np.array([np.clip(x - np.linalg.solve(H + lam * D, g), lo, hi) for lam in lams])
+            sims = replayer.simulate(cands)[group].reshape(len(cands), -1)
+            fs = [objective(s_, c) for s_, c in zip(sims, cands)]
+            k = int(np.argmin(fs))
+            if fs[k] < f or it > 0 or lams is FIRST_STEP_LAMBDAS:
+                break
+            lams = FIRST_STEP_LAMBDAS
         if fs[k] >= f:
             break
         small = f - fs[k] < tol * f
