@@ -110,9 +110,9 @@ def _heldout_params(fresh_droid_params):
     p["heldout"] = yaml.safe_load((project_root() / "params.yaml").read_text())["droid"]["heldout"]
     p["measure"].update(n_trials=2)
     p["identify"].update(popsize=8, elite=3, max_iter=2, min_iter=1, warm_start=False)
-    p["policy"].update(workers=2)
+    p["policy"].update(workers=1)  # in process: a spawned worker's imports cost more than 256 PPO steps
     p["policy"]["ppo"].update(n_envs=2, n_steps=64, batch_size=64, n_epochs=1)
-    p["heldout"]["policy"].update(seeds=2, eval_runs=4, total_timesteps=256)
+    p["heldout"]["policy"].update(seeds=2, eval_runs=2, total_timesteps=256)
     p["heldout"].update(bootstrap=200, realities=["sample1"], run=["heldout"])
     return p
 
@@ -152,7 +152,7 @@ def test_heldout_one_reality_end_to_end_tiny(tmp_path, demo_a, fresh_droid_param
     for m in heldout.METHODS:
         for where in ("sim", "real"):
             c = out["methods"][m][where]
-            assert c["runs"] == 4 and c["policies"] == 2
+            assert c["runs"] == 2 and c["policies"] == 2
             for lo, hi in (c["binomial95"], c["seeds_runs95"]):
                 assert lo <= c["rate"] <= hi
     table = heldout.stage_table(_template_view(p, "droid-heldout-table", "heldout"), rep, [r],

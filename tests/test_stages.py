@@ -154,3 +154,17 @@ def test_declared_params_reads_both_forms(tmp_path):
     assert pv.declared_params("s", f) == ["a.b", "c"]
     with pytest.raises(KeyError, match="no stage 't'"):
         pv.declared_params("t", f)
+
+
+def test_heldout_stages_are_opt_in_and_declare_keys_that_exist():
+    """droid-heldout-* are foreach stages over lists that params.yaml leaves empty, so `make run` builds
+    none of them; their templates declare keys params.yaml has."""
+    params = yaml.safe_load((ROOT / "params.yaml").read_text())
+    h = params["droid"]["heldout"]
+    assert h["realities"] == [] and h["run"] == []
+    held = {n: s for n, s in _stages().items() if n.startswith("droid-heldout-")}
+    assert {"droid-heldout-measure", "droid-heldout-identify", "droid-heldout-train", "droid-heldout-dr",
+            "droid-heldout-transfer", "droid-heldout-table"} == set(held)
+    for name, st in held.items():
+        assert st["foreach"] in ("${droid.heldout.realities}", "${droid.heldout.run}"), name
+        pv.view(params, [k.replace("${item}", "sample5") for k in st["do"]["params"]], name)
