@@ -144,7 +144,7 @@ def test_heldout_one_reality_end_to_end_tiny(tmp_path, demo_a, fresh_droid_param
     ident = heldout.stage_identify(_template_view(p, "droid-heldout-identify", r), r, meas, models, rep / r)
     assert ident["role"] == "development" and np.isfinite(ident["cost_final"])
     assert {n for n, e in ident["elements"].items() if e["sigma"] > 0} == set(ident["elements"])
-    assert "hinge_spring.rest_angle" in ident["elements"]  # the held-out prior frees the closer's rest angle
+    assert list(ident["elements"]) == heldout.prior(p).free_names
     heldout.stage_train(_template_view(p, "droid-heldout-train", r), models, tmp_path / "pol" / r)
     heldout.stage_train_dr(_template_view(p, "droid-heldout-dr", "heldout"), tmp_path / "pol" / "DR")
     out = heldout.stage_transfer(_template_view(p, "droid-heldout-transfer", r), r, models, tmp_path / "pol" / "DR",

@@ -72,8 +72,10 @@ def check(h, names) -> None:
 
 
 def role(h, name: str) -> str:
-    """'development' when settings may have been chosen on it, else 'evaluation'."""
-    return "development" if sample_seed(name) in list(h["dev_seeds"]) else "evaluation"
+    """'development' when settings may have been chosen on it (a development seed, or a door variant
+    listed in `dev_variants`), else 'evaluation'."""
+    dev = sample_seed(name) in list(h["dev_seeds"]) or name in list(h["dev_variants"])
+    return "development" if dev else "evaluation"
 
 
 def hidden_spec(name: str) -> ModelSpec:
