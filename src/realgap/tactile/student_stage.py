@@ -181,7 +181,7 @@ def stage_evaluate(p, probe_dir: Path, calib_dir: Path, indent_dir: Path, omega_
     `gap` block joins metrics.json; Fig. 6.6/6.7 and gap.json with every run."""
     from realgap.tactile import figures_grasp
 
-    with tracking.stage_run(PIPELINE, "tactile-evaluate-grasp") as run:
+    with tracking.stage_run(PIPELINE, "tactile-evaluate", run_name="tactile-evaluate-grasp") as run:
         res = evaluate_students(p, model_dir, encoders_file)
         figs = figures_grasp.fig_6_6_6_7(res["gap"], Path(report_dir))
         for name, g in res["gap"].items():

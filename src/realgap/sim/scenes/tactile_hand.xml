@@ -8,7 +8,7 @@
   <default>
     <joint armature="0.001" damping="0.05"/>
     <default class="link">
-      <geom size="0.006 0 0" type="capsule" contype="8" conaffinity="0"/>
+      <geom size="0.006 0 0" type="capsule" contype="8" conaffinity="0" mass="0.02"/>
     </default>
     <default class="index_main">
       <joint armature="0" damping="0"/>
@@ -19,7 +19,7 @@
         <geom type="box" conaffinity="0"/>
       </default>
       <default class="index_indenter">
-        <geom conaffinity="2" solref="0.0005"/>
+        <geom conaffinity="2" solref="0.0005" mass="0.01"/>
       </default>
     </default>
     <default class="thumb_main">
@@ -31,7 +31,7 @@
         <geom type="box" conaffinity="0"/>
       </default>
       <default class="thumb_indenter">
-        <geom conaffinity="2" solref="0.0005"/>
+        <geom conaffinity="2" solref="0.0005" mass="0.01"/>
       </default>
     </default>
   </default>
@@ -52,13 +52,13 @@
       <body name="index_root" pos="0.035 0 -0.01" gravcomp="1">
         <joint name="index_j0" range="-0.3 0.3" axis="1 0 0"/>
         <joint name="index_j1" range="-0.4 1.2" axis="0 1 0"/>
-        <geom class="link" size="0.006 0.02" pos="0 0 -0.02" mass="0.02"/>
+        <geom class="link" size="0.006 0.02" pos="0 0 -0.02"/>
         <body name="index_mid" pos="0 0 -0.04" gravcomp="1">
           <joint name="index_j2" range="-0.2 1.3" axis="0 1 0"/>
-          <geom class="link" size="0.006 0.015" pos="0 0 -0.015" mass="0.02"/>
+          <geom class="link" size="0.006 0.015" pos="0 0 -0.015"/>
           <body name="index_tip" pos="0 0 -0.03" gravcomp="1">
             <joint name="index_j3" range="-0.2 1.3" axis="0 1 0"/>
-            <geom class="link" size="0.006 0.01" pos="0 0 -0.01" mass="0.02"/>
+            <geom class="link" size="0.006 0.01" pos="0 0 -0.01"/>
             <site name="index_tip" size="0.002" pos="-0.006 0 -0.012"/>
             <frame pos="-0.0075 0 -0.012" quat="0 -0.707107 0 0.707107">
               <body name="index_pad" gravcomp="1">
@@ -790,13 +790,13 @@
       <body name="thumb_root" pos="-0.035 0 -0.01" gravcomp="1">
         <joint name="thumb_j0" range="-0.3 0.3" axis="1 0 0"/>
         <joint name="thumb_j1" range="-0.4 1.2" axis="0 -1 0"/>
-        <geom class="link" size="0.006 0.02" pos="0 0 -0.02" mass="0.02"/>
+        <geom class="link" size="0.006 0.02" pos="0 0 -0.02"/>
         <body name="thumb_mid" pos="0 0 -0.04" gravcomp="1">
           <joint name="thumb_j2" range="-0.2 1.3" axis="0 -1 0"/>
-          <geom class="link" size="0.006 0.015" pos="0 0 -0.015" mass="0.02"/>
+          <geom class="link" size="0.006 0.015" pos="0 0 -0.015"/>
           <body name="thumb_tip" pos="0 0 -0.03" gravcomp="1">
             <joint name="thumb_j3" range="-0.2 1.3" axis="0 -1 0"/>
-            <geom class="link" size="0.006 0.01" pos="0 0 -0.01" mass="0.02"/>
+            <geom class="link" size="0.006 0.01" pos="0 0 -0.01"/>
             <site name="thumb_tip" size="0.002" pos="0.006 0 -0.012"/>
             <frame pos="0.0075 0 -0.012" quat="0.707107 0 0.707107 0">
               <body name="thumb_pad" gravcomp="1">
