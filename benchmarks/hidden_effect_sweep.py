@@ -159,6 +159,8 @@ class Sweep:
                         cmd, n_trials=self.p["trials"])
                     routes = {"plain": plain} | ({"identified": identified(plain, m)} if plain.free else {})
                     for route, spec in routes.items():
+                        if route not in self.p.get("routes", routes):
+                            continue
                         t0 = time.perf_counter()
                         d = diagnose(spec, m)
                         dt = time.perf_counter() - t0
@@ -387,6 +389,7 @@ def main():
     ap.add_argument("--parts", nargs="*", default=["single", "outside", "mix"])
     ap.add_argument("--effects", nargs="*", default=None, help="only these single effects (a share of the sweep)")
     ap.add_argument("--sizes", nargs="*", type=float, default=None, help="only these sizes (a share of the sweep)")
+    ap.add_argument("--routes", nargs="*", default=None, help="only these routes (plain, identified) of the single effects")
     ap.add_argument("--tag", default="", help="suffix of the results file (shares run side by side)")
     ap.add_argument("--reidentify", action="store_true", help="with --merge: identify the rows the screen's refit "
                     "left above 1.3x (see `reidentify`)")
@@ -405,6 +408,8 @@ def main():
     sw = Sweep(profile, f"hidden_effect_sweep_{profile}" + (f"_{args.tag}" if args.tag else ""))
     if args.sizes:
         sw.p = {**sw.p, "sizes": tuple(args.sizes)}
+    if args.routes:
+        sw.p = {**sw.p, "routes": tuple(args.routes)}
     if args.effects:
         sw.p = {**sw.p, "effects": {t: [e for e in candidates(plain_spec(t)) if e in args.effects] for t in args.tasks}}
     for task in args.tasks:

@@ -19,6 +19,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import dataclasses
 
@@ -162,8 +163,20 @@ def _view(mode, group: str):
     return v
 
 
+def _one_blas_thread():
+    """BLAS on one thread: diagnose's solves are small (a few hundred columns at most), and a
+    multi-threaded OpenBLAS on a loaded 2-core machine spins: a 98x98 least squares took 95 ms on
+    the default threads against 7 ms on one (load average ~10), a 24000x20 one 0.37 s against 0.04 s."""
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover - threadpoolctl comes with scikit-learn (gpytorch's dependency)
+        return contextlib.nullcontext()
+    return threadpool_limits(1, user_api="blas")
+
+
 def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = None) -> dict:
     """Rank the candidate effects; `top` is kept for the CLI (every candidate is refitted now).
+    BLAS runs on one thread throughout (`_one_blas_thread`); the simulator keeps `nthread`.
 
     The fitted group (torques) is diagnosed first. Every other measured group the model predicts
     (joint positions, the door angle) is then compared against its own noise floor, before and
@@ -171,6 +184,11 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
     EXPLAINED_OK of their floor); a group that refit leaves clearly above its floor (GROUP_SHOWS) is
     diagnosed on its own, so an effect visible only there (encoder backlash) is found from it. When
     the torques need no effect and such a group names one, that group's diagnosis is the answer."""
+    with _one_blas_thread():
+        return _diagnose(spec, measurements, nthread)
+
+
+def _diagnose(spec: ModelSpec, measurements, nthread: int | None) -> dict:
     mode = comparison_mode(measurements)
     out, base_sig, refs = _diagnose_group(spec, mode, nthread)
     out["group"] = mode.fit

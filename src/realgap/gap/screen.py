@@ -105,17 +105,28 @@ class Screen:
         """MAP objective: squared misfit over the noise + the prior on the fit's own elements."""
         return float(((s - self.y) ** 2).sum() / self.sigma**2 + (((x - self.mu) / self.sd)[mask] ** 2).sum())
 
-    def _step(self, J, s, x, mask, lam):
-        """The damped Gauss-Newton step of the masked elements, in physical units, clipped to bounds."""
+    def _system(self, J, s, x, mask):
+        """Gauss-Newton normal equations of the masked elements at x: (their indices, H, gradient)."""
         idx = np.flatnonzero(mask)
-        if not len(idx):
-            return x.copy(), np.zeros((0, 0))
         Jw = J / self.sigma
         H = Jw.T @ Jw + np.diag(1.0 / self.sd[idx] ** 2)
         g = Jw.T @ ((s - self.y) / self.sigma) + (x[idx] - self.mu[idx]) / self.sd[idx] ** 2
+        return idx, H, g
+
+    def _damped(self, x, system, lam):
+        """The step of `system` with damping lam, in physical units, clipped to bounds."""
+        idx, H, g = system
         new = x.copy()
-        new[idx] = np.clip(x[idx] - np.linalg.solve(H + lam * np.diag(np.diag(H)), g), self.lo[idx], self.hi[idx])
-        return new, H
+        if len(idx):
+            new[idx] = np.clip(x[idx] - np.linalg.solve(H + lam * np.diag(np.diag(H)), g), self.lo[idx], self.hi[idx])
+        return new
+
+    def _step(self, J, s, x, mask, lam):
+        """The damped Gauss-Newton step of the masked elements, in physical units, clipped to bounds."""
+        if not mask.any():
+            return x.copy(), np.zeros((0, 0))
+        system = self._system(J, s, x, mask)
+        return self._damped(x, system, lam), system[1]
 
     def run(self, fits: list[Fit], J0: np.ndarray, iters: int = 5, lambdas=(0.1, 1.0, 10.0),
             lam0: float = 1e-2) -> list[Fit]:
@@ -157,7 +168,9 @@ class Screen:
         for _ in range(iters):
             if not active:
                 break
-            trials = [(f, self._step(Js[id(f)], f.sim, f.x, f.mask, lam[id(f)] * m)[0], lam[id(f)] * m)
+            # the normal equations once per fit; one solve per damping tried
+            systems = {id(f): self._system(Js[id(f)], f.sim, f.x, f.mask) for f in active}
+            trials = [(f, self._damped(f.x, systems[id(f)], lam[id(f)] * m), lam[id(f)] * m)
                       for f in active for m in lambdas]
             S = simulate(self.sim, np.array([x for _, x, _ in trials]), self.group)
             nxt = []
