@@ -57,10 +57,12 @@ def main():
     print(f"compare  {t1 - t0:6.2f} s   RMSE {c['rmse']:.4f} N·m on {c['samples']} samples per trial")
     print(f"diagnose {t2 - t1:6.2f} s   top {top['effect']} -> RMSE {top['rmse_after']:.4f} N·m "
           f"(noise floor {d['noise_floor']:.4f}), verdict {d['verdict']}")
-    print(f"compare + diagnose {t2 - t0:.2f} s (target <= 60 s)")
+    load_end = os.getloadavg()[0]
+    print(f"compare + diagnose {t2 - t0:.2f} s (target <= 60 s) at a load average of {load:.1f} (start) "
+          f"to {load_end:.1f} (end) on {os.cpu_count()} cores")
     write_json(f"{task}_compare_diagnose", {
         "task": task, "trials": TRIALS, "duration_s": duration, "rate_hz": rate, "hidden": hidden,
-        "load_average": load, "filter": FilterConfig().__dict__ if task == "arm" else None, "compare_s": t1 - t0, "diagnose_s": t2 - t1, "total_s": t2 - t0,
+        "load_average": load, "load_average_end": load_end, "filter": FilterConfig().__dict__ if task == "arm" else None, "compare_s": t1 - t0, "diagnose_s": t2 - t1, "total_s": t2 - t0,
         "rmse": c["rmse"], "noise_floor": d["noise_floor"], "top": top["effect"], "rmse_after": top["rmse_after"],
         "verdict": d["verdict"], "environment": environment()})
 
