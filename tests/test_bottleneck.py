@@ -47,6 +47,32 @@ def test_gp_recovers_a_known_function_with_calibrated_variance():
     assert 0.9 <= inside <= 0.99, inside
 
 
+def test_noise_model_tells_a_noisy_region_from_a_quiet_one():
+    """Input-dependent noise (fit_noise): labels 10x noisier for x > 0 get a predictive sigma
+    that follows, where the constant-noise GP gives both halves one sigma."""
+    rng = np.random.default_rng(2)
+    x = rng.uniform(-1, 1, (300, 1))
+    noise = np.where(x > 0, 0.1, 0.01)
+    y = np.c_[np.sin(2 * x[:, 0])] + rng.normal(size=(300, 1)) * noise
+    gp = es.GPEstimator(steps=1)
+    with es.one_thread():
+        gp.fit(x, y, iters=60, lr=0.1, subset=300)
+        _, flat = gp.predict(np.array([[-0.5], [0.5]]))
+        gp.fit_noise(iters=60, lr=0.1, subset=300)
+        _, sd = gp.predict(np.array([[-0.5], [0.5]]))
+    assert flat[1, 0] / flat[0, 0] < 1.5, flat  # one constant noise
+    assert 0.05 < sd[1, 0] < 0.2 and 0.005 < sd[0, 0] < 0.03, sd
+
+
+def test_force_direction_feature_is_the_lateral_force_unit_vector():
+    obs = {"pose": np.zeros((1, 2, 3)), "rot": np.zeros((1, 2, 3)),
+           "wrench": np.array([[[3.0, 4.0, 9.0, 0, 0, 0], [0.0, -2.0, 1.0, 0, 0, 0]]])}
+    f = es.step_features(obs, ("wrench", "force_dir"))
+    np.testing.assert_allclose(f[0, :, 6:], [[0.6, 0.8], [0.0, -1.0]])
+    with pytest.raises(ValueError, match="unknown"):
+        es.step_features(obs, ("pose", "torque"))
+
+
 def test_eq_4_4_against_a_hand_computed_case():
     mean = np.array([[[1.0, 2.0, 3.0], [3.0, 4.0, 5.0]]])
     std = np.array([[[0.5, 0.5, 0.5], [0.0, 0.5, 1.0]]])

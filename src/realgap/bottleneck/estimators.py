@@ -19,7 +19,8 @@ import torch
 
 from realgap.io import atomic_path
 
-FEATURES = ("pose", "rot", "wrench")  # per step: 3 + 3 + 6
+FEATURES = ("pose", "rot", "wrench")  # per step: 3 + 3 + 6; "force_dir" (2) adds the lateral force's direction
+LOG_CHI2_1 = -1.2703628454614782  # E[log z^2] for z ~ N(0, 1): a squared residual's log is biased by this
 CHOLESKY = 5000  # exact solves (Cholesky) up to this many samples: GPyTorch's default switches to CG at 800
 
 
@@ -35,9 +36,19 @@ def one_thread():
         torch.set_num_threads(before)
 
 
-def step_features(obs: dict) -> np.ndarray:
-    """(B, K, 12) per-step observation vectors."""
-    return np.concatenate([obs[k] for k in FEATURES], axis=-1)
+def _force_dir(obs: dict) -> np.ndarray:
+    """The unit direction of the lateral (hand x-y) force: against a wall, the wall's normal, which
+    points from the tool to the hole's axis; a length-free input, as the offset is the clearance."""
+    f = obs["wrench"][..., :2]
+    return f / np.maximum(np.linalg.norm(f, axis=-1, keepdims=True), 1e-6)
+
+
+def step_features(obs: dict, features=FEATURES) -> np.ndarray:
+    """(B, K, d) per-step observation vectors: the named groups, in order."""
+    unknown = set(features) - {"pose", "rot", "wrench", "force_dir"}
+    if unknown:
+        raise ValueError(f"bottleneck.train.features: unknown {sorted(unknown)}; expected pose, rot, wrench, force_dir")
+    return np.concatenate([_force_dir(obs) if k == "force_dir" else obs[k] for k in features], axis=-1)
 
 
 def history(x: np.ndarray, steps: int) -> np.ndarray:
@@ -61,9 +72,10 @@ class GPEstimator:
 
     kind = "gp"
 
-    def __init__(self, steps: int = 2):
-        self.steps = steps
+    def __init__(self, steps: int = 2, features=FEATURES):
+        self.steps, self.features = steps, tuple(features)
         self.model = self.likelihood = None
+        self.noise_model = None  # input-dependent noise (fit_noise), else the likelihood's constant one
         self.rho = np.zeros(3)  # within-episode correlation of the per-step errors (episode_correlation)
 
     def _build(self, x: torch.Tensor, y: torch.Tensor):
@@ -122,13 +134,47 @@ class GPEstimator:
 
         flat = x.reshape(-1, x.shape[-1])
         xt = torch.as_tensor(self.xs(flat), dtype=torch.float64)
+        hetero = noise and self.noise_model is not None
         with torch.no_grad(), gpytorch.settings.max_cholesky_size(CHOLESKY):
             f = self.model(xt)
-            d = self.likelihood(f) if noise else f
+            d = self.likelihood(f) if noise and not hetero else f
             mean, var = d.mean.numpy(), d.variance.numpy()
         mean = mean * self.ys.std + self.ys.mean
-        std = np.sqrt(np.maximum(var, 0)) * self.ys.std
-        return mean.reshape(*x.shape[:-1], -1), std.reshape(*x.shape[:-1], -1)
+        var = np.maximum(var, 0) * self.ys.std ** 2
+        if hetero:
+            var = var + self.noise_var(flat)
+        return mean.reshape(*x.shape[:-1], -1), np.sqrt(var).reshape(*x.shape[:-1], -1)
+
+    def noise_var(self, x: np.ndarray) -> np.ndarray:
+        """The input-dependent noise variance [m^2] of the noise model (fit_noise), (n, outputs)."""
+        g, _ = self.noise_model.predict(x, noise=False)
+        return np.exp(g - LOG_CHI2_1)
+
+    def _loo(self, noise_std: torch.Tensor | None = None):
+        """K^-1 and K^-1 y of the training data (standardised units), with the likelihood's noise
+        or a per-sample noise std (outputs, n) on the diagonal."""
+        import gpytorch
+
+        x, y = self.model.train_inputs[0], self.model.train_targets  # (n, d), (n, outputs)
+        with torch.no_grad(), gpytorch.settings.lazily_evaluate_kernels(False):
+            k = self.model.covar_module(x).to_dense()  # (outputs, n, n)
+            diag = (self.likelihood.task_noises.detach()[:, None].expand(-1, len(x)) if noise_std is None
+                    else noise_std ** 2)
+            kinv = torch.cholesky_inverse(torch.linalg.cholesky(k + torch.diag_embed(diag)))
+            alpha = (kinv @ y.T.unsqueeze(-1)).squeeze(-1)  # (outputs, n)
+        return kinv, alpha
+
+    def fit_noise(self, iters: int = 60, lr: float = 0.1, subset: int = 500, seed: int = 0) -> list[float]:
+        """Input-dependent noise, as a "most likely heteroscedastic" GP (Kersting et al. 2007): a
+        second GP on the log of each training sample's squared leave-one-out residual (exact for a
+        GP: r_i = (K^-1 y)_i / (K^-1)_ii), same inputs. The constant noise of Eq. 4.2 gives every
+        step the same sigma, so a step that locates the bottleneck to 1 mm and one that says
+        nothing about it weigh alike; this noise model tells them apart from the training data."""
+        kinv, alpha = self._loo()
+        r = (alpha / torch.diagonal(kinv, dim1=-2, dim2=-1)).T.numpy() * self.ys.std  # (n, outputs) [m]
+        x = self.model.train_inputs[0].numpy() * self.xs.std + self.xs.mean
+        self.noise_model = GPEstimator(self.steps, self.features)
+        return self.noise_model.fit(x, np.log(r ** 2 + 1e-12), iters=iters, lr=lr, subset=subset, seed=seed)
 
     def episode_correlation(self, episode_len: int) -> np.ndarray:
         """Per output, the correlation of the GP's errors between steps of one episode, from
@@ -136,14 +182,12 @@ class GPEstimator:
         `episode_len` rows): r_b = (K^-1)_bb^-1 (K^-1 y)_b, covariance (K^-1)_bb^-1 (exact for
         a GP). Steps of one episode share the start and the object, so their errors are not
         independent, and an aggregate over steps that assumed so would be overconfident."""
-        import gpytorch
-
-        x, y = self.model.train_inputs[0], self.model.train_targets  # (n, d), (n, outputs)
-        with torch.no_grad(), gpytorch.settings.lazily_evaluate_kernels(False):
-            k = self.model.covar_module(x).to_dense()  # (outputs, n, n)
-            k = k + torch.diag_embed(self.likelihood.task_noises.detach()[:, None].expand(-1, len(x)))
-            kinv = torch.cholesky_inverse(torch.linalg.cholesky(k))
-            alpha = (kinv @ y.T.unsqueeze(-1)).squeeze(-1)  # (outputs, n)
+        x = self.model.train_inputs[0]
+        noise_std = None
+        if self.noise_model is not None:  # the per-sample noise of fit_noise, in standardised units
+            raw = x.numpy() * self.xs.std + self.xs.mean
+            noise_std = torch.as_tensor(np.sqrt(self.noise_var(raw)) / self.ys.std, dtype=torch.float64).T
+        kinv, alpha = self._loo(noise_std)
         n_blocks = len(x) // episode_len
         num = den = 0.0
         for b in range(n_blocks):  # one small solve per training episode (48 of them)
@@ -160,12 +204,14 @@ class GPEstimator:
         k = self.model.covar_module
         return {"lengthscale": k.base_kernel.lengthscale.detach().squeeze(1).tolist(),
                 "outputscale": k.outputscale.detach().tolist(),
-                "noise": self.likelihood.task_noises.detach().tolist(), "episode_correlation": self.rho.tolist()}
+                "noise": self.likelihood.task_noises.detach().tolist(), "episode_correlation": self.rho.tolist(),
+                "noise_model": self.noise_model is not None}
 
     def state(self) -> dict:
-        return {"steps": self.steps, "rho": self.rho, "x": self.model.train_inputs[0], "y": self.model.train_targets,
-                "xs": (self.xs.mean, self.xs.std), "ys": (self.ys.mean, self.ys.std),
-                "model": self.model.state_dict(), "likelihood": self.likelihood.state_dict()}
+        return {"steps": self.steps, "features": self.features, "rho": self.rho, "x": self.model.train_inputs[0],
+                "y": self.model.train_targets, "xs": (self.xs.mean, self.xs.std), "ys": (self.ys.mean, self.ys.std),
+                "model": self.model.state_dict(), "likelihood": self.likelihood.state_dict(),
+                "noise": None if self.noise_model is None else self.noise_model.state()}
 
 
 class MLPEstimator:
@@ -173,8 +219,8 @@ class MLPEstimator:
 
     kind = "mlp"
 
-    def __init__(self, steps: int = 3, hidden: int = 64):
-        self.steps, self.hidden = steps, hidden
+    def __init__(self, steps: int = 3, hidden: int = 64, features=FEATURES):
+        self.steps, self.hidden, self.features = steps, hidden, tuple(features)
 
     def _net(self, d_in: int, d_out: int):
         return torch.nn.Sequential(torch.nn.Linear(d_in, self.hidden), torch.nn.LeakyReLU(),
@@ -205,8 +251,8 @@ class MLPEstimator:
         return out.reshape(*x.shape[:-1], -1)
 
     def state(self) -> dict:
-        return {"steps": self.steps, "hidden": self.hidden, "xs": (self.xs.mean, self.xs.std), "yscale": self.yscale,
-                "net": self.net.state_dict()}
+        return {"steps": self.steps, "hidden": self.hidden, "features": self.features, "xs": (self.xs.mean, self.xs.std),
+                "yscale": self.yscale, "net": self.net.state_dict()}
 
 
 def save(est, path: Path) -> None:
@@ -214,19 +260,24 @@ def save(est, path: Path) -> None:
         torch.save({"kind": est.kind, **est.state()}, tmp)
 
 
+def _gp_from_state(s: dict) -> GPEstimator:
+    est = GPEstimator(s["steps"], s.get("features", FEATURES))
+    est.xs, est.ys = _Scaler.__new__(_Scaler), _Scaler.__new__(_Scaler)
+    (est.xs.mean, est.xs.std), (est.ys.mean, est.ys.std) = s["xs"], s["ys"]
+    est._build(s["x"], s["y"])
+    est.model.double(), est.likelihood.double()
+    est.model.load_state_dict(s["model"]), est.likelihood.load_state_dict(s["likelihood"])
+    est.model.eval(), est.likelihood.eval()
+    est.rho = np.asarray(s.get("rho", np.zeros(3)))
+    est.noise_model = None if s.get("noise") is None else _gp_from_state(s["noise"])
+    return est
+
+
 def load(path: Path):
     s = torch.load(path, weights_only=False)
     if s["kind"] == "gp":
-        est = GPEstimator(s["steps"])
-        est.xs, est.ys = _Scaler.__new__(_Scaler), _Scaler.__new__(_Scaler)
-        (est.xs.mean, est.xs.std), (est.ys.mean, est.ys.std) = s["xs"], s["ys"]
-        est._build(s["x"], s["y"])
-        est.model.double(), est.likelihood.double()
-        est.model.load_state_dict(s["model"]), est.likelihood.load_state_dict(s["likelihood"])
-        est.model.eval(), est.likelihood.eval()
-        est.rho = np.asarray(s.get("rho", np.zeros(3)))
-        return est
-    est = MLPEstimator(s["steps"], s["hidden"])
+        return _gp_from_state(s)
+    est = MLPEstimator(s["steps"], s["hidden"], s.get("features", FEATURES))
     est.xs = _Scaler.__new__(_Scaler)
     est.xs.mean, est.xs.std = s["xs"]
     est.yscale = s["yscale"]

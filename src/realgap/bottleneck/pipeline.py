@@ -19,6 +19,7 @@ from realgap.io import atomic_write_json
 
 PIPELINE = "bottleneck"
 METHODS = ("HD", "HD+Rand", "PPO", "HD+MLP", "HD+GP")
+AGGREGATES = {"eq_4_4": "HD+GP (Eq. 4.4)", "inverse_variance": "HD+GP (inverse variance)"}  # HD+GP's weights
 
 
 def _tasks(p) -> dict[str, ep.TaskConfig]:
@@ -95,28 +96,28 @@ def _latest_pose(obs: dict, steps: int) -> np.ndarray:
     return obs["pose"][:, steps - 1:]
 
 
-def training_set(obs: dict, label: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
+def training_set(obs: dict, label: np.ndarray, steps: int, features=es.FEATURES) -> tuple[np.ndarray, np.ndarray]:
     """Inputs (the last `steps` observations) and targets. The estimators learn the bottleneck
     relative to the newest press point (b - p_t); adding the known p_t - s gives the thesis's
     output b - s. The same function, but a stationary kernel need not learn the identity in p_t."""
-    h = es.history(es.step_features(obs), steps)
+    h = es.history(es.step_features(obs, features), steps)
     y = np.repeat(label[:, None], h.shape[1], 1) - _latest_pose(obs, steps)
     return h.reshape(-1, h.shape[-1]), y.reshape(-1, label.shape[-1])
 
 
-def select_mlp(obs: dict, label: np.ndarray, m: dict, seed: int) -> tuple[dict, list]:
+def select_mlp(obs: dict, label: np.ndarray, m: dict, seed: int, features=es.FEATURES) -> tuple[dict, list]:
     """The MLP's size and learning rate from `m["grid"]`, chosen by the error on the last
     `m["holdout_episodes"]` training episodes of a fit on the others (never on test episodes)."""
     steps, k = int(m["history"]), int(m["holdout_episodes"])
     if not 0 < k < len(label):
         raise ValueError(f"bottleneck.train.mlp.holdout_episodes = {k}; expected 1 .. {len(label) - 1} "
                          f"(the exploration file has {len(label)} episodes)")
-    part = lambda sl: training_set({key: v[sl] for key, v in obs.items()}, label[sl], steps)  # noqa: E731
+    part = lambda sl: training_set({key: v[sl] for key, v in obs.items()}, label[sl], steps, features)  # noqa: E731
     (xa, ya), (xb, yb) = part(slice(None, -k)), part(slice(-k, None))
     scores = []
     for hidden in m["grid"]["hidden"]:  # a handful of small fits: a settings loop, not a simulation loop
         for lr in m["grid"]["lr"]:
-            net = es.MLPEstimator(steps, int(hidden))
+            net = es.MLPEstimator(steps, int(hidden), features)
             net.fit(xa, ya, epochs=int(m["epochs"]), lr=float(lr), weight_decay=float(m["weight_decay"]), seed=seed)
             rmse = float(np.sqrt(((net.predict(xb) - yb) ** 2).sum(-1).mean()))
             scores.append({"hidden": int(hidden), "lr": float(lr), "holdout_rmse_m": rmse})
@@ -126,18 +127,23 @@ def select_mlp(obs: dict, label: np.ndarray, m: dict, seed: int) -> tuple[dict, 
 
 def stage_train(p, explore_dir: Path, models_dir: Path, reports: Path) -> dict:
     t, out = p["train"], {}
-    with tracking.stage_run(PIPELINE, "bottleneck-train", {"gp": t["gp"], "mlp": t["mlp"]}) as run, es.one_thread():
+    features = dict(t.get("features") or {})  # task -> observation groups the estimators see
+    with tracking.stage_run(PIPELINE, "bottleneck-train", {"gp": t["gp"], "mlp": t["mlp"], "features": features}) as run, \
+            es.one_thread():
         for i, name in enumerate(_tasks(p)):
+            feats = tuple(features.get(name, es.FEATURES))
             obs, label, _ = data.read(Path(explore_dir) / f"{name}.parquet", name, need_label=True)
             g, m = t["gp"], t["mlp"]
-            gp = es.GPEstimator(int(g["history"]))
-            x, y = training_set(obs, label, gp.steps)
+            gp = es.GPEstimator(int(g["history"]), feats)
+            x, y = training_set(obs, label, gp.steps, feats)
             curve = gp.fit(x, y, iters=int(g["iters"]), lr=float(g["lr"]), subset=int(g["subset"]), seed=_seed(p, i, 2))
+            if g.get("noise_model", False):  # input-dependent noise (estimators.GPEstimator.fit_noise)
+                gp.fit_noise(iters=int(g["iters"]), lr=float(g["lr"]), subset=int(g["subset"]), seed=_seed(p, i, 2))
             gp.episode_correlation(obs["pose"].shape[1] - gp.steps + 1)
             es.save(gp, Path(models_dir) / f"{name}_gp.pt")
-            chosen, scores = select_mlp(obs, label, m, _seed(p, i, 2))
-            mlp = es.MLPEstimator(int(m["history"]), chosen["hidden"])
-            x3, y3 = training_set(obs, label, mlp.steps)
+            chosen, scores = select_mlp(obs, label, m, _seed(p, i, 2), feats)
+            mlp = es.MLPEstimator(int(m["history"]), chosen["hidden"], feats)
+            x3, y3 = training_set(obs, label, mlp.steps, feats)
             mcurve = mlp.fit(x3, y3, epochs=int(m["epochs"]), lr=chosen["lr"], weight_decay=float(m["weight_decay"]),
                              seed=_seed(p, i, 2))
             es.save(mlp, Path(models_dir) / f"{name}_mlp.pt")
@@ -173,7 +179,7 @@ def stage_ppo(p, models_dir: Path, reports: Path) -> dict:
 # ---- bottleneck-execute ---------------------------------------------------------------------
 def _estimates(est, obs: dict) -> tuple[np.ndarray, np.ndarray | None]:
     """Per-step estimates of the bottleneck relative to the start (and the GP's std)."""
-    h = es.history(es.step_features(obs), est.steps)
+    h = es.history(es.step_features(obs, est.features), est.steps)
     here = _latest_pose(obs, est.steps)
     if isinstance(est, es.GPEstimator):
         mu, sd = est.predict(h)
@@ -181,9 +187,13 @@ def _estimates(est, obs: dict) -> tuple[np.ndarray, np.ndarray | None]:
     return est.predict(h) + here, None
 
 
-def _run_methods(scene, motion, cfg, demo, gp, mlp, obj, x0, steps, rng, adaptive_min: int) -> dict:
-    """HD, HD+Rand, HD+MLP, HD+GP (Eq. 4.4), HD+GP with inverse-variance weights and with adaptive
-    stopping, on the same objects, starts and random wiggles (paired comparison)."""
+def _run_methods(scene, motion, cfg, demo, gp, mlp, obj, x0, steps, rng, adaptive_min: int,
+                 aggregate: str = "eq_4_4", adaptive_sigmas: float = 1.0) -> dict:
+    """HD, HD+Rand, HD+MLP, HD+GP with Eq. 4.4's and with inverse-variance weights (HD+GP is the
+    one `aggregate` names) and with adaptive stopping, on the same objects, starts and random
+    wiggles (paired comparison)."""
+    if aggregate not in AGGREGATES:
+        raise ValueError(f"bottleneck.execute.aggregate = {aggregate!r}; expected one of {list(AGGREGATES)}")
     every = demo["every"]
     res = {"HD": ep.execute(scene, motion, cfg, ep.begin(scene, motion, cfg, obj, x0), x0, demo, every)}
     batch = ep.begin(scene, motion, cfg, obj, x0)
@@ -192,14 +202,16 @@ def _run_methods(scene, motion, cfg, demo, gp, mlp, obj, x0, steps, rng, adaptiv
     start = batch.start
     mu, sd = _estimates(gp, obs)
     m_mu, _ = _estimates(mlp, obs)
-    final = {"HD+Rand": x0, "HD+MLP": start + m_mu.mean(1), "HD+GP": start + es.eq_4_4(mu, sd),
+    final = {"HD+Rand": x0, "HD+MLP": start + m_mu.mean(1), "HD+GP (Eq. 4.4)": start + es.eq_4_4(mu, sd),
              "HD+GP (inverse variance)": start + es.inverse_variance(mu, sd)[0]}
     for name, est in final.items():
         res[name] = ep.execute(scene, motion, cfg, batch.take(np.arange(len(obj))), est, demo, every)
-    # adaptive stopping: the first step where the running aggregate's std, with the steps' errors
-    # correlated as the GP's leave-one-episode-out residuals are (gp.rho), is below the clearance
+    res["HD+GP"] = res[AGGREGATES[aggregate]]
+    # adaptive stopping: the first step where `adaptive_sigmas` of the running aggregate's std, with
+    # the steps' errors correlated as the GP's leave-one-episode-out residuals are (gp.rho), fit
+    # inside the clearance
     run_mu, run_sd = es.running_inverse_variance(mu, sd, gp.rho)
-    below = run_sd[..., :2].max(-1) < cfg.clearance
+    below = adaptive_sigmas * run_sd[..., :2].max(-1) < cfg.clearance
     below[:, :max(0, adaptive_min - gp.steps)] = False
     k_stop = np.where(below.any(1), below.argmax(1), mu.shape[1] - 1)
     n_steps = k_stop + gp.steps  # exploration steps taken when the estimate at k_stop exists
@@ -262,7 +274,8 @@ def stage_execute(p, demo_dir: Path, estimators_dir: Path, ppo_dir: Path, out_di
             obj = ep.sample_objects(cfg, n, rng)
             x0 = ep.sample_starts(cfg, cfg.bottleneck_of(obj), rng)
             res, trace = _run_methods(scene, motion, cfg, demo, gp, mlp, obj, x0, int(x["steps"]), rng,
-                                      int(x["adaptive_min_steps"]))
+                                      int(x["adaptive_min_steps"]), str(x.get("aggregate", "eq_4_4")),
+                                   float(x.get("adaptive_sigmas", 1.0)))
             ppo = _ppo_run(p, name, {k: v for k, v in p["tasks"][name].items() if k != "reality"},
                            Path(ppo_dir) / f"{name}_ppo.zip", n, _seed(p, i, 5) * 1000)
             res["PPO"] = {k: v for k, v in ppo.items() if k != "paths"}
@@ -273,7 +286,8 @@ def stage_execute(p, demo_dir: Path, estimators_dir: Path, ppo_dir: Path, out_di
             robj = ep.sample_objects(cfg, int(real["tests"]), rr)
             rx0 = ep.sample_starts(cfg, cfg.bottleneck_of(robj), rr)
             rres, _ = _run_methods(rscene, motion, cfg, demo, gp, mlp, robj, rx0, int(real["steps"]), rr,
-                                   int(x["adaptive_min_steps"]))
+                                   int(x["adaptive_min_steps"]), str(x.get("aggregate", "eq_4_4")),
+                                   float(x.get("adaptive_sigmas", 1.0)))
             out[name] = {"methods": {k: _summary(v) for k, v in res.items()},
                          "reality": _summary(rres["HD+GP"]), "n": n}
             np.savez_compressed(Path(out_dir) / f"{name}_trace.npz", ppo_paths=ppo["paths"],

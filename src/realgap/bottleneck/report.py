@@ -13,7 +13,7 @@ from realgap.io import atomic_path, atomic_write_json, atomic_write_text
 
 PIPELINE = "bottleneck"
 METHODS = ("HD", "HD+Rand", "PPO", "HD+MLP", "HD+GP")
-EXTRA = ("HD+GP (inverse variance)", "HD+GP (adaptive)")
+EXTRA = ("HD+GP (Eq. 4.4)", "HD+GP (inverse variance)", "HD+GP (adaptive)")  # HD+GP: one of the first two
 def calibration(trace) -> dict:
     """Fraction of per-step GP predictions whose 1σ / 2σ interval (per axis) holds the true bottleneck."""
     z = np.abs(trace["gp_mean"] - trace["label"][:, None]) / trace["gp_std"]
