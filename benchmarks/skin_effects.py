@@ -43,10 +43,12 @@ def case(name: str, seed: int, trials: int = 4) -> dict:
     order = [e["effect"] for e in d["ranking"]]
     lead = d["ranking"][0]
     hid = next(e for e in d["ranking"] if e["effect"] == name)
+    second = next(e for e in d["ranking"] if e["effect"] != name)  # the best of the rest
     return {"effect": name, "seed": seed, "verdict": d["verdict"], "leader": lead["effect"],
             "rank": order.index(name) + 1, "tied_with_leader": name in lead.get("ties", []),
             "rmse": d["rmse"], "noise_floor": d["noise_floor"], "rmse_ratio_before": d["rmse"] / d["noise_floor"],
-            "rmse_ratio_after": hid["rmse_after"] / d["noise_floor"], "fitted": {k: v for k, v in list(hid["fitted"].items())[:3]},
+            "rmse_ratio_after": hid["rmse_after"] / d["noise_floor"],
+            "runner_up": second["effect"], "runner_up_ratio": second["rmse_after"] / d["noise_floor"], "fitted": {k: v for k, v in list(hid["fitted"].items())[:3]},
             "measure_s": t1 - t0, "diagnose_s": t2 - t1}
 
 
@@ -61,7 +63,8 @@ def main() -> None:
             r = case(name, s)
             rows.append(r)
             print(f"{name:18s} seed {s}: {r['verdict']}, leader {r['leader']}, hidden rank {r['rank']}, "
-                  f"RMSE {r['rmse_ratio_before']:.2f}x -> {r['rmse_ratio_after']:.2f}x floor, "
+                  f"RMSE {r['rmse_ratio_before']:.2f}x -> {r['rmse_ratio_after']:.2f}x floor "
+                  f"(next {r['runner_up']} {r['runner_up_ratio']:.2f}x), "
                   f"diagnose {r['diagnose_s']:.1f} s", flush=True)
     write_json("skin_effects", {"cases": rows})
 

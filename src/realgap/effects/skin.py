@@ -36,7 +36,8 @@ def readout_scale(name: str, group: str, spread: float) -> Effect:
         return {**sig, group: sig[group] * float(v["scale"][0])}
 
     return Effect(name, "one read-out factor of the whole sheet: response = scale * signal",
-                  (Param("scale", "1", (1.0,), 0.01, 100.0, spread=spread),), transform=transform)
+                  (Param("scale", "1", (1.0,), 1e-3, 1e6, spread=spread),), transform=transform,
+                  notes="a skin that reports counts: set the spec's mean to its counts per newton, the std with it")
 
 
 def saturation(name: str, group: str, spread: float) -> Effect:
