@@ -216,7 +216,7 @@ def test_encoders_round_trip_and_map_reality_onto_the_sim_latent(tmp_path):
         g = np.exp(-((r.ravel() - cr[:, None]) ** 2 + (c.ravel() - cc[:, None]) ** 2) / (2 * w[:, None] ** 2))
         return a[:, None] * g
 
-    cfg = enc.Config(epochs=25, seed=0)
+    cfg = enc.Config(epochs=20, seed=0)
     train, test = blobs(1500), blobs(300)
     s_enc, s_dec, losses = enc.train_sim(train, cfg)
     assert losses[-1] < 0.2 * losses[0]
@@ -243,7 +243,7 @@ def test_pipeline_end_to_end_tiny(params, tmp_path):
     t = p["tactile"]
     t["indent"].update(per_taxel=1, heldout={"indenters": ["cross"], "per_indenter": 2},
                        encoder={"indenters": ["flat_head"], "per_indenter": 2})
-    t["identify"].update(popsize=4, elite=2, generations=2, refine=1)
+    t["identify"].update(popsize=4, elite=2, generations=2, refine=1, hierarchical=1)
     t["encode"].update(epochs=2, sheets=1)
     t["profile"].update(duration=0.12, speed=0.04, hold=0.02)  # a faster press: fewer steps
 
@@ -271,3 +271,8 @@ def test_pipeline_end_to_end_tiny(params, tmp_path):
         assert (d["rep"] / fig).stat().st_size > 10_000
     omega = pipeline.load_omega(d["model"] / "omega.npz")
     assert omega["mean"].shape == (S.N_TAXELS, len(idf.IDENTIFIED)) and np.all(np.isfinite(omega["log_std"]))
+    # the hierarchical round ran: the sheet's population is stored, its mean inside the taxels' range
+    sheet = json.loads((d["model"] / "identify.json").read_text())["sheet"]
+    for i, k in enumerate(idf.IDENTIFIED):
+        assert omega["mean"][:, i].min() <= sheet["mean"][k] <= omega["mean"][:, i].max() * 1.001
+        assert sheet["log_std"][k] > 0

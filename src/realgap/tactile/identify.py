@@ -44,12 +44,14 @@ class Config:
     w2: float = 1.0
     seed: int = 0
     refine: int = 6  # Levenberg–Marquardt iterations after CMA-ES (0: the CMA-ES mean)
+    hierarchical: int = 0  # empirical-Bayes rounds of the sheet prior after the per-taxel fits (0: none)
     threads: int = 2
 
     @classmethod
     def from_params(cls, p, threads: int = 1) -> "Config":
-        c = cls(**{k: type(getattr(cls, k))(p[k]) for k in
-                   ("popsize", "elite", "generations", "sigma0", "w1", "w2", "seed", "refine")}, threads=int(threads))
+        keys = ("popsize", "elite", "generations", "sigma0", "w1", "w2", "seed", "refine")
+        c = cls(**{k: type(getattr(cls, k))(p[k]) for k in keys}, threads=int(threads),
+                hierarchical=int(p["hierarchical"]) if "hierarchical" in p else 0)
         if not 1 <= c.elite <= c.popsize:
             raise ValueError(f"tactile.identify.elite = {c.elite}: expected 1..popsize ({c.popsize})")
         return c
@@ -118,6 +120,7 @@ class Result:
     trace: list  # per generation: mean of the taxels' best costs
     wall: float
     rollout_calls: int
+    sheet: dict | None = None  # the hierarchical prior: {"mean": (6,), "cov": (6, 6)} coded, and its rounds
 
     def mean(self, prior: Prior) -> np.ndarray:
         """μ* in physical units (k, 6)."""
@@ -173,9 +176,29 @@ def identify(tips: np.ndarray, real: np.ndarray, taxel: np.ndarray, uv: np.ndarr
     cma_z = np.stack([e.mean for e in es])
     cov_z = np.stack([e.sigma ** 2 * e.C for e in es])
     mean_z, cov_post = refine(simulate, cma_z, real_norm, local, k, cfg.refine)
+    calls += 2 + cfg.refine
+    sheet = None
+    for r in range(cfg.hierarchical):
+        # empirical Bayes (one EM round each): the sheet's mean and spread from every taxel's posterior,
+        # then each taxel again under that prior instead of Ω_init. Directions the responses cannot see
+        # keep the spread they had (E[(z-m)(z-m)ᵀ + Σ] does not shrink them); seen ones get the sheet's.
+        m_sheet, cov_sheet = sheet_prior(mean_z, cov_post)
+        mean_z, cov_post = refine(simulate, mean_z, real_norm, local, k, cfg.refine, prior=(m_sheet, cov_sheet))
+        calls += 2 + cfg.refine
+        sheet = {"mean": m_sheet, "cov": cov_sheet, "rounds": r + 1}
     cost_final = run(mean_z[None])[0]
-    calls += 3 + cfg.refine
-    return Result(ids, mean_z, cov_z, cov_post, cost_init, cost_final, trace, time.perf_counter() - t0, calls)
+    calls += 1
+    return Result(ids, mean_z, cov_z, cov_post, cost_init, cost_final, trace, time.perf_counter() - t0, calls,
+                  sheet)
+
+
+def sheet_prior(z: np.ndarray, cov: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """EM update of the sheet's population N(m, S) from per-taxel posteriors N(z_i, Σ_i) (coded):
+    m = mean z_i, S = mean[(z_i - m)(z_i - m)ᵀ + Σ_i]."""
+    m = z.mean(axis=0)
+    d = z - m
+    S = (np.einsum("ki,kj->ij", d, d) + cov.sum(axis=0)) / len(z)
+    return m, 0.5 * (S + S.T)
 
 
 def _scaled(sim_norm: np.ndarray, real_norm: np.ndarray, local: np.ndarray, k: int) -> np.ndarray:
@@ -206,7 +229,7 @@ def _stencil(simulate, z: np.ndarray, real_norm: np.ndarray, local: np.ndarray, 
 
 
 def refine(simulate, mean_z: np.ndarray, real_norm: np.ndarray, local: np.ndarray, k: int, iters: int,
-           h: float = 0.05) -> tuple[np.ndarray, np.ndarray]:
+           h: float = 0.05, prior: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Levenberg–Marquardt from the CMA-ES mean on the normalised residuals with the prior
     N(0, I) of Ω_init, then the Laplace posterior there: (JᵀJ / (s² f) + I)⁻¹, s² the residuals' mean
     square at the CMA-ES mean (noise and misfit together), f the AR(1) factor of their correlation
@@ -214,33 +237,36 @@ def refine(simulate, mean_z: np.ndarray, real_norm: np.ndarray, local: np.ndarra
 
     CMA-ES's own σ²C measures its step size, not what the data pin down, and its mean stops
     short of the precision the data allow; this gives both Ω*'s mean and its covariance.
+    `prior` (m, S): the coded prior N(m, S) instead of Ω_init's N(0, I) (the hierarchical sheet prior).
     -> (z (k, 6), cov (k, 6, 6)).
     """
     d = mean_z.shape[1]
     eye = np.eye(d)
+    m0, P = (np.zeros(d), eye) if prior is None else (prior[0], np.linalg.inv(prior[1]))
+    quad = lambda z: np.einsum("ki,ij,kj->k", z - m0, P, z - m0)  # noqa: E731  prior's squared distance
     z = mean_z.copy()
     r, J = _stencil(simulate, z, real_norm, local, k, h)
     s2 = np.maximum((r ** 2).mean(axis=1), 1e-12)[:, None, None]
-    F = (r ** 2).sum(axis=1) / s2[:, 0, 0] + (z ** 2).sum(axis=1)
+    F = (r ** 2).sum(axis=1) / s2[:, 0, 0] + quad(z)
     lam = np.full(k, 1e-2)
     for _ in range(iters):
-        H = np.einsum("kni,knj->kij", J, J) / s2 + eye
-        g = np.einsum("kni,kn->ki", J, r) / s2[:, :, 0] + z
+        H = np.einsum("kni,knj->kij", J, J) / s2 + P
+        g = np.einsum("kni,kn->ki", J, r) / s2[:, :, 0] + (z - m0) @ P
         step = -np.linalg.solve(H + lam[:, None, None] * np.einsum("kii->ki", H)[:, :, None] * eye, g[..., None])[..., 0]
         r_try, J_try = _stencil(simulate, z + step, real_norm, local, k, h)
-        F_try = (r_try ** 2).sum(axis=1) / s2[:, 0, 0] + ((z + step) ** 2).sum(axis=1)
+        F_try = (r_try ** 2).sum(axis=1) / s2[:, 0, 0] + quad(z + step)
         ok = F_try < F
         z[ok], r[ok], J[ok], F[ok] = z[ok] + step[ok], r_try[ok], J_try[ok], F_try[ok]
         lam = np.where(ok, lam / 3, lam * 4)
     # The responses are not smooth at the scale of a fixed step (contact onsets fall between
     # timesteps), so the final Jacobian is taken again with each parameter's step at its own
     # posterior spread: a secant over the range the posterior claims, not a local slope.
-    cov = np.linalg.inv(np.einsum("kni,knj->kij", J, J) / s2 + eye)
+    cov = np.linalg.inv(np.einsum("kni,knj->kij", J, J) / s2 + P)
     r, J = _stencil(simulate, z, real_norm, local, k, np.clip(np.sqrt(np.einsum("kii->ki", cov)), 1e-3, 0.5))
     # Misfit makes neighbouring samples' residuals alike: with lag-1 correlation ρ a residual
     # series carries (1 - ρ)/(1 + ρ) as much information as white noise of the same variance.
     infl = _ar1_inflation(r, real_norm.shape[-1])
-    return z, np.linalg.inv(np.einsum("kni,knj->kij", J, J) / (s2 * infl[:, None, None]) + eye)
+    return z, np.linalg.inv(np.einsum("kni,knj->kij", J, J) / (s2 * infl[:, None, None]) + P)
 
 
 def _ar1_inflation(r: np.ndarray, steps: int) -> np.ndarray:

@@ -118,8 +118,13 @@ def stage_identify(p, calib_dir: Path, indent_dir: Path, out_dir: Path) -> idf.R
         summary = {"taxels": len(res.taxels), "cost_init_mean": float(res.cost_init.mean()),
                    "cost_final_mean": float(res.cost_final.mean()), "wall_s": res.wall,
                    "rollout_calls": res.rollout_calls, "trace": res.trace}
+        if res.sheet:  # the hierarchical prior: the sheet's mean and spread per parameter, physical
+            summary["sheet"] = {"rounds": res.sheet["rounds"],
+                                "mean": dict(zip(idf.IDENTIFIED, prior.decode(res.sheet["mean"]).tolist())),
+                                "log_std": dict(zip(idf.IDENTIFIED, (np.sqrt(np.diag(res.sheet["cov"]))
+                                                                     * prior.log_std).tolist()))}
         atomic_write_json(Path(out_dir) / "identify.json", summary)
-        run.log_metrics({k: v for k, v in summary.items() if k != "trace"})
+        run.log_metrics({k: v for k, v in summary.items() if k not in ("trace", "sheet")})
     return res
 
 
@@ -127,7 +132,8 @@ def save_result(res: idf.Result, prior: idf.Prior, path: Path) -> None:
     with atomic_path(path) as tmp:
         np.savez_compressed(tmp, taxels=res.taxels, mean_z=res.mean_z, cov_z=res.cov_z, cov_laplace=res.cov_laplace,
                             mean=res.mean(prior), log_std=res.log_std(prior), params=np.array(idf.IDENTIFIED),
-                            cost_init=res.cost_init, cost_final=res.cost_final)
+                            cost_init=res.cost_init, cost_final=res.cost_final,
+                            **({"sheet_mean_z": res.sheet["mean"], "sheet_cov_z": res.sheet["cov"]} if res.sheet else {}))
 
 
 def load_omega(path: Path) -> dict:
