@@ -133,14 +133,16 @@ def summarise(per_object: dict) -> dict:
     gaps, out = [], {}
     ks = {"sim": 0, "real": 0}
     ns = {"sim": 0, "real": 0}
-    chance = []
+    chance, lifts = [], {"sim": [], "real": []}
     for name, runs in per_object.items():
         row = {}
         for where in ("sim", "real"):
             k, n = sum(r["success"] for r in runs[where]), len(runs[where])
             ks[where] += k
             ns[where] += n
-            row[where] = {"success": k / n, "k": k, "n": n, "ci95": clopper_pearson(k, n)}
+            lifts[where] += [r["max_lift_m"] for r in runs[where]]
+            row[where] = {"success": k / n, "k": k, "n": n, "ci95": clopper_pearson(k, n),
+                          "max_lift_m": [r["max_lift_m"] for r in runs[where]]}
         row["gap"] = abs(row["sim"]["success"] - row["real"]["success"])
         pooled = (row["sim"]["k"] + row["real"]["k"]) / (row["sim"]["n"] + row["real"]["n"])
         chance.append(chance_gap(pooled, row["sim"]["n"], row["real"]["n"]))
@@ -149,7 +151,10 @@ def summarise(per_object: dict) -> dict:
     return {"mean": float(np.mean(gaps)), "std": float(np.std(gaps)),
             "sim_success": ks["sim"] / ns["sim"], "real_success": ks["real"] / ns["real"],
             "sim_ci95": clopper_pearson(ks["sim"], ns["sim"]), "real_ci95": clopper_pearson(ks["real"], ns["real"]),
-            "chance_gap_mean": float(np.mean(chance)), "objects": out}
+            "chance_gap_mean": float(np.mean(chance)),
+            # the object's highest lift [m] per run: graded where success alone reads 0 everywhere
+            "sim_max_lift_mean": float(np.mean(lifts["sim"])), "real_max_lift_mean": float(np.mean(lifts["real"])),
+            "objects": out}
 
 
 def evaluate_students(p, model_dir: Path, encoders_file: Path) -> dict:
@@ -190,7 +195,8 @@ def stage_evaluate(p, probe_dir: Path, calib_dir: Path, indent_dir: Path, omega_
         for f in figs:
             run.log_artifact(f)
     metrics = P.stage_evaluate(p, probe_dir, calib_dir, indent_dir, omega_file, report_dir, latent_file)
-    metrics["gap"] = {k: {m: g[m] for m in ("mean", "std", "real_success", "sim_success", "chance_gap_mean")}
+    metrics["gap"] = {k: {m: g[m] for m in ("mean", "std", "real_success", "sim_success", "chance_gap_mean",
+                                            "sim_max_lift_mean", "real_max_lift_mean")}
                       for k, g in res["gap"].items()}
     atomic_write_json(Path(report_dir) / "gap.json", res)
     atomic_write_json(Path(report_dir) / "metrics.json", metrics)
