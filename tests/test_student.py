@@ -2,6 +2,7 @@
 reality), the expert's transitions converted to exactly those observations, imitation, one tiny
 train + evaluate of two methods, and Tab. 6.1's statistics."""
 
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +12,6 @@ import yaml
 from realgap.rl import seeding
 from realgap.tactile import encoders as E
 from realgap.tactile import grasp as G
-from realgap.tactile import grasp_scene as GS
 from realgap.tactile import sensor as S
 from realgap.tactile import student as ST
 from realgap.tactile import student_env as SE
@@ -166,8 +166,6 @@ def test_tiny_train_and_evaluate_of_two_methods(files, tmp_path):
                                  "action_noise": 0.1, "net_arch": [16, 16]}}}
     sc = ST.StudentConfig.from_params(student["td3"])
     model_dir = tmp_path / "students"
-    import shutil
-
     model_dir.mkdir()
     shutil.copy(files["skins"], model_dir / SS.SKINS)
     for name in student["methods"]:
