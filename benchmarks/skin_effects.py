@@ -7,7 +7,7 @@ indenters x 3 points, 4 repetitions) and diagnoses the plain spec. Seeds 1 and 2
 points and the noise) are evaluation seeds: the test (tests/test_skin.py) uses seed 0 and other
 sizes. Sizes raise the plain model's RMSE well above the noise floor (the size is the effect's,
 not tuned on the outcome). The per-taxel gain is drawn log-normal (std 0.15) per seed.
-Run:  python benchmarks/skin_effects.py [--only NAME ...] [--seeds 1 2]
+Run:  python benchmarks/skin_effects.py [--only NAME ...] [--seeds 1 2] [--outside]
 """
 
 from __future__ import annotations
@@ -52,11 +52,30 @@ def case(name: str, seed: int, trials: int = 4) -> dict:
             "measure_s": t1 - t0, "diagnose_s": t2 - t1}
 
 
+def outside(seed: int = 5) -> dict:
+    """A reality outside the catalogue: the most-loaded taxel's wire swapped with its right neighbour's."""
+    from realgap.sim.modes import comparison_mode
+
+    m = Reality(reality_spec("skin"), Noise(), seed=seed).measure(stand_in_plan(points=3, seed=seed), n_trials=4)
+    k = int(np.argmax(np.abs(comparison_mode(m).observed.y).max(axis=(0, 1))))
+    a, b = f"taxel{k + 1}", f"taxel{k + 2}"
+    m.data[[a, b]] = m.data[[b, a]].to_numpy()
+    d = diagnose(plain_spec("taxel"), m)
+    return {"swapped": [a, b], "seed": seed, "verdict": d["verdict"], "explanation": d["explanation"],
+            "ranking": [(e["effect"], e["rmse_after"] / d["noise_floor"]) for e in d["ranking"]]}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--only", nargs="*", default=list(CASES))
     ap.add_argument("--seeds", nargs="*", type=int, default=[1, 2])
+    ap.add_argument("--outside", action="store_true", help="only the reality outside the catalogue (a swapped wire)")
     a = ap.parse_args()
+    if a.outside:
+        r = outside()
+        print(r["verdict"], r["explanation"], r["ranking"])
+        write_json("skin_effects_outside", r)
+        return
     rows = []
     for name in a.only:
         for s in a.seeds:
