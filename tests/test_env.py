@@ -127,8 +127,10 @@ def test_tiny_train_and_transfer_stages(tmp_path, droid_params):
     from realgap.droid.transfer import stage_transfer
 
     p = json.loads(json.dumps(droid_params))
-    p["policy"].update(eval_runs=2, knob_shifts=[-0.05], workers=2, seeds=1)
-    p["policy"]["ppo"].update(total_timesteps=1024, n_envs=2)
+    # in process, one PPO update each: what is checked here is the stages' outputs, not learning
+    # (test_ppo_learns_to_open_the_door), and spawned workers' imports cost more than the training
+    p["policy"].update(eval_runs=2, knob_shifts=[-0.05], workers=1, seeds=1)
+    p["policy"]["ppo"].update(total_timesteps=256, n_envs=2, n_steps=64, batch_size=64, n_epochs=1)
     models = tmp_path / "models"
     models.mkdir()
     init = ModelSpec.from_dict(p["model"], source="params")
