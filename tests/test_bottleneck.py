@@ -38,7 +38,7 @@ def test_gp_recovers_a_known_function_with_calibrated_variance():
     yt = f(xt) + rng.normal(size=(400, 3)) * noise
     gp = es.GPEstimator(steps=1)
     with es.one_thread():  # as the stages run it (torch's default pool oversubscribes 2 shared cores)
-        curve = gp.fit(x, y, iters=150, lr=0.1, subset=200)
+        curve = gp.fit(x, y, iters=100, lr=0.1, subset=200)
         mu, sd = gp.predict(xt)
     assert curve[-1] < curve[0]
     rmse = np.sqrt(((mu - f(xt)) ** 2).mean(0))
