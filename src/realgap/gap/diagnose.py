@@ -169,7 +169,7 @@ def _one_blas_thread():
     the default threads against 7 ms on one (load average ~10), a 24000x20 one 0.37 s against 0.04 s."""
     try:
         from threadpoolctl import threadpool_limits
-    except ImportError:  # pragma: no cover - threadpoolctl comes with scikit-learn (gpytorch's dependency)
+    except ImportError:  # pragma: no cover - a dependency (pyproject); without it BLAS keeps its threads
         return contextlib.nullcontext()
     return threadpool_limits(1, user_api="blas")
 
