@@ -192,6 +192,171 @@ stages:
       - reports/droid/generalisation.json:
           cache: true
 
+  # ---- droid on held-out realities (issue 12; realgap.droid.heldout). Opt-in: foreach over
+  # droid.heldout.realities / droid.heldout.run, both empty by default, so no stage exists then.
+  droid-heldout-measure:
+    foreach: ${droid.heldout.realities}
+    do:
+      cmd: python stages/droid_heldout.py measure ${item}
+      deps:
+        - stages/droid_heldout.py
+        - src/realgap/droid/heldout.py
+        - src/realgap/gap/reality.py
+        - src/realgap/measurements
+        - src/realgap/sim
+        - src/realgap/spec.py
+        - src/realgap/effects
+        - src/realgap/tasks
+        - data/droid/demo
+      params:
+        - droid.seed
+        - droid.demo.start_pose
+        - droid.measure.n_trials
+        - droid.measure.noise
+        - droid.measure.trial_jitter
+        - droid.heldout.dev_seeds
+        - droid.heldout.eval_seeds
+      outs:
+        - data/droid_heldout/${item}
+  droid-heldout-identify:
+    foreach: ${droid.heldout.realities}
+    do:
+      cmd: python stages/droid_heldout.py identify ${item}
+      deps:
+        - stages/droid_heldout.py
+        - src/realgap/droid/heldout.py
+        - src/realgap/droid/methods.py
+        - src/realgap/gap
+        - src/realgap/measurements
+        - src/realgap/effects
+        - src/realgap/sim
+        - src/realgap/spec.py
+        - src/realgap/tasks
+        - data/droid_heldout/${item}
+      params:
+        - droid.seed
+        - droid.identify
+        - droid.model
+        - droid.policy.unidentified_widen
+        - droid.heldout.dev_seeds
+        - droid.heldout.eval_seeds
+        - droid.heldout.dev_variants
+        - droid.heldout.model
+        - droid.heldout.identify
+      outs:
+        - models/droid_heldout/${item}
+      metrics:
+        - reports/droid_heldout/${item}/identify.json:
+            cache: true
+  droid-heldout-train:
+    foreach: ${droid.heldout.realities}
+    do:
+      cmd: python stages/droid_heldout.py train ${item}
+      deps:
+        - stages/droid_heldout.py
+        - src/realgap/droid/heldout.py
+        - src/realgap/droid/policy.py
+        - src/realgap/droid/training.py
+        - src/realgap/rl
+        - src/realgap/sim
+        - src/realgap/effects
+        - src/realgap/spec.py
+        - src/realgap/tasks
+        - models/droid_heldout/${item}
+      params:
+        - droid.seed
+        - droid.policy.env
+        - droid.policy.ppo
+        - droid.policy.knob_offset_noise
+        - droid.measure.noise.q
+        - droid.measure.noise.dq
+        - droid.measure.noise.tau
+        - droid.heldout.policy.seeds
+        - droid.heldout.policy.total_timesteps
+      outs:
+        - models/droid_heldout_policies/${item}
+  droid-heldout-dr:
+    foreach: ${droid.heldout.run}
+    do:
+      cmd: python stages/droid_heldout.py dr ${item}
+      deps:
+        - stages/droid_heldout.py
+        - src/realgap/droid/heldout.py
+        - src/realgap/droid/policy.py
+        - src/realgap/droid/training.py
+        - src/realgap/rl
+        - src/realgap/sim
+        - src/realgap/effects
+        - src/realgap/spec.py
+        - src/realgap/tasks
+      params:
+        - droid.seed
+        - droid.model
+        - droid.heldout.model
+        - droid.policy.env
+        - droid.policy.ppo
+        - droid.policy.knob_offset_noise
+        - droid.measure.noise.q
+        - droid.measure.noise.dq
+        - droid.measure.noise.tau
+        - droid.heldout.policy.seeds
+        - droid.heldout.policy.total_timesteps
+      outs:
+        - models/droid_heldout_policies/DR
+  droid-heldout-transfer:
+    foreach: ${droid.heldout.realities}
+    do:
+      cmd: python stages/droid_heldout.py transfer ${item}
+      deps:
+        - stages/droid_heldout.py
+        - src/realgap/droid/heldout.py
+        - src/realgap/droid/intervals.py
+        - src/realgap/droid/policy.py
+        - src/realgap/droid/training.py
+        - src/realgap/rl
+        - src/realgap/sim
+        - src/realgap/effects
+        - src/realgap/spec.py
+        - src/realgap/tasks
+        - src/realgap/gap/reality.py
+        - models/droid_heldout/${item}
+        - models/droid_heldout_policies/${item}
+        - models/droid_heldout_policies/DR
+      params:
+        - droid.seed
+        - droid.policy.env
+        - droid.policy.knob_offset_noise
+        - droid.measure.noise.q
+        - droid.measure.noise.dq
+        - droid.measure.noise.tau
+        - droid.heldout.dev_seeds
+        - droid.heldout.eval_seeds
+        - droid.heldout.dev_variants
+        - droid.heldout.policy
+        - droid.heldout.bootstrap
+      metrics:
+        - reports/droid_heldout/${item}/transfer.json:
+            cache: true
+  droid-heldout-table:
+    foreach: ${droid.heldout.run}
+    do:
+      cmd: python stages/droid_heldout.py table ${item}
+      deps:
+        - stages/droid_heldout.py
+        - src/realgap/droid/heldout.py
+        - src/realgap/droid/intervals.py
+        - reports/droid_heldout
+      params:
+        - droid.seed
+        - droid.heldout.realities
+        - droid.heldout.policy
+        - droid.heldout.bootstrap
+      outs:
+        - reports/droid_heldout_table.md
+      metrics:
+        - reports/droid_heldout.json:
+            cache: true
+
   # ---- sewing (thesis ch. 3) -------------------------------------------------------------
   sewing-collect:
     cmd: python stages/sewing_collect.py
@@ -451,21 +616,35 @@ stages:
       - stages/tactile_evaluate.py
       - src/realgap/tactile/evaluate.py
       - src/realgap/tactile/figures.py
+      - src/realgap/tactile/figures_grasp.py
       - src/realgap/tactile/sensor.py
       - src/realgap/tactile/indentation.py
       - src/realgap/tactile/pipeline.py
+      - src/realgap/tactile/student.py
+      - src/realgap/tactile/student_env.py
+      - src/realgap/tactile/student_skin.py
+      - src/realgap/tactile/student_stage.py
+      - src/realgap/tactile/grasp.py
+      - src/realgap/tactile/grasp_scene.py
+      - src/realgap/tactile/grasp_cost.py
       - data/tactile/probe
       - data/tactile/calibration
       - data/tactile/indent
       - models/tactile/omega.npz
+      - models/tactile_encoders/encoders.pt
+      - models/tactile_student
       - reports/tactile/latent.json
     params:
       - tactile.workers
       - tactile.profile
       - tactile.prior
       - tactile.evaluate
+      - tactile.student
     outs:
       - reports/tactile/fig6_3_responses.png
+      - reports/tactile/fig6_6_success.png
+      - reports/tactile/fig6_7_gap.png
+      - reports/tactile/gap.json
     metrics:
       - reports/tactile/metrics.json:
           cache: false
@@ -487,6 +666,38 @@ stages:
       - data/tactile/expert
     metrics:
       - reports/tactile/expert.json:
+          cache: false
+  tactile-train:
+    cmd: python stages/tactile_train.py
+    deps:
+      - stages/tactile_train.py
+      - src/realgap/tactile/student.py
+      - src/realgap/tactile/student_env.py
+      - src/realgap/tactile/student_skin.py
+      - src/realgap/tactile/student_stage.py
+      - src/realgap/tactile/grasp.py
+      - src/realgap/tactile/grasp_scene.py
+      - src/realgap/tactile/grasp_cost.py
+      - src/realgap/tactile/sensor.py
+      - src/realgap/tactile/reality.py
+      - src/realgap/rl/algorithms.py
+      - src/realgap/rl/seeding.py
+      - data/tactile/calibration
+      - data/tactile/indent
+      - models/tactile/omega.npz
+      - models/tactile_encoders/encoders.pt
+      - data/tactile/expert/transitions.npz
+    params:
+      - tactile.workers
+      - tactile.profile
+      - tactile.prior
+      - tactile.reality
+      - tactile.evaluate.baseline_samples
+      - tactile.student
+    outs:
+      - models/tactile_student
+    metrics:
+      - reports/tactile/train.json:
           cache: false
 
   # ---- bottleneck (thesis ch. 4) ---------------------------------------------------------
@@ -636,6 +847,8 @@ plots:
   - reports/sewing/figures/tab3_2_pareto.png
   - reports/tactile/fig6_3_responses.png
   - reports/tactile/fig6_4_latents.png
+  - reports/tactile/fig6_6_success.png
+  - reports/tactile/fig6_7_gap.png
   - reports/bottleneck/estimate_vs_steps.csv:
       x: step
       y: [error_mm, std_mm]

@@ -64,6 +64,23 @@ droid:
       finger_friction:
         sliding: {mean: [0.5, 0.5], std: [0.25, 0.25]}
         torsional: {mean: [0.5, 0.5], std: [0.25, 0.25]}
+  # Tab. 5.2 on held-out realities (realgap.droid.heldout, README "Held-out realities"). Opt-in:
+  # with `realities` and `run` empty DVC builds none of its stages, so `make run` keeps its budget.
+  # Default profile: realities [door_2spring, sample5, sample6] and run [heldout];
+  # full profile: [door_2spring, sample5, sample6, sample7, sample8].
+  heldout:
+    realities: []
+    run: []                   # [heldout]: DR's policies (once for every reality) and the table
+    dev_seeds: [1, 2, 3, 4]   # looked at while building this (benchmarks/design.py, the rest-angle probe)
+    eval_seeds: [5, 6, 7, 8]  # evaluation only: no setting was chosen on them
+    dev_variants: [door, door_1spring]  # door variants settings were chosen on (door_2spring: evaluation)
+    model: {}                 # laid over droid.model; a free rest angle was tried on door_1spring and not kept (README)
+    identify: {}              # overrides of droid.identify
+    policy:
+      seeds: 3
+      eval_runs: 30           # per cell, run k by training seed k mod seeds
+      total_timesteps: 200000
+    bootstrap: 2000           # replicates of the seeds-and-runs bootstrap
 
 # Sewing pipeline (thesis ch. 3). Default profile sized for `dvc repro --glob 'sewing-*'` in
 # <= 15 min on 2 cores; full profile (README): sensitivity.trials 10, sensitivity.episodes 200.
@@ -191,9 +208,15 @@ tactile:
     w2: 1.0
     seed: 0
     refine: 5                  # Levenberg-Marquardt steps from the CMA-ES mean; Omega*'s covariance: Laplace there
+    hierarchical: 0            # EM rounds of the sheet prior (README: built, measured, off: held-out NRMSE unchanged, 2-sigma coverage fell)
   evaluate:
     baseline_samples: 3        # samples before contact that give each trial's baseline
     active: 0.05               # NRMSE counts a trial's channels whose normalised peak exceeds this
+    grasp:                     # Tab. 6.1, Fig. 6.6/6.7: the students on the unseen test objects (README)
+      objects: [box_flat, box_tall, cylinder_thin, cylinder_wide, sphere_small, capsule_long]
+      sim_trials: 3            # per object; paper profile 50 (thesis)
+      real_trials: 3           # per object on the stand-in's skin; paper profile 20 (thesis)
+      seed: 100000             # evaluation seeds: apart from every training episode's
   encode:                      # sim autoencoder 72 -> 16 -> 72 and the real encoder (thesis 6.2.3)
     latent: 16
     hidden: [128, 64]
@@ -205,7 +228,7 @@ tactile:
     seed: 0
   expert:                      # MPPI expert on task grasp (thesis 6.2.4); M, N, lambda, filter: not in the thesis,
     objects: [box_small, cylinder_mid, sphere_mid, capsule_mid]   # chosen on these training objects only (README)
-    episodes: 2                # per object
+    episodes: 1                # per object (2 before the student was built: its stages needed the time; README)
     seed: 0
     taxel_scale: 0.05          # N: touch force of an "activated" taxel (C_tactile's scaling)
     mppi:
@@ -222,6 +245,19 @@ tactile:
       open: -0.35              # rad: initial flexion of the fingers' first joint
       lift: 0.05               # success: object centre >= 5 cm up ...
       hold: 1.0                # ... for 1 s
+  student:                     # TD3 students of B1-B5 and the proposed method (thesis 6.2.5, 6.3.2; README)
+    methods: [B1, B2, B3, B4, B5, proposed]
+    objects: [box_small, cylinder_mid, sphere_mid, capsule_mid]   # training objects (the expert's)
+    history: 3                 # observation frames
+    noise: {hand: 1.0e-3, fingers: 5.0e-3}   # m, rad: std of the proprioception the student sees
+    taxel_scale: 0.05          # N: C_tactile's scaling, the expert's
+    episode: {duration: 2.0, control: 0.04, vision_error: 0.02, workspace: 0.03, open: -0.35, lift: 0.05, hold: 1.0}
+    td3:
+      seed: 0
+      imitation_epochs: 100    # behaviour cloning of the expert's actions before TD3
+      critic_steps: 200        # critic updates on the seeded buffer before TD3
+      hyper: {total_timesteps: 50, learning_starts: 0, batch_size: 128, buffer_size: 20000, learning_rate: 3.0e-4,
+              gamma: 0.98, action_noise: 0.1, net_arch: [256, 256]}
 
 bottleneck:               # thesis ch. 4 (realgap.bottleneck); lengths in metres
   seed: 0
@@ -267,7 +303,11 @@ bottleneck:               # thesis ch. 4 (realgap.bottleneck); lengths in metres
     per_episode: 25       # 48 episodes: 48 different bottleneck offsets to learn from (README)
     placed_objects: true  # each episode's object placed at a known random pose within the test spread
   train:
-    gp: {history: 2, iters: 60, lr: 0.1, subset: 500}
+    features:             # observation groups per step the estimators see (README: chosen on development episodes)
+      peg: [wrench, force_dir]      # in the hole the offset is the clearance along the wall's normal
+      door_knob: [pose, rot, wrench]
+    gp: {history: 2, iters: 60, lr: 0.1, subset: 500,
+         noise_model: true}  # input-dependent noise from leave-one-out residuals (README)
     mlp: {history: 3, epochs: 2000, weight_decay: 1.0e-4, holdout_episodes: 12,   # hidden and lr: the grid point
           grid: {hidden: [32, 64], lr: [3.0e-3, 1.0e-2]}}        # best on held-out training episodes
   ppo:
@@ -278,6 +318,8 @@ bottleneck:               # thesis ch. 4 (realgap.bottleneck); lengths in metres
     repetitions: 10
     steps: 100            # thesis: 100 exploration steps
     adaptive_min_steps: 10
+    adaptive_sigmas: 1.0  # stop once the aggregate's sigma is below the clearance (the issue's rule; README)
+    aggregate: inverse_variance   # HD+GP's weights (eq_4_4 or inverse_variance; README: chosen on development episodes)
     reality: {tests: 10, steps: 50}
   evaluate:
     keys: {peg: peg, door: door_knob}   # metrics.json key -> task
