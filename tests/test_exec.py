@@ -176,7 +176,12 @@ def test_fleet_identifies_each_dataset_alone_and_names_the_odd_one(fleet_files, 
     from realgap.measurements import read_measurements
 
     alone = identify(spec, read_measurements(fleet_files / "c.parquet"), FLEET_CFG, progress=False)
-    assert rows[2]["mu"] == alone.summary()["mu"]  # the same as identifying it on its own, locally
+    # The same as identifying it on its own, locally, up to rounding: Ray runs its workers with
+    # OMP_NUM_THREADS=1, so BLAS reductions in the least-squares steps may round differently from
+    # a multi-threaded local process (equal to the bit with OPENBLAS_NUM_THREADS=1 on this machine).
+    mu_alone = alone.summary()["mu"]
+    assert rows[2]["mu"].keys() == mu_alone.keys()
+    assert all(rows[2]["mu"][k] == pytest.approx(v, rel=1e-9, abs=1e-12) for k, v in mu_alone.items())
     assert abs(rows[2]["mu"]["hinge_friction.frictionloss"] - 0.3) < 0.03
     z = {tuple(sorted((d["a"].rsplit("/", 1)[-1][0], d["b"].rsplit("/", 1)[-1][0]))): d["z"]
          for d in report["disagreements"]}
