@@ -29,6 +29,25 @@ EXECUTION_ONLY = (
 _MISSING = object()
 
 
+def config_from_dict(cls, d: Mapping | None, what: str, **convert):
+    """A config dataclass from a params.yaml mapping, refusing a field it does not have (a typo
+    would otherwise fall back to the default silently). `convert` maps field names to callables
+    applied to given values (e.g. `tuple` for lists from YAML)."""
+    from dataclasses import fields
+
+    if isinstance(d, cls):
+        return d
+    d = dict(d or {})
+    names = [f.name for f in fields(cls)]
+    unknown = sorted(set(d) - set(names))
+    if unknown:
+        raise ValueError(f"{what} config: unknown field {unknown[0]!r}; expected any of {', '.join(names)}")
+    for k, f in convert.items():
+        if k in d:
+            d[k] = f(d[k])
+    return cls(**d)
+
+
 class ParamsView(Mapping):
     """Read-only view of a params dict that raises on any key the stage did not declare.
 

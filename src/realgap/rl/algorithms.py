@@ -10,7 +10,7 @@ from __future__ import annotations
 import hashlib
 import json
 import time
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field
 from functools import lru_cache
 from pathlib import Path
 from typing import Any, Callable
@@ -18,17 +18,13 @@ from typing import Any, Callable
 import numpy as np
 
 from realgap.io import atomic_path, atomic_write_text
+from realgap.params import config_from_dict
 from realgap.rl import envs
 from realgap.spec import ModelSpec
 
 
 def _from_dict(cls, d: dict | None, what: str):
-    d = dict(d or {})
-    unknown = set(d) - {f.name for f in fields(cls)}
-    if unknown:
-        raise ValueError(f"{what} config: unknown field {sorted(unknown)[0]!r}; expected any of "
-                         f"{', '.join(f.name for f in fields(cls))}")
-    return cls(**d)
+    return config_from_dict(cls, d, what)
 
 
 @dataclass(frozen=True)

@@ -27,11 +27,12 @@ ends at μ̄_N or after `max_steps` (Tab. 3.1's 284 steps) attempts.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import gymnasium as gym
 import numpy as np
 
+from realgap.params import config_from_dict
 from realgap.rl.envs import SEWING_ID, EnvEntry, register
 from realgap.sewing import lattice as lat_mod
 from realgap.sewing import reward
@@ -54,15 +55,7 @@ class SewingEnvConfig:
 
     @classmethod
     def from_dict(cls, d) -> "SewingEnvConfig":
-        if isinstance(d, cls):
-            return d
-        d = dict(d or {})
-        unknown = set(d) - {f.name for f in fields(cls)}
-        if unknown:
-            raise ValueError(f"sewing env config: unknown field {sorted(unknown)[0]!r}")
-        if "weights" in d:
-            d["weights"] = tuple(float(w) for w in d["weights"])
-        return cls(**d)
+        return config_from_dict(cls, d, "sewing env", weights=lambda w: tuple(float(x) for x in w))
 
     def __post_init__(self):
         if self.length_ref not in ("tube", "step"):

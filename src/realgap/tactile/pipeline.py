@@ -162,7 +162,7 @@ def stage_evaluate(p, probe_dir: Path, calib_dir: Path, indent_dir: Path, omega_
     threads = int(p["workers"])
     with tracking.stage_run(PIPELINE, "tactile-evaluate") as run:
         real = {k: ev.baseline_free(d.responses, n_base) for k, d in sets.items()}
-        sim = {m: {k: _respond(u, x, fs, d, prof, threads) for k, d in sets.items()} for m, (u, x, fs) in models.items()}
+        sim = {m: {k: respond(u, x, fs, d, prof, threads) for k, d in sets.items()} for m, (u, x, fs) in models.items()}
         r_scale = ev.scales(real["calibration"])
         s_scale = {m: ev.scales(sim[m]["calibration"]) for m in models}
         act = float(p["evaluate"]["active"])
@@ -201,7 +201,7 @@ def calibrated(omega: dict, prior: idf.Prior) -> np.ndarray:
     return x
 
 
-def _respond(uv: np.ndarray, x: np.ndarray, saturation, data: files.Indentations, prof: ind.Profile,
+def respond(uv: np.ndarray, x: np.ndarray, saturation, data: files.Indentations, prof: ind.Profile,
              threads: int) -> np.ndarray:
     """Model responses: touch forces of the pad (dynamics x[:, :5]) through the read-out
     (saturation per taxel: x[:, 5] when `saturation` is None; np.inf for the bare touch force)."""
@@ -261,10 +261,10 @@ def stage_encode(p, calib_dir: Path, indent_dir: Path, omega_file: Path, model_d
     rng = np.random.default_rng(int(e["seed"]))
     with tracking.stage_run(PIPELINE, "tactile-encode", _plain(e)) as run:
         real = {k: ev.baseline_free(d.responses, n_base) for k, d in sets.items()}
-        paired = {k: _respond(uv, mu, None, d, prof, threads) for k, d in sets.items()}
+        paired = {k: respond(uv, mu, None, d, prof, threads) for k, d in sets.items()}
         s_scale, r_scale = ev.scales(paired["calibration"]), ev.scales(real["calibration"])
         train = sets["encoder"]
-        randomised = [_respond(uv, x, None, train, prof, threads) / s_scale
+        randomised = [respond(uv, x, None, train, prof, threads) / s_scale
                       for x in sample_dynamics(omega, prior, int(e["sheets"]), rng)]
         sim_frames = np.concatenate([x[_frames(x, threshold=thr)] for x in randomised])
         s_enc, s_dec, ae_loss = enc.train_sim(sim_frames, cfg)

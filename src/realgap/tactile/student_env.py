@@ -20,13 +20,14 @@ last step's info) is the expert's: the object lifted `lift` for `hold` seconds.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
+from realgap.params import config_from_dict
 from realgap.rl.envs import EnvEntry, register
 from realgap.rl.mppi import advance
 from realgap.tactile import grasp as G
@@ -76,16 +77,7 @@ class GraspEnvConfig:
 
     @classmethod
     def from_dict(cls, d) -> "GraspEnvConfig":
-        if isinstance(d, cls):
-            return d
-        d = dict(d or {})
-        unknown = set(d) - {f.name for f in fields(cls)}
-        if unknown:
-            raise ValueError(f"grasp env config: unknown {sorted(unknown)}; expected some of "
-                             f"{', '.join(f.name for f in fields(cls))}")
-        if "objects" in d:
-            d["objects"] = tuple(d["objects"])
-        return cls(**d)
+        return config_from_dict(cls, d, "grasp env", objects=tuple)
 
     def to_dict(self) -> dict:
         return {**asdict(self), "objects": list(self.objects)}

@@ -48,8 +48,8 @@ def build_skins(p, calib_dir: Path, indent_dir: Path, omega_file: Path) -> SK.Sk
         grid_uv=S.grid_uv(P.GEO), init_mean=prior.mean, init_log_std=prior.log_std, lower=prior.lower,
         upper=prior.upper, cal_uv=uv, cal_mean=mu, cal_log_mean=log_mean,
         cal_chol=np.linalg.cholesky(cov + 1e-12 * np.eye(len(prior.mean))),
-        scale_init=ev.scales(P._respond(S.grid_uv(P.GEO), init, np.inf, cal, prof, threads)),
-        scale_cal=ev.scales(P._respond(uv, mu, None, cal, prof, threads)), scale_real=ev.scales(real),
+        scale_init=ev.scales(P.respond(S.grid_uv(P.GEO), init, np.inf, cal, prof, threads)),
+        scale_cal=ev.scales(P.respond(uv, mu, None, cal, prof, threads)), scale_real=ev.scales(real),
         real_uv=sheet.uv, real_dynamics=sheet.dynamics, real_gain=sheet.gain, real_baseline=sheet.baseline,
         real_saturation=sheet.saturation, real_noise=sheet.noise)
 
