@@ -58,9 +58,10 @@ def ppo(p, root):
 
 
 @task
-def execute(p, root, demos, estimators, policies):
+def execute(p, root, demos, estimators, policies, explored):
     out = _dir(root, "data", "bottleneck", "execute")
-    pipeline.stage_execute(_view(p, "bottleneck-execute"), Path(demos), Path(estimators), Path(policies), out)
+    pipeline.stage_execute(_view(p, "bottleneck-execute"), Path(demos), Path(estimators), Path(policies), out,
+                           explore_dir=Path(explored))
     return str(out)
 
 
@@ -73,7 +74,8 @@ def evaluate(p, root, executed):
 def bottleneck_flow(params_file: str = str(ROOT / "params.yaml"), out_root: str = str(ROOT)) -> dict:
     """The bottleneck pipeline, writing under `out_root` (default: the project)."""
     p = yaml.safe_load(Path(params_file).read_text())
-    ex = execute(p, out_root, demo(p, out_root), train(p, out_root, explore(p, out_root)), ppo(p, out_root))
+    explored = explore(p, out_root)
+    ex = execute(p, out_root, demo(p, out_root), train(p, out_root, explored), ppo(p, out_root), explored)
     return evaluate(p, out_root, ex)
 
 

@@ -47,9 +47,10 @@ def test_gp_recovers_a_known_function_with_calibrated_variance():
     assert 0.9 <= inside <= 0.99, inside
 
 
-def test_noise_model_tells_a_noisy_region_from_a_quiet_one():
-    """Input-dependent noise (fit_noise): labels 10x noisier for x > 0 get a predictive sigma
-    that follows, where the constant-noise GP gives both halves one sigma."""
+@pytest.fixture(scope="module")
+def hetero_gp():
+    """A toy GP with input-dependent noise: labels 10x noisier for x > 0; and the constant-noise
+    GP's sigma at x = -0.5, 0.5 before the noise model was fitted."""
     rng = np.random.default_rng(2)
     x = rng.uniform(-1, 1, (300, 1))
     noise = np.where(x > 0, 0.1, 0.01)
@@ -59,9 +60,37 @@ def test_noise_model_tells_a_noisy_region_from_a_quiet_one():
         gp.fit(x, y, iters=60, lr=0.1, subset=300)
         _, flat = gp.predict(np.array([[-0.5], [0.5]]))
         gp.fit_noise(iters=60, lr=0.1, subset=300)
+    return gp, x, flat
+
+
+def test_noise_model_tells_a_noisy_region_from_a_quiet_one(hetero_gp):
+    """Input-dependent noise (fit_noise): labels 10x noisier for x > 0 get a predictive sigma
+    that follows, where the constant-noise GP gives both halves one sigma."""
+    gp, _, flat = hetero_gp
+    with es.one_thread():
         _, sd = gp.predict(np.array([[-0.5], [0.5]]))
     assert flat[1, 0] / flat[0, 0] < 1.5, flat  # one constant noise
     assert 0.05 < sd[1, 0] < 0.2 and 0.005 < sd[0, 0] < 0.03, sd
+
+
+def test_active_probing_picks_the_candidate_the_gp_is_least_sure_of(hetero_gp):
+    """The toy GP's variance map over its training inputs (as positions relative to the
+    bottleneck): among candidates in the quiet and the noisy half, "max_variance" picks the
+    noisy one, "min_variance" a quiet one. In the second episode the bottleneck is believed at
+    x = 1, so the candidate at 0.5 (noisy in the first) lies in the quiet half and is not picked."""
+    from realgap.bottleneck import probing
+
+    gp, x, _ = hetero_gp
+    with es.one_thread():
+        _, sd = gp.predict(x)
+    vmap = probing.VarianceMap(np.c_[x, np.zeros_like(x)], sd[:, 0] ** 2)
+    cand = np.array([[[-0.5, 0.0], [0.5, 0.0], [-0.4, 0.0]], [[0.5, 0.0], [1.4, 0.0], [0.4, 0.0]]])  # (B, C, 2)
+    mean, std = np.array([[0.0, 0.0], [1.0, 0.0]]), np.full((2, 2), 0.02)
+    rng = np.random.default_rng(0)
+    assert probing.choose(vmap, cand, mean, std, "max_variance", 8, rng).tolist() == [1, 1]
+    assert set(probing.choose(vmap, cand, mean, std, "min_variance", 8, rng).tolist()) <= {0, 2}
+    with pytest.raises(ValueError, match="rule"):
+        probing.ProbeConfig.from_params({"rule": "largest"})
 
 
 def test_force_direction_feature_is_the_lateral_force_unit_vector():
@@ -226,11 +255,13 @@ def test_tiny_end_to_end(tmp_path, params):
     assert all(len(t["mlp_grid"]) == 2 and t["mlp_chosen"]["hidden"] in (8, 16) for t in train.values())
     assert all(0 <= r <= 1 for t in train.values() for r in t["gp"]["episode_correlation"])
     pipeline.stage_ppo(v("bottleneck-ppo"), d["ppo"], d["reports"])
-    pipeline.stage_execute(v("bottleneck-execute"), d["demo"], d["est"], d["ppo"], d["execute"])
+    pipeline.stage_execute(v("bottleneck-execute"), d["demo"], d["est"], d["ppo"], d["execute"], explore_dir=d["explore"])
     m = report.stage_evaluate(v("bottleneck-evaluate"), d["execute"], d["reports"])
     saved = json.loads((d["reports"] / "metrics.json").read_text())
     assert saved == json.loads(json.dumps(m))
-    assert set(saved) == {"peg", "door", "reality", "adaptive", "calibration"}
+    assert set(saved) == {"peg", "door", "reality", "adaptive", "calibration", "active"}  # the issue's + active probing
+    assert set(saved["active"]["peg"]) == {"random", "active"}
+    assert 3 <= saved["active"]["door"]["active"]["adaptive_steps_mean"] <= 6  # between the minimum and all steps
     assert set(saved["peg"]) == set(report.METHODS)
     assert set(saved["door"]["HD+GP"]) == {"success", "distance_mean", "angle_mean"}
     assert (d["reports"] / "table4_1.md").read_text().count("\n") == len(report.METHODS + report.EXTRA) + 3

@@ -168,11 +168,14 @@ def observe(scene: Scene, batch: Batch, sens: np.ndarray) -> dict:
 
 
 def explore(scene: Scene, motion: Motion, cfg: TaskConfig, batch: Batch, offsets: np.ndarray,
-            keep_states: bool = False) -> dict:
-    """Run the wiggles (B, K, 2); observations (B, K, ...) and, if asked, the state after each."""
+            keep_states: bool = False, choose=None) -> dict:
+    """Run the wiggles (B, K, 2); observations (B, K, ...) and, if asked, the state after each.
+    With `choose` (active probing), step k's offsets are choose(k, observations so far) -> (B, 2)
+    instead of offsets[:, k]."""
     obs, states = [], []
     for k in range(offsets.shape[1]):  # one rollout per wiggle keeps the states small; 120 steps each
-        sens = go(scene, motion, batch, wiggle_waypoints(batch, cfg, offsets[:, k:k + 1], motion.press_hold))
+        off = offsets[:, k:k + 1] if choose is None else choose(k, obs)[:, None]
+        sens = go(scene, motion, batch, wiggle_waypoints(batch, cfg, off, motion.press_hold))
         obs.append(observe(scene, batch, sens[:, -1:]))
         if keep_states:
             states.append((batch.state.copy(), batch.target.copy()))

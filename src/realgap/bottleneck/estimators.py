@@ -59,6 +59,22 @@ def history(x: np.ndarray, steps: int) -> np.ndarray:
     return np.concatenate([x[:, i:k - steps + 1 + i] for i in range(steps)], axis=-1)
 
 
+def latest_pose(obs: dict, steps: int) -> np.ndarray:
+    """The tool position of the newest observation in each history window: (B, K-steps+1, 3)."""
+    return obs["pose"][:, steps - 1:]
+
+
+def estimates(est, obs: dict) -> tuple[np.ndarray, np.ndarray | None]:
+    """Per-step estimates of the bottleneck relative to the start (and the GP's std): the
+    estimators predict it relative to the newest window's tool position, which is added back."""
+    h = history(step_features(obs, est.features), est.steps)
+    here = latest_pose(obs, est.steps)
+    if isinstance(est, GPEstimator):
+        mu, sd = est.predict(h)
+        return mu + here, sd
+    return est.predict(h) + here, None
+
+
 class _Scaler:
     def __init__(self, x: np.ndarray):
         self.mean, self.std = x.mean(0), np.maximum(x.std(0), 1e-9)
@@ -68,9 +84,15 @@ class _Scaler:
 
 
 class GPEstimator:
-    """Batch-independent multi-output exact GP over the last `steps` observations."""
+    """Batch-independent multi-output exact GP over the last `steps` observations.
+
+    One independent GP per output as a batch of GPs (kernel, noise and marginal likelihood per
+    output, summed), not GPyTorch's multitask wrapper: that interleaves the outputs into one
+    (n·outputs)² covariance and factorises it densely, 9x the cost of the per-output factors
+    for the same model. Predictions use the training data's Cholesky factors, computed once."""
 
     kind = "gp"
+    CHUNK = 2048  # test rows per kernel block: (outputs, CHUNK, n) doubles stay ~50 MB at n = 1152
 
     def __init__(self, steps: int = 2, features=FEATURES):
         self.steps, self.features = steps, tuple(features)
@@ -79,24 +101,41 @@ class GPEstimator:
         self.rho = np.zeros(3)  # within-episode correlation of the per-step errors (episode_correlation)
 
     def _build(self, x: torch.Tensor, y: torch.Tensor):
+        """The model on (n, d) inputs and (n, outputs) targets (standardised)."""
         import gpytorch
 
         n_out = y.shape[-1]
+        shape = torch.Size([n_out])
 
         class _Model(gpytorch.models.ExactGP):
             def __init__(self, x, y, likelihood):
                 super().__init__(x, y, likelihood)
-                shape = torch.Size([n_out])
                 self.mean_module = gpytorch.means.ZeroMean(batch_shape=shape)
                 self.covar_module = gpytorch.kernels.ScaleKernel(
                     gpytorch.kernels.RBFKernel(ard_num_dims=x.shape[-1], batch_shape=shape), batch_shape=shape)
 
             def forward(self, x):
-                return gpytorch.distributions.MultitaskMultivariateNormal.from_batch_mvn(
-                    gpytorch.distributions.MultivariateNormal(self.mean_module(x), self.covar_module(x)))
+                return gpytorch.distributions.MultivariateNormal(self.mean_module(x), self.covar_module(x))
 
-        self.likelihood = gpytorch.likelihoods.MultitaskGaussianLikelihood(num_tasks=n_out)
-        self.model = _Model(x, y, self.likelihood)
+        self.likelihood = gpytorch.likelihoods.GaussianLikelihood(batch_shape=shape)
+        self.model = _Model(x.expand(n_out, *x.shape), y.T.contiguous(), self.likelihood)
+        self.model.double(), self.likelihood.double()
+
+    def _noise(self) -> torch.Tensor:
+        return self.likelihood.noise.detach().reshape(-1)  # (outputs,)
+
+    def _kernel(self, a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+        import gpytorch
+
+        with torch.no_grad(), gpytorch.settings.lazily_evaluate_kernels(False):
+            return self.model.covar_module(a, b).to_dense()  # (outputs, len(a), len(b))
+
+    def _condition(self, x: torch.Tensor, y: torch.Tensor) -> None:
+        """Condition on (n, d), (n, outputs) standardised samples: K + noise's Cholesky factor and K^-1 y."""
+        self.x, self.y = x, y
+        k = self._kernel(x, x) + torch.diag_embed(self._noise()[:, None].expand(-1, len(x)))
+        self._chol = torch.linalg.cholesky(k)
+        self._alpha = torch.cholesky_solve(y.T.unsqueeze(-1), self._chol).squeeze(-1)  # (outputs, n)
 
     def fit(self, x: np.ndarray, y: np.ndarray, iters: int = 100, lr: float = 0.1, subset: int = 500,
             seed: int = 0) -> list[float]:
@@ -111,7 +150,6 @@ class GPEstimator:
         yt = torch.as_tensor(self.ys(y), dtype=torch.float64)
         idx = np.random.default_rng(seed).permutation(len(x))[:subset]
         self._build(xt[idx], yt[idx])
-        self.model.double(), self.likelihood.double()
         self.model.train(), self.likelihood.train()
         opt = torch.optim.Adam(self.model.parameters(), lr=lr)
         mll = gpytorch.mlls.ExactMarginalLogLikelihood(self.likelihood, self.model)
@@ -119,49 +157,56 @@ class GPEstimator:
         with gpytorch.settings.max_cholesky_size(CHOLESKY):
             for _ in range(iters):  # an optimiser loop (hyper-parameters), not a simulation loop
                 opt.zero_grad()
-                loss = -mll(self.model(*self.model.train_inputs), self.model.train_targets)
+                loss = -mll(self.model(*self.model.train_inputs), self.model.train_targets).sum()
                 loss.backward()
                 opt.step()
                 curve.append(float(loss.detach()))
-        self.model.set_train_data(xt, yt, strict=False)
         self.model.eval(), self.likelihood.eval()
+        self._condition(xt, yt)
         return curve
 
-    def predict(self, x: np.ndarray, noise: bool = True) -> tuple[np.ndarray, np.ndarray]:
-        """Mean and standard deviation [m] per output; `noise` adds the fitted Gaussian noise
-        (the predictive distribution of a label) to the latent function's variance."""
-        import gpytorch
+    def _posterior(self, xt: torch.Tensor, var: bool = True) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """Latent mean and variance (outputs, m) at standardised inputs, a block of rows at a time."""
+        means, variances = [], []
+        scale = self.model.covar_module.outputscale.detach()[:, None]
+        for i in range(0, len(xt), self.CHUNK):  # memory blocks, not a simulation loop
+            ks = self._kernel(xt[i:i + self.CHUNK], self.x)  # (outputs, m, n)
+            means.append((ks @ self._alpha.unsqueeze(-1)).squeeze(-1))
+            if var:
+                v = torch.linalg.solve_triangular(self._chol, ks.transpose(-1, -2), upper=False)
+                variances.append(scale - (v ** 2).sum(-2))
+        return torch.cat(means, -1), (torch.cat(variances, -1) if var else None)
 
+    def predict(self, x: np.ndarray, noise: bool = True, var: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
+        """Mean and standard deviation [m] per output; `noise` adds the noise (the noise model's,
+        else the constant one: the predictive distribution of a label) to the latent function's
+        variance; `var` False skips the variance (None)."""
         flat = x.reshape(-1, x.shape[-1])
         xt = torch.as_tensor(self.xs(flat), dtype=torch.float64)
-        hetero = noise and self.noise_model is not None
-        with torch.no_grad(), gpytorch.settings.max_cholesky_size(CHOLESKY):
-            f = self.model(xt)
-            d = self.likelihood(f) if noise and not hetero else f
-            mean, var = d.mean.numpy(), d.variance.numpy()
-        mean = mean * self.ys.std + self.ys.mean
-        var = np.maximum(var, 0) * self.ys.std ** 2
-        if hetero:
-            var = var + self.noise_var(flat)
-        return mean.reshape(*x.shape[:-1], -1), np.sqrt(var).reshape(*x.shape[:-1], -1)
+        mean, v = self._posterior(xt, var)
+        mean = mean.T.numpy() * self.ys.std + self.ys.mean
+        if not var:
+            return mean.reshape(*x.shape[:-1], -1), None
+        v = np.maximum(v.T.numpy(), 0)
+        if noise and self.noise_model is None:
+            v = v + self._noise().numpy()
+        v = v * self.ys.std ** 2
+        if noise and self.noise_model is not None:
+            v = v + self.noise_var(flat)
+        return mean.reshape(*x.shape[:-1], -1), np.sqrt(v).reshape(*x.shape[:-1], -1)
 
     def noise_var(self, x: np.ndarray) -> np.ndarray:
         """The input-dependent noise variance [m^2] of the noise model (fit_noise), (n, outputs)."""
-        g, _ = self.noise_model.predict(x, noise=False)
+        g, _ = self.noise_model.predict(x, noise=False, var=False)
         return np.exp(g - LOG_CHI2_1)
 
     def _loo(self, noise_std: torch.Tensor | None = None):
         """K^-1 and K^-1 y of the training data (standardised units), with the likelihood's noise
         or a per-sample noise std (outputs, n) on the diagonal."""
-        import gpytorch
-
-        x, y = self.model.train_inputs[0], self.model.train_targets  # (n, d), (n, outputs)
-        with torch.no_grad(), gpytorch.settings.lazily_evaluate_kernels(False):
-            k = self.model.covar_module(x).to_dense()  # (outputs, n, n)
-            diag = (self.likelihood.task_noises.detach()[:, None].expand(-1, len(x)) if noise_std is None
-                    else noise_std ** 2)
-            kinv = torch.cholesky_inverse(torch.linalg.cholesky(k + torch.diag_embed(diag)))
-            alpha = (kinv @ y.T.unsqueeze(-1)).squeeze(-1)  # (outputs, n)
+        diag = self._noise()[:, None].expand(-1, len(self.x)) if noise_std is None else noise_std ** 2
+        k = self._kernel(self.x, self.x)
+        kinv = torch.cholesky_inverse(torch.linalg.cholesky(k + torch.diag_embed(diag)))
+        alpha = (kinv @ self.y.T.unsqueeze(-1)).squeeze(-1)  # (outputs, n)
         return kinv, alpha
 
     def fit_noise(self, iters: int = 60, lr: float = 0.1, subset: int = 500, seed: int = 0) -> list[float]:
@@ -172,7 +217,7 @@ class GPEstimator:
         nothing about it weigh alike; this noise model tells them apart from the training data."""
         kinv, alpha = self._loo()
         r = (alpha / torch.diagonal(kinv, dim1=-2, dim2=-1)).T.numpy() * self.ys.std  # (n, outputs) [m]
-        x = self.model.train_inputs[0].numpy() * self.xs.std + self.xs.mean
+        x = self.x.numpy() * self.xs.std + self.xs.mean
         self.noise_model = GPEstimator(self.steps, self.features)
         return self.noise_model.fit(x, np.log(r ** 2 + 1e-12), iters=iters, lr=lr, subset=subset, seed=seed)
 
@@ -182,7 +227,7 @@ class GPEstimator:
         `episode_len` rows): r_b = (K^-1)_bb^-1 (K^-1 y)_b, covariance (K^-1)_bb^-1 (exact for
         a GP). Steps of one episode share the start and the object, so their errors are not
         independent, and an aggregate over steps that assumed so would be overconfident."""
-        x = self.model.train_inputs[0]
+        x = self.x
         noise_std = None
         if self.noise_model is not None:  # the per-sample noise of fit_noise, in standardised units
             raw = x.numpy() * self.xs.std + self.xs.mean
@@ -204,12 +249,12 @@ class GPEstimator:
         k = self.model.covar_module
         return {"lengthscale": k.base_kernel.lengthscale.detach().squeeze(1).tolist(),
                 "outputscale": k.outputscale.detach().tolist(),
-                "noise": self.likelihood.task_noises.detach().tolist(), "episode_correlation": self.rho.tolist(),
+                "noise": self._noise().tolist(), "episode_correlation": self.rho.tolist(),
                 "noise_model": self.noise_model is not None}
 
     def state(self) -> dict:
-        return {"steps": self.steps, "features": self.features, "rho": self.rho, "x": self.model.train_inputs[0],
-                "y": self.model.train_targets, "xs": (self.xs.mean, self.xs.std), "ys": (self.ys.mean, self.ys.std),
+        return {"steps": self.steps, "features": self.features, "rho": self.rho, "x": self.x,
+                "y": self.y, "xs": (self.xs.mean, self.xs.std), "ys": (self.ys.mean, self.ys.std),
                 "model": self.model.state_dict(), "likelihood": self.likelihood.state_dict(),
                 "noise": None if self.noise_model is None else self.noise_model.state()}
 
@@ -265,9 +310,9 @@ def _gp_from_state(s: dict) -> GPEstimator:
     est.xs, est.ys = _Scaler.__new__(_Scaler), _Scaler.__new__(_Scaler)
     (est.xs.mean, est.xs.std), (est.ys.mean, est.ys.std) = s["xs"], s["ys"]
     est._build(s["x"], s["y"])
-    est.model.double(), est.likelihood.double()
     est.model.load_state_dict(s["model"]), est.likelihood.load_state_dict(s["likelihood"])
     est.model.eval(), est.likelihood.eval()
+    est._condition(s["x"], s["y"])
     est.rho = np.asarray(s.get("rho", np.zeros(3)))
     est.noise_model = None if s.get("noise") is None else _gp_from_state(s["noise"])
     return est

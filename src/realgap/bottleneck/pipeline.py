@@ -14,6 +14,7 @@ import numpy as np
 from realgap import tracking
 from realgap.bottleneck import data, episodes as ep
 from realgap.bottleneck import estimators as es
+from realgap.bottleneck import probing
 from realgap.bottleneck.sim import Motion, Reality, Scene
 from realgap.io import atomic_write_json
 
@@ -91,17 +92,12 @@ def stage_explore(p, out_dir: Path) -> dict:
 
 
 # ---- bottleneck-train -----------------------------------------------------------------------
-def _latest_pose(obs: dict, steps: int) -> np.ndarray:
-    """The tool position of the newest observation in each history window: (B, K-steps+1, 3)."""
-    return obs["pose"][:, steps - 1:]
-
-
 def training_set(obs: dict, label: np.ndarray, steps: int, features=es.FEATURES) -> tuple[np.ndarray, np.ndarray]:
     """Inputs (the last `steps` observations) and targets. The estimators learn the bottleneck
     relative to the newest press point (b - p_t); adding the known p_t - s gives the thesis's
     output b - s. The same function, but a stationary kernel need not learn the identity in p_t."""
     h = es.history(es.step_features(obs, features), steps)
-    y = np.repeat(label[:, None], h.shape[1], 1) - _latest_pose(obs, steps)
+    y = np.repeat(label[:, None], h.shape[1], 1) - es.latest_pose(obs, steps)
     return h.reshape(-1, h.shape[-1]), y.reshape(-1, label.shape[-1])
 
 
@@ -177,53 +173,70 @@ def stage_ppo(p, models_dir: Path, reports: Path) -> dict:
 
 
 # ---- bottleneck-execute ---------------------------------------------------------------------
-def _estimates(est, obs: dict) -> tuple[np.ndarray, np.ndarray | None]:
-    """Per-step estimates of the bottleneck relative to the start (and the GP's std)."""
-    h = es.history(es.step_features(obs, est.features), est.steps)
-    here = _latest_pose(obs, est.steps)
-    if isinstance(est, es.GPEstimator):
-        mu, sd = est.predict(h)
-        return mu + here, sd
-    return est.predict(h) + here, None
+_AGGREGATE = {"eq_4_4": lambda mu, sd: es.eq_4_4(mu, sd),
+              "inverse_variance": lambda mu, sd: es.inverse_variance(mu, sd)[0]}
 
 
-def _run_methods(scene, motion, cfg, demo, gp, mlp, obj, x0, steps, rng, adaptive_min: int,
-                 aggregate: str = "eq_4_4", adaptive_sigmas: float = 1.0) -> dict:
-    """HD, HD+Rand, HD+MLP, HD+GP with Eq. 4.4's and with inverse-variance weights (HD+GP is the
-    one `aggregate` names) and with adaptive stopping, on the same objects, starts and random
-    wiggles (paired comparison)."""
-    if aggregate not in AGGREGATES:
-        raise ValueError(f"bottleneck.execute.aggregate = {aggregate!r}; expected one of {list(AGGREGATES)}")
-    every = demo["every"]
-    res = {"HD": ep.execute(scene, motion, cfg, ep.begin(scene, motion, cfg, obj, x0), x0, demo, every)}
-    batch = ep.begin(scene, motion, cfg, obj, x0)
-    obs = ep.explore(scene, motion, cfg, batch, ep.random_offsets(cfg, len(obj), steps, rng), keep_states=True)
-    states = obs.pop("states")
-    start = batch.start
-    mu, sd = _estimates(gp, obs)
-    m_mu, _ = _estimates(mlp, obs)
-    final = {"HD+Rand": x0, "HD+MLP": start + m_mu.mean(1), "HD+GP (Eq. 4.4)": start + es.eq_4_4(mu, sd),
-             "HD+GP (inverse variance)": start + es.inverse_variance(mu, sd)[0]}
-    for name, est in final.items():
-        res[name] = ep.execute(scene, motion, cfg, batch.take(np.arange(len(obj))), est, demo, every)
-    res["HD+GP"] = res[AGGREGATES[aggregate]]
-    # adaptive stopping: the first step where `adaptive_sigmas` of the running aggregate's std, with
-    # the steps' errors correlated as the GP's leave-one-episode-out residuals are (gp.rho), fit
-    # inside the clearance
+def _adaptive(scene, motion, cfg, demo, gp, obj, batch, states, mu, sd, adaptive_min: int,
+              adaptive_sigmas: float) -> tuple[dict, np.ndarray, np.ndarray]:
+    """Adaptive stopping: the first step where `adaptive_sigmas` of the running aggregate's std, with
+    the steps' errors correlated as the GP's leave-one-episode-out residuals are (gp.rho), fits
+    inside the clearance; the episode is executed from its state at that step."""
     run_mu, run_sd = es.running_inverse_variance(mu, sd, gp.rho)
     below = adaptive_sigmas * run_sd[..., :2].max(-1) < cfg.clearance
     below[:, :max(0, adaptive_min - gp.steps)] = False
     k_stop = np.where(below.any(1), below.argmax(1), mu.shape[1] - 1)
     n_steps = k_stop + gp.steps  # exploration steps taken when the estimate at k_stop exists
     stop_batch = ep.Batch(np.stack([states[n - 1][0][i] for i, n in enumerate(n_steps)]),
-                          np.stack([states[n - 1][1][i] for i, n in enumerate(n_steps)]), obj, start,
+                          np.stack([states[n - 1][1][i] for i, n in enumerate(n_steps)]), obj, batch.start,
                           batch.start_rot, batch.tare)
-    est = start + run_mu[np.arange(len(obj)), k_stop]
-    res["HD+GP (adaptive)"] = ep.execute(scene, motion, cfg, stop_batch, est, demo, every)
-    res["HD+GP (adaptive)"]["steps"] = n_steps
+    est = batch.start + run_mu[np.arange(len(obj)), k_stop]
+    res = ep.execute(scene, motion, cfg, stop_batch, est, demo, demo["every"])
+    res["steps"] = n_steps
+    return res, run_mu, run_sd
+
+
+def _run_methods(scene, motion, cfg, demo, gp, mlp, obj, x0, steps, rng, adaptive_min: int,
+                 aggregate: str = "eq_4_4", adaptive_sigmas: float = 1.0, probe=None) -> dict:
+    """HD, HD+Rand, HD+MLP, HD+GP with Eq. 4.4's and with inverse-variance weights (HD+GP is the
+    one `aggregate` names) and with adaptive stopping, on the same objects, starts and random
+    wiggles (paired comparison). With `probe` = (ProbeConfig, VarianceMap, rng): HD+GP again on
+    the same objects and starts with actively chosen wiggles (probing.Prober), at equal steps and
+    with adaptive stopping."""
+    if aggregate not in AGGREGATES:
+        raise ValueError(f"bottleneck.execute.aggregate = {aggregate!r}; expected one of {list(AGGREGATES)}")
+    every = demo["every"]
+    res = {"HD": ep.execute(scene, motion, cfg, ep.begin(scene, motion, cfg, obj, x0), x0, demo, every)}
+    batch = ep.begin(scene, motion, cfg, obj, x0)
+    offsets = ep.random_offsets(cfg, len(obj), steps, rng)
+    obs = ep.explore(scene, motion, cfg, batch, offsets, keep_states=True)
+    states = obs.pop("states")
+    start = batch.start
+    mu, sd = es.estimates(gp, obs)
+    m_mu, _ = es.estimates(mlp, obs)
+    final = {"HD+Rand": x0, "HD+MLP": start + m_mu.mean(1),
+             **{AGGREGATES[k]: start + f(mu, sd) for k, f in _AGGREGATE.items()}}
+    for name, est in final.items():
+        res[name] = ep.execute(scene, motion, cfg, batch.take(np.arange(len(obj))), est, demo, every)
+    res["HD+GP"] = res[AGGREGATES[aggregate]]
+    res["HD+GP (adaptive)"], run_mu, run_sd = _adaptive(scene, motion, cfg, demo, gp, obj, batch, states, mu, sd,
+                                                        adaptive_min, adaptive_sigmas)
     trace = {"label": ep.TaskConfig.bottleneck_of(cfg, obj) - start, "gp_mean": mu, "gp_std": sd,
              "running_mean": run_mu, "running_std": run_sd, "mlp_mean": m_mu,
              "wiggles": obs["pose"][..., :2]}
+    if probe is not None:
+        pcfg, vmap, prng = probe
+        abatch = ep.begin(scene, motion, cfg, obj, x0)
+        aobs = ep.explore(scene, motion, cfg, abatch, offsets, keep_states=True,
+                          choose=probing.Prober(gp, vmap, pcfg, cfg.wiggle, offsets, prng))
+        astates = aobs.pop("states")
+        a_mu, a_sd = es.estimates(gp, aobs)
+        res["HD+GP (active)"] = ep.execute(scene, motion, cfg, abatch.take(np.arange(len(obj))),
+                                           abatch.start + _AGGREGATE[aggregate](a_mu, a_sd), demo, every)
+        res["HD+GP (active, adaptive)"], a_run_mu, a_run_sd = _adaptive(
+            scene, motion, cfg, demo, gp, obj, abatch, astates, a_mu, a_sd, adaptive_min, adaptive_sigmas)
+        trace.update(active_gp_mean=a_mu, active_gp_std=a_sd, active_running_mean=a_run_mu,
+                     active_running_std=a_run_sd, active_wiggles=aobs["pose"][..., :2])
     return res, trace
 
 
@@ -249,6 +262,11 @@ def _ppo_run(p, name: str, scene_task_cfg: dict, model_path: Path, episodes: int
             "paths": np.array(paths)}
 
 
+def _metric_name(method: str) -> str:
+    """A method's name as MLflow accepts it: "HD+GP (active, adaptive)" -> "HD_GP_active_adaptive"."""
+    return "_".join(method.replace("+", " ").replace(",", " ").replace("(", " ").replace(")", " ").split())
+
+
 def _summary(r: dict) -> dict:
     out = {"success": float(np.mean(r["success"])), "distance_mean": float(np.mean(r["distance"])),
            "distance_std": float(np.std(r["distance"]))}
@@ -260,10 +278,16 @@ def _summary(r: dict) -> dict:
     return out
 
 
-def stage_execute(p, demo_dir: Path, estimators_dir: Path, ppo_dir: Path, out_dir: Path) -> dict:
+def stage_execute(p, demo_dir: Path, estimators_dir: Path, ppo_dir: Path, out_dir: Path,
+                  explore_dir: Path | None = None) -> dict:
     """Tab. 4.1's episodes (trials x repetitions per task, the object moved each repetition), the
-    reality run, and the traces behind Fig. 4.3, 4.4 and the calibration plot."""
+    reality run, and the traces behind Fig. 4.3, 4.4 and the calibration plot. With
+    `execute.active` set, HD+GP with active probing too (its variance map from the exploration
+    data in `explore_dir`)."""
     x, motion, out = p["execute"], Motion(**p["motion"]), {}
+    active = probing.ProbeConfig.from_params(dict(x["active"])) if x.get("active") else None
+    if active is not None and explore_dir is None:
+        raise ValueError("bottleneck.execute.active is set: stage_execute needs the exploration data (explore_dir)")
     n = int(x["trials"]) * int(x["repetitions"])
     with tracking.stage_run(PIPELINE, "bottleneck-execute", x) as run, es.one_thread():
         for i, (name, cfg) in enumerate(_tasks(p).items()):
@@ -273,9 +297,14 @@ def stage_execute(p, demo_dir: Path, estimators_dir: Path, ppo_dir: Path, out_di
             gp, mlp = es.load(Path(estimators_dir) / f"{name}_gp.pt"), es.load(Path(estimators_dir) / f"{name}_mlp.pt")
             obj = ep.sample_objects(cfg, n, rng)
             x0 = ep.sample_starts(cfg, cfg.bottleneck_of(obj), rng)
+            probe = None
+            if active is not None:  # its own random stream: the other methods' episodes are unchanged
+                tobs, tlabel, _ = data.read(Path(explore_dir) / f"{name}.parquet", name, need_label=True)
+                probe = (active, probing.VarianceMap.from_training(gp, tobs, tlabel),
+                         np.random.default_rng(_seed(p, i, 7)))
             res, trace = _run_methods(scene, motion, cfg, demo, gp, mlp, obj, x0, int(x["steps"]), rng,
                                       int(x["adaptive_min_steps"]), str(x.get("aggregate", "eq_4_4")),
-                                   float(x.get("adaptive_sigmas", 1.0)))
+                                      float(x.get("adaptive_sigmas", 1.0)), probe)
             ppo = _ppo_run(p, name, {k: v for k, v in p["tasks"][name].items() if k != "reality"},
                            Path(ppo_dir) / f"{name}_ppo.zip", n, _seed(p, i, 5) * 1000)
             res["PPO"] = {k: v for k, v in ppo.items() if k != "paths"}
@@ -292,7 +321,6 @@ def stage_execute(p, demo_dir: Path, estimators_dir: Path, ppo_dir: Path, out_di
                          "reality": _summary(rres["HD+GP"]), "n": n}
             np.savez_compressed(Path(out_dir) / f"{name}_trace.npz", ppo_paths=ppo["paths"],
                                 **{f"{k}__{m}": v for m, r in res.items() for k, v in r.items()}, **trace)
-            run.log_metrics({f"{name}_{m.replace('+', '_').replace(' ', '_').replace('(', '').replace(')', '')}_success":
-                             s["success"] for m, s in out[name]["methods"].items()})
+            run.log_metrics({f"{name}_{_metric_name(m)}_success": s["success"] for m, s in out[name]["methods"].items()})
         atomic_write_json(Path(out_dir) / "execute.json", out)
     return out

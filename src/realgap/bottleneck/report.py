@@ -13,7 +13,25 @@ from realgap.io import atomic_path, atomic_write_json, atomic_write_text
 
 PIPELINE = "bottleneck"
 METHODS = ("HD", "HD+Rand", "PPO", "HD+MLP", "HD+GP")
-EXTRA = ("HD+GP (Eq. 4.4)", "HD+GP (inverse variance)", "HD+GP (adaptive)")  # HD+GP: one of the first two
+EXTRA = ("HD+GP (Eq. 4.4)", "HD+GP (inverse variance)", "HD+GP (adaptive)",  # HD+GP: one of the first two
+         "HD+GP (active)", "HD+GP (active, adaptive)")  # active probing (execute.active), when run
+PROBING = {"random": ("HD+GP", "HD+GP (adaptive)"), "active": ("HD+GP (active)", "HD+GP (active, adaptive)")}
+
+
+def probing(execute: dict, keys: dict) -> dict | None:
+    """Active probing against random wiggles per task: HD+GP at equal steps (success, distance)
+    and with adaptive stopping (steps, success); None when the active run was not made."""
+    if not all(PROBING["active"][0] in execute[t]["methods"] for t in keys.values()):
+        return None
+    out = {}
+    for key, task in keys.items():
+        m = execute[task]["methods"]
+        out[key] = {kind: {"success": m[full]["success"], "distance_mean": m[full]["distance_mean"],
+                           "adaptive_steps_mean": m[stop]["steps_mean"], "adaptive_success": m[stop]["success"]}
+                    for kind, (full, stop) in PROBING.items()}
+    return out
+
+
 def calibration(trace) -> dict:
     """Fraction of per-step GP predictions whose 1σ / 2σ interval (per axis) holds the true bottleneck."""
     z = np.abs(trace["gp_mean"] - trace["label"][:, None]) / trace["gp_std"]
@@ -42,6 +60,9 @@ def metrics(execute: dict, traces: dict, keys: dict) -> dict:
     cal = [calibration(traces[t]) for t in keys.values()]
     out["calibration"] = {k: float(np.mean([c[k] for c in cal]))
                           for k in ("within_1sigma", "within_2sigma", "aggregate_within_2sigma")}
+    active = probing(execute, keys)
+    if active is not None:  # an additional block; the issue's keys above are unchanged
+        out["active"] = active
     return out
 
 
@@ -53,7 +74,7 @@ def table(execute: dict, keys: dict, thesis: dict) -> str:
         head += [f"{key} distance [m]", f"{key} success", f"{key} angle [°]", f"{key} thesis"]
         rule += ["---"] * 4
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join(rule) + "|"]
-    for name in METHODS + EXTRA:
+    for name in [n for n in METHODS + EXTRA if all(n in execute[t]["methods"] for t in keys.values())]:
         row = [name]
         for key, task in keys.items():
             s, th = execute[task]["methods"][name], thesis.get(key, {}).get(name)
