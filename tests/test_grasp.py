@@ -43,6 +43,15 @@ def test_closing_the_fingers_presses_both_pads_and_lifting_lowers_the_cost():
     closed = cost.terms(s1)
     assert (s1[L.index_taxels] > 0.01).sum() >= 5 and (s1[L.thumb_taxels] > 0.01).sum() >= 5
     assert closed["tactile"] < -2.0 and closed["hand"] < open_terms["hand"]
+    # the expert's rigid-pad planning model takes this state over by joint name and reads the same grasp
+    pm = GS.planning_model(obj)
+    assert pm.nv == model.nv - 144 and pm.opt.timestep == 2 * GS.TIMESTEP
+    pd = G.StateMap(model, pm)(data)
+    mujoco.mj_forward(pm, pd)
+    Lp = Layout.of(pm)
+    for part in ("hand", "obj", "index_tip", "thumb_tip"):
+        assert np.allclose(pd.sensordata[getattr(Lp, part)], s1[getattr(L, part)], atol=1e-3)
+    assert GraspCost(Lp, s0[L.hand].copy(), s0[L.obj].copy()).terms(pd.sensordata)["tactile"] < -2.0
     a[2] = 0.07  # lift the base 7 cm
     s2 = advance(model, data, a, 600)[-1]
     lifted = cost.terms(s2)
@@ -78,6 +87,7 @@ def test_bad_inputs_are_refused_clearly(tmp_path):
 
 
 TINY = {"workers": 1, "expert": {"objects": ["sphere_mid"], "episodes": 2, "seed": 0, "taxel_scale": 0.05,
+                                 "planning": {"model": "rigid", "timestep": 0.002, "execution_noise": 0.05},
                                  "mppi": {"samples": 4, "horizon": 2, "temperature": 0.1, "noise": 0.15,
                                           "smoothing": 0.6},
                                  "episode": {"duration": 0.12, "control": 0.04, "vision_error": 0.02, "workspace": 0.03,

@@ -114,19 +114,21 @@ def test_expert_transitions_become_exactly_the_environments_observations(files):
         ST.expert_observations({k: v for k, v in tr.items() if k != "object_seen"}, cfg, seed=0)
 
 
-def test_imitation_brings_the_actor_to_the_demonstrated_actions():
+def test_imitation_brings_the_actor_to_the_demonstrated_actions_and_td3bc_keeps_it():
     import gymnasium as gym
     from stable_baselines3 import TD3
 
-    class Env(gym.Env):
+    class Env(gym.Env):  # a bandit whose reward pulls every action to the range's low corner
         observation_space = gym.spaces.Box(-np.inf, np.inf, (3,), np.float32)
         action_space = gym.spaces.Box(np.array([0.0, -2.0], np.float32), np.array([1.0, 2.0], np.float32))
 
         def reset(self, seed=None, options=None):
-            return np.zeros(3, np.float32), {}
+            super().reset(seed=seed)
+            return self.np_random.normal(size=3).astype(np.float32), {}
 
         def step(self, action):
-            return np.zeros(3, np.float32), 0.0, False, True, {}
+            r = -float(np.sum((np.asarray(action) - self.action_space.low) ** 2))
+            return self.np_random.normal(size=3).astype(np.float32), r, False, True, {}
 
     rng = np.random.default_rng(0)
     obs = rng.normal(size=(64, 3)).astype(np.float32)
@@ -134,15 +136,23 @@ def test_imitation_brings_the_actor_to_the_demonstrated_actions():
     import torch
 
     torch.set_num_threads(1)  # as the stages train (algorithms.OffPolicyConfig.torch_threads)
-    model = TD3("MlpPolicy", Env(), seed=0, device="cpu", learning_starts=0, buffer_size=100,
-                policy_kwargs={"net_arch": [32, 32]})
-    err = lambda: np.mean((model.predict(obs, deterministic=True)[0] - acts) ** 2)  # noqa: E731
-    before = err()
-    losses = seeding.imitate(model, obs, acts, epochs=150, lr=3e-3)
-    assert losses[-1] < 0.1 * losses[0] and err() < 0.1 * before
-
-    for p, q in zip(model.actor.parameters(), model.actor_target.parameters()):
-        assert torch.equal(p, q)
+    errs = {}
+    for cls in (TD3, seeding.td3bc_class()):
+        model = cls("MlpPolicy", Env(), seed=0, device="cpu", learning_starts=0, buffer_size=200,
+                    batch_size=32, learning_rate=3e-3, policy_kwargs={"net_arch": [32, 32]})
+        err = lambda: np.mean((model.predict(obs, deterministic=True)[0] - acts) ** 2)  # noqa: E731
+        before = err()
+        losses = seeding.imitate(model, obs, acts, epochs=150, lr=3e-3)
+        assert losses[-1] < 0.1 * losses[0] and err() < 0.1 * before
+        for p, q in zip(model.actor.parameters(), model.actor_target.parameters()):
+            assert torch.equal(p, q)
+        imitated = err()
+        if cls is not TD3:
+            model.set_demonstrations(obs, acts, alpha=0.1)
+        model.learn(total_timesteps=60)  # the reward pulls away from the demonstrations
+        errs[cls.__name__] = (imitated, err())
+    (_, td3), (imitated, td3bc) = errs["TD3"], errs["TD3BC"]
+    assert td3 > 100 * imitated and td3bc < 0.02 * td3, errs  # plain TD3 leaves the imitation; TD3+BC keeps it
 
 
 def test_tiny_train_and_evaluate_of_two_methods(files, tmp_path):

@@ -182,6 +182,10 @@ class Algorithm:
 
         if self.sb3_class == "DQN":  # SB3's DQN, optionally with the double-DQN target
             return _dqn_class()
+        if self.sb3_class == "TD3BC":  # TD3 whose actor loss keeps demonstrations (realgap.rl.seeding)
+            from realgap.rl.seeding import td3bc_class
+
+            return td3bc_class()
         return getattr(stable_baselines3, self.sb3_class)
 
 
@@ -189,6 +193,7 @@ ALGORITHMS: dict[str, Algorithm] = {
     "ppo": Algorithm("PPO", PPOConfig, "any"),
     "dqn": Algorithm("DQN", DQNConfig, "discrete"),
     "td3": Algorithm("TD3", OffPolicyConfig, "box"),
+    "td3bc": Algorithm("TD3BC", OffPolicyConfig, "box"),
     "sac": Algorithm("SAC", OffPolicyConfig, "box"),
 }
 

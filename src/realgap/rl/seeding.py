@@ -8,6 +8,7 @@ units and scaled to the policy's [-1, 1] as SB3 stores its own (TD3, SAC, DDPG d
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Callable
 
 import numpy as np
@@ -128,3 +129,61 @@ def evaluate_critic(model, steps: int, batch_size: int = 256) -> list[float]:
         polyak_update(model.critic.parameters(), model.critic_target.parameters(), model.tau)
         losses.append(float(loss.detach()))
     return losses
+
+
+@lru_cache(maxsize=1)
+def td3bc_class():
+    """SB3's TD3 whose actor loss keeps the demonstrations (TD3+BC, Fujimoto & Gu 2021):
+    −α·Q(s, π(s)) / mean|Q| on the replay batch + ‖π(s_d) − a_d‖² on a batch of demonstrations
+    (`set_demonstrations`; the buffer also holds the learner's own transitions, which are not
+    cloned). α small makes the fine-tuning BC-dominated: TD3 may improve the imitation but cannot
+    walk away from it. Without demonstrations it is TD3. A saved model loads as plain TD3."""
+    import torch as th
+    import torch.nn.functional as F
+    from stable_baselines3 import TD3
+    from stable_baselines3.common.utils import polyak_update
+
+    class TD3BC(TD3):
+        bc_alpha: float = 2.5
+        _demos = None
+
+        def set_demonstrations(self, obs, actions, alpha: float, seed: int = 0) -> None:
+            self.bc_alpha = float(alpha)
+            self._demos = (th.as_tensor(np.asarray(obs, np.float32)),
+                           th.as_tensor(np.asarray(self.policy.scale_action(np.asarray(actions, np.float32)), np.float32)))
+            self._demo_rng = th.Generator().manual_seed(seed)
+
+        def _excluded_save_params(self) -> list[str]:
+            return super()._excluded_save_params() + ["_demos", "_demo_rng"]
+
+        def train(self, gradient_steps: int, batch_size: int = 100) -> None:
+            if self._demos is None:
+                return super().train(gradient_steps, batch_size)
+            self.policy.set_training_mode(True)
+            self._update_learning_rate([self.actor.optimizer, self.critic.optimizer])
+            X, Y = self._demos
+            for _ in range(gradient_steps):
+                self._n_updates += 1
+                data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)
+                with th.no_grad():  # TD3's clipped double-Q target with target policy smoothing
+                    noise = (th.randn_like(data.actions) * self.target_policy_noise).clamp(
+                        -self.target_noise_clip, self.target_noise_clip)
+                    nxt = (self.actor_target(data.next_observations) + noise).clamp(-1, 1)
+                    q = th.min(th.cat(self.critic_target(data.next_observations, nxt), dim=1), dim=1, keepdim=True)[0]
+                    target = data.rewards + (1 - data.dones) * self.gamma * q
+                loss = sum(F.mse_loss(c, target) for c in self.critic(data.observations, data.actions))
+                self.critic.optimizer.zero_grad()
+                loss.backward()
+                self.critic.optimizer.step()
+                if self._n_updates % self.policy_delay == 0:
+                    q = self.critic.q1_forward(data.observations, self.actor(data.observations))
+                    idx = th.randint(len(X), (batch_size,), generator=self._demo_rng)
+                    actor_loss = (-self.bc_alpha * q.mean() / q.abs().mean().detach().clamp_min(1e-6)
+                                  + F.mse_loss(self.actor(X[idx]), Y[idx]))
+                    self.actor.optimizer.zero_grad()
+                    actor_loss.backward()
+                    self.actor.optimizer.step()
+                    polyak_update(self.critic.parameters(), self.critic_target.parameters(), self.tau)
+                    polyak_update(self.actor.parameters(), self.actor_target.parameters(), self.tau)
+
+    return TD3BC

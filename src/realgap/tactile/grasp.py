@@ -132,20 +132,77 @@ class Rollout:
     plan_calls: int
 
 
+class StateMap:
+    """The full scene's physics state onto the planning model's (`grasp_scene.planning_model`): the
+    joints they share, by name (qpos, qvel and the solver's warm start), controls and time."""
+
+    def __init__(self, full: mujoco.MjModel, plan: mujoco.MjModel):
+        def adr(m):  # joint name -> (qpos address, dof address, (nq, nv)): free, ball, else 1
+            return {m.joint(i).name: (m.jnt_qposadr[i], m.jnt_dofadr[i], {0: (7, 6), 1: (4, 3)}.get(int(m.jnt_type[i]), (1, 1)))
+                    for i in range(m.njnt)}
+
+        f, p = adr(full), adr(plan)
+        missing = [n for n in p if n not in f]
+        if missing or full.nu != plan.nu:
+            raise ValueError(f"planning model: joints {missing} or actuators differ from the full scene's")
+        self.q_full = np.concatenate([np.arange(f[n][0], f[n][0] + f[n][2][0]) for n in p])
+        self.q_plan = np.concatenate([np.arange(p[n][0], p[n][0] + p[n][2][0]) for n in p])
+        self.v_full = np.concatenate([np.arange(f[n][1], f[n][1] + f[n][2][1]) for n in p])
+        self.v_plan = np.concatenate([np.arange(p[n][1], p[n][1] + p[n][2][1]) for n in p])
+        self.plan, self.data = plan, mujoco.MjData(plan)
+
+    def __call__(self, d: mujoco.MjData) -> mujoco.MjData:
+        e = self.data
+        e.time, e.ctrl[:] = d.time, d.ctrl
+        e.qpos[self.q_plan], e.qvel[self.v_plan] = d.qpos[self.q_full], d.qvel[self.v_full]
+        e.qacc_warmstart[self.v_plan] = d.qacc_warmstart[self.v_full]
+        return e
+
+
+@dataclass(frozen=True)
+class Planning:
+    """Where the expert plans: `full` (the scene it acts in) or `rigid` (rigid pads,
+    `grasp_scene.planning_model`, at `timestep`), and the exploration noise of its executed actions
+    (DART-style: a share of each action's half range, the clean plan's action recorded) that puts
+    the demonstrations in states a student drifts to."""
+
+    model: str = "full"
+    timestep: float = GS.TIMESTEP
+    execution_noise: float = 0.0
+
+    def __post_init__(self):
+        if self.model not in ("full", "rigid"):
+            raise ValueError(f"tactile.expert.planning.model {self.model!r}; expected full or rigid")
+        if self.model == "full" and self.timestep != GS.TIMESTEP:
+            raise ValueError(f"tactile.expert.planning.timestep {self.timestep}: the full scene runs at {GS.TIMESTEP} s")
+        if not (self.timestep > 0 and self.execution_noise >= 0):
+            raise ValueError(f"tactile.expert.planning: expected timestep > 0 and execution_noise >= 0, got {self}")
+
+
 def expert_episode(obj: GS.Object, ep: Episode, cfg: MPPIConfig, seed: int, taxel_scale: float,
-                   dyn: S.Dynamics = S.NOMINAL) -> Rollout:
-    """The MPPI expert grasps `obj` once; every planning step is one batched rollout."""
+                   dyn: S.Dynamics = S.NOMINAL, planning: Planning = Planning()) -> Rollout:
+    """The MPPI expert grasps `obj` once in the full scene; every planning step is one batched
+    rollout (on the full scene or on the rigid-pad planning model)."""
     t0 = time.perf_counter()
     rng = np.random.default_rng(seed)
     st = setup(obj, ep, rng, dyn)
     m, d, L = st.model, st.data, st.layout
     cost = GraspCost(L, st.hand0, st.object_true, taxel_scale=taxel_scale)
-    cfg = MPPIConfig(**{**cfg.__dict__, "substeps": ep.substeps, "seed": seed})
+    if planning.model == "rigid":
+        pm = GS.planning_model(obj, dyn, planning.timestep)
+        plan_cost, to_plan = GraspCost(Layout.of(pm), st.hand0, st.object_true, taxel_scale=taxel_scale), StateMap(m, pm)
+    else:
+        pm, plan_cost, to_plan = m, cost, (lambda x: x)
+    substeps = int(round(ep.control / pm.opt.timestep))
+    cfg = MPPIConfig(**{**cfg.__dict__, "substeps": substeps, "seed": seed})
+    half = (m.actuator_ctrlrange[:, 1] - m.actuator_ctrlrange[:, 0]) / 2
+    noise = np.random.default_rng([seed, 1])
     obs, acts, costs, zs = [observe(m, d, L)], [], [], []
-    with MPPI(m, cost, cfg, nominal=d.ctrl.copy()) as mppi:
+    with MPPI(pm, plan_cost, cfg, nominal=d.ctrl.copy()) as mppi:
         for _ in range(ep.steps):  # one planning step each: a batched rollout, then the action applied
-            a = mppi.step(d)
-            sens = advance(m, d, a, ep.substeps)
+            a = mppi.step(to_plan(d))
+            run = a + planning.execution_noise * half * noise.standard_normal(len(a)) if planning.execution_noise else a
+            sens = advance(m, d, np.clip(run, m.actuator_ctrlrange[:, 0], m.actuator_ctrlrange[:, 1]), ep.substeps)
             zs.append(sens[:, L.obj][:, 2])
             costs.append(float(cost(None, sens[-1])))
             acts.append(np.r_[a, 0.0])  # the expert never ungrasps

@@ -187,6 +187,25 @@ def hand_model(obj: Object, dyn: S.Dynamics = S.NOMINAL, height: float | None = 
     return hand_spec(obj, dyn, height, uv=uv).compile()
 
 
+def planning_model(obj: Object, dyn: S.Dynamics = S.NOMINAL, timestep: float = 2 * TIMESTEP,
+                   uv: np.ndarray | None = None) -> mujoco.MjModel:
+    """The expert's cheaper planning model: the hand of `hand_spec` with rigid pads — every taxel
+    welded at its rest position (its slide joint removed) and the taxel bases out of collision — so
+    its 17 degrees of freedom (base, fingers, object) skip the 144 taxel slides and 288 taxel/base
+    pairs that dominate the full scene's step, and the base contact's tc no longer bounds the
+    timestep. The touch sensors stay (same names), so Eq. 6.2's taxel term reads fingertip–object
+    contacts on the rigid taxels. Joints, actuators and the other sensors keep their names (the
+    expert maps the full scene's state onto it by joint name)."""
+    spec = hand_spec(obj, dyn, uv=uv)
+    for j in [j for j in spec.joints if "_slide" in j.name]:
+        spec.delete(j)
+    for g in spec.geoms:
+        if "_base" in g.name:
+            g.contype = g.conaffinity = 0
+    spec.option.timestep = timestep
+    return spec.compile()
+
+
 def shipped_xml() -> str:
     """The task `grasp`'s scene file: the hand with the first training object, nominal taxels."""
     return hand_spec(TRAIN[0]).to_xml()

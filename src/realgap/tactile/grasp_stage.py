@@ -29,6 +29,14 @@ def episode_from_params(p) -> G.Episode:
     return G.Episode(**{k: float(v) for k, v in p.items()})
 
 
+def planning_from_params(p) -> G.Planning:
+    keys = G.Planning.__dataclass_fields__
+    unknown = set(p or {}) - set(keys)
+    if unknown:
+        raise ValueError(f"tactile.expert.planning: unknown {sorted(unknown)}; expected some of {', '.join(keys)}")
+    return G.Planning(**{k: (str(v) if k == "model" else float(v)) for k, v in (p or {}).items()})
+
+
 def training_objects(names) -> list[GS.Object]:
     """The expert's objects: training objects only (its settings are chosen on them, and the unseen
     test objects stay unseen until the evaluation)."""
@@ -71,17 +79,20 @@ def stage_expert(p, omega_file: Path | None, out_dir: Path, report_dir: Path) ->
     e = p["expert"]
     ep = episode_from_params(e["episode"])
     cfg = MPPIConfig.from_params({**e["mppi"], "nthread": p["workers"]})
+    planning = planning_from_params(e.get("planning"))
     objects = training_objects(list(e["objects"]))
     dyn = pad_dynamics(omega_file)
     clamped = int(np.sum(np.asarray(dyn.tc) < 2 * GS.TIMESTEP))
     n_ep, seed, scale = int(e["episodes"]), int(e["seed"]), float(e["taxel_scale"])
     t0 = time.perf_counter()
-    logged = {**{f"mppi.{k}": v for k, v in e["mppi"].items()}, "episodes": n_ep,
+    logged = {**{f"mppi.{k}": v for k, v in e["mppi"].items()}, **{f"planning.{k}": v for k, v in planning.__dict__.items()},
+              "episodes": n_ep,
               "objects": ",".join(o.name for o in objects)}
     with tracking.stage_run(PIPELINE, "tactile-expert", logged) as run:
         rollouts, names, per_object = [], [], {}
         for i, obj in enumerate(objects):
-            outs = [G.expert_episode(obj, ep, cfg, seed * 1000 + 100 * i + k, scale, dyn) for k in range(n_ep)]
+            outs = [G.expert_episode(obj, ep, cfg, seed * 1000 + 100 * i + k, scale, dyn, planning)
+                    for k in range(n_ep)]
             rollouts += outs
             names += [obj.name] * n_ep
             per_object[obj.name] = {"success_rate": float(np.mean([r.success for r in outs])),
@@ -98,7 +109,8 @@ def stage_expert(p, omega_file: Path | None, out_dir: Path, report_dir: Path) ->
                   "planning_steps": plans, "rollout_calls_per_planning_step": 1,
                   "wall_s": round(wall, 1), "s_per_planning_step": round(wall / max(plans, 1), 3),
                   "taxels_tc_below_2_timesteps": clamped,
-                  "settings": {"mppi": dict(e["mppi"]), "episode": dict(e["episode"]), "taxel_scale": scale}}
+                  "settings": {"mppi": dict(e["mppi"]), "episode": dict(e["episode"]), "taxel_scale": scale,
+                               "planning": planning.__dict__}}
         atomic_write_json(Path(report_dir) / "expert.json", report)
         run.log_metrics({"success_rate": report["success_rate"], "wall_s": wall, "transitions": report["transitions"]})
     return report

@@ -98,19 +98,25 @@ class StudentConfig:
     imitation_epochs: int = 50
     critic_steps: int = 200
     seed: int = 0
+    bc_alpha: float | None = None  # TD3+BC's α (the actor keeps imitating the demonstrations); None: plain TD3
 
     @classmethod
     def from_params(cls, p) -> "StudentConfig":
-        known = {"hyper", "imitation_epochs", "critic_steps", "seed"}
+        known = {"hyper", "imitation_epochs", "critic_steps", "seed", "bc_alpha"}
         unknown = set(p) - known
         if unknown:
             raise ValueError(f"tactile.student.td3: unknown {sorted(unknown)}; expected some of {', '.join(sorted(known))}")
+        alpha = p.get("bc_alpha")
         c = cls(dict(p["hyper"]), int(p.get("imitation_epochs", 50)), int(p.get("critic_steps", 200)),
-                int(p.get("seed", 0)))
+                int(p.get("seed", 0)), None if alpha is None else float(alpha))
         algorithms.OffPolicyConfig.from_dict(c.hyper)  # refuses unknown or inconsistent TD3 settings now
-        if c.imitation_epochs < 0 or c.critic_steps < 0:
-            raise ValueError(f"tactile.student.td3: imitation_epochs and critic_steps must be >= 0, got {c}")
+        if c.imitation_epochs < 0 or c.critic_steps < 0 or (c.bc_alpha is not None and c.bc_alpha < 0):
+            raise ValueError(f"tactile.student.td3: imitation_epochs, critic_steps and bc_alpha must be >= 0, got {c}")
         return c
+
+    @property
+    def algorithm(self) -> str:
+        return "td3" if self.bc_alpha is None else "td3bc"
 
 
 def train(name: str, cfg: SE.GraspEnvConfig, demos: dict, sc: StudentConfig):
@@ -126,8 +132,11 @@ def train(name: str, cfg: SE.GraspEnvConfig, demos: dict, sc: StudentConfig):
         report["imitation_loss"] = seeding.imitate(model, demos["obs"], demos["actions"], sc.imitation_epochs,
                                                    seed=sc.seed)
         report["critic_loss"] = seeding.evaluate_critic(model, sc.critic_steps, int(hyper["batch_size"]))
+        if sc.bc_alpha is not None:  # TD3's own updates keep the imitation (TD3+BC)
+            model.set_demonstrations(demos["obs"], demos["actions"], sc.bc_alpha, seed=sc.seed)
 
-    tc = algorithms.TrainConfig(env_id=envs.GRASP_ID, env=cfg.to_dict(), algorithm="td3", hyper=hyper, seed=sc.seed)
+    tc = algorithms.TrainConfig(env_id=envs.GRASP_ID, env=cfg.to_dict(), algorithm=sc.algorithm, hyper=hyper,
+                                seed=sc.seed)
     model, curve = algorithms.train(tc, name=name, replay_seed=hook)
     return model, curve, report
 
