@@ -143,6 +143,9 @@ def test_heldout_one_reality_end_to_end_tiny(tmp_path, demo_a, fresh_droid_param
     heldout.stage_measure(_template_view(p, "droid-heldout-measure", r), r, demo, meas)
     ident = heldout.stage_identify(_template_view(p, "droid-heldout-identify", r), r, meas, models, rep / r)
     assert ident["role"] == "development" and np.isfinite(ident["cost_final"])
+    # cost_init/cost_final are means over popsize samples of each distribution (noisy with 8); the
+    # identified mean itself must fit the trials better than the prior's
+    assert ident["cost_at_mu"] < ident["cost_at_mu_init"] and not ident["lost_at_mu"]
     assert {n for n, e in ident["elements"].items() if e["sigma"] > 0} == set(ident["elements"])
     assert list(ident["elements"]) == heldout.prior(p).free_names
     heldout.stage_train(_template_view(p, "droid-heldout-train", r), models, tmp_path / "pol" / r)

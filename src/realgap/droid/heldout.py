@@ -26,7 +26,7 @@ from realgap.droid.env import DoorOpenEnv, make_env
 from realgap.droid.methods import PIPELINE, prior_where_unidentified, unidentified_widen
 from realgap.droid.policy import TrainJob, evaluate, train_many
 from realgap.droid.training import env_config
-from realgap.gap.identify import IdentifyConfig, identify
+from realgap.gap.identify import DroidObjective, IdentifyConfig, identify
 from realgap.gap.reality import Noise, Reality, reality_spec, sampled_reality_spec
 from realgap.gap.sensitivity import identifiability, noise_floor
 from realgap.io import atomic_write_json, atomic_write_text
@@ -133,6 +133,7 @@ def stage_identify(p, name: str, meas_dir: Path, models_dir: Path, reports_dir: 
     m = read_measurements(meas_dir / "measurements.parquet")
     with tracking.stage_run(PIPELINE, "droid-heldout-identify", {"reality": name}, run_name=f"identify-{name}") as run:
         res = identify(init, m, cfg, progress=progress)
+        at_means = cost_at_means(init, m, cfg, res.mu)
         tau = m.array("tau")
         rep = Replayer(init, Command.from_measurements(m), nthread=cfg.nthread)
         try:
@@ -148,7 +149,7 @@ def stage_identify(p, name: str, meas_dir: Path, models_dir: Path, reports_dir: 
         s = res.summary()
         mu, sd = res.spec.mean(), res.spec.std()
         out = {"reality": name, "role": role(p["heldout"], name), **{k: s[k] for k in (
-            "cost_init", "cost_final", "cost_reduction", "wall_time_s", "stop_reason")},
+            "cost_init", "cost_final", "cost_reduction", "wall_time_s", "stop_reason")}, **at_means,
             "noise_floor": ida["noise_floor"], "identified": ida["identified"],
             "elements": {n: {"hidden": float(truth[n]), "mu": float(mu[k]), "sigma": float(sd[k]),
                              "within_2sigma": bool(abs(truth[n] - mu[k]) <= 2 * sd[k])}
@@ -156,6 +157,19 @@ def stage_identify(p, name: str, meas_dir: Path, models_dir: Path, reports_dir: 
         run.log_metrics({k: s[k] for k in ("cost_init", "cost_final", "wall_time_s")})
         atomic_write_json(reports_dir / "identify.json", out)
     return out
+
+
+def cost_at_means(init: ModelSpec, m, cfg: IdentifyConfig, mu: np.ndarray) -> dict:
+    """Eq. 5.1 at Phi_init's mean and at Phi*'s, one batched rollout. identify's cost_init and
+    cost_final are means over `popsize` samples of each distribution: Monte-Carlo estimates whose
+    grasp-loss penalty (c = 10 for a lost knob) makes them noisy and, where Phi* stays wide along
+    what the data do not see, larger for Phi* than for Phi_init although its mean fits better."""
+    obj = DroidObjective(init, m, cfg)
+    try:
+        J, lost = obj(np.array([init.mean(), mu]))
+    finally:
+        obj.close()
+    return {"cost_at_mu_init": float(J[0]), "cost_at_mu": float(J[1]), "lost_at_mu": bool(lost[1])}
 
 
 def _jobs(p, methods: tuple, methods_dir: Path, out_dir: Path) -> list[TrainJob]:
@@ -237,12 +251,13 @@ def stage_table(p, reports_dir: Path, realities: list[str], md_path: Path, json_
     hp, reports_dir = p["heldout"], Path(reports_dir)
     runs = {r: json.loads((reports_dir / r / "transfer.json").read_text()) for r in realities}
     ident = {r: json.loads((reports_dir / r / "identify.json").read_text()) for r in realities}
-    head = "| reality | role | cost Φ_init → Φ* [N·m] (floor) | " + " | ".join(
+    head = "| reality | role | Eq. 5.1 at μ_init → μ* [N·m] (floor; mean over Φ* samples) | " + " | ".join(
         f"{_LABELS[m]} {w}" for m in METHODS for w in ("sim", "real")) + " |"
     lines = [head, "|" + "---|" * (3 + 2 * len(METHODS))]
     for r in realities:
         i = ident[r]
-        lines.append(f"| {r} | {runs[r]['role']} | {i['cost_init']:.3f} → {i['cost_final']:.4f} ({i['noise_floor']:.3f}) | "
+        lines.append(f"| {r} | {runs[r]['role']} | {i['cost_at_mu_init']:.3f} → {i['cost_at_mu']:.4f} ({i['noise_floor']:.3f}; "
+                     f"{i['cost_final']:.4f}) | "
                      + " | ".join(_pct(runs[r]["methods"][m][w]) for m in METHODS for w in ("sim", "real")) + " |")
     summary = {}
     for group in ("evaluation", "all"):
