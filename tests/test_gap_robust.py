@@ -129,3 +129,34 @@ def test_backlash_seen_only_in_joint_positions_is_diagnosed_from_them(demo_a):
     assert d["fitted_group_diagnosis"]["verdict"] in ("explained", "noise")  # the torques needed no effect
     plays = [v for k, v in d["ranking"][0]["fitted"].items() if k.startswith("backlash.play")]
     assert len(plays) == 7 and 0.015 <= float(np.median(plays)) <= 0.025, plays
+
+
+class _Valley:
+    """A toy simulator: a curved, flat valley (a Rosenbrock residual) as the 'torques' of two elements."""
+
+    class spec:  # noqa: N801  the screen asks a simulator's spec for its sensor effects
+        @staticmethod
+        def sensor_effects():
+            return []
+
+    def simulate(self, X):
+        X = np.atleast_2d(X)
+        return {"tau": np.stack([10.0 * (X[:, 1] - X[:, 0] ** 2), 1.0 - X[:, 0]], axis=1)[:, None, :]}
+
+
+def test_fresh_jacobians_follow_a_curved_valley_broyden_updates_do_not_reach():
+    """The screen's restart with a fresh Jacobian per iteration (`fresh`) goes further along a curved
+    valley than the same iterations with Broyden updates of the start's Jacobian."""
+    from realgap.gap.screen import Fit, Screen, jacobian_columns
+
+    sim, x0 = _Valley(), np.array([-1.2, 1.0])
+    lo, hi, step = np.full(2, -5.0), np.full(2, 5.0), np.full(2, 1e-3)
+    scr = Screen(sim, "tau", np.zeros((1, 2)), 0.1, x0, np.full(2, 1e3), lo, hi, step)
+    J0 = jacobian_columns(sim, x0, [0, 1], step, "tau", lo, hi)
+    ends = {}
+    for fresh in (False, True):
+        f = Fit("valley", np.ones(2, bool), [x0.copy()])
+        scr.run([f], J0, iters=8, lambdas=(0.3, 3.0), fresh=fresh)
+        ends[fresh] = f.cost
+    assert ends[True] < 0.75 * ends[False]  # 112 against 196 (deterministic toy)
+    assert ends[True] < scr.cost(sim.simulate(x0[None])["tau"].reshape(-1), x0, np.ones(2, bool))

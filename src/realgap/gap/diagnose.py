@@ -28,7 +28,7 @@ import numpy as np
 from realgap.gap.compare import compared_groups, group_errors
 from realgap.gap.describe import words
 from realgap.gap.drift import drifted, reference
-from realgap.gap.screen import Fit, Screen, jacobian_columns, simulate
+from realgap.gap.screen import Fit, Screen, jacobian_columns, jacobians_at, simulate
 from realgap.gap.noise import noise_floor_of
 from realgap.spec import ModelSpec, add_effect
 from realgap.sim.modes import comparison_mode
@@ -42,6 +42,8 @@ STARTS = (1.0, 3.0)  # candidate starts: nominal + k * (linear estimate - nomina
 ITERS = 5  # LM iterations of the batched screen
 LAMBDAS = (0.3, 3.0)  # LM damping trials per fit and iteration, relative to its current damping
 REFRESH_MAX = 2  # candidates with at most this many elements get their columns re-differenced
+PROFILE = (3.0, 10.0, 30.0, 100.0)  # catalogue spreads from nominal: held values of a scalar candidate's profile
+REFINE = 3  # leaders of the first refits that resume with fresh Jacobians when none came near the floor
 GROUP_SHOWS = 3.0  # another measured group this many times its own floor after the leader: diagnosed on its own
 
 
@@ -142,7 +144,67 @@ class _Group:
         if run:
             self.scr.run(run, J, iters=ITERS, lambdas=LAMBDAS)
         self.J = J
+        self.base = base
         return fits, shadowed
+
+    def refine(self, fits: list[Fit], leaders: list[Fit]) -> None:
+        """Continuation for scalar candidates whose cost is not convex together with the own parameters
+        (a stiff spring or a large hinge friction: with the hinge damping at its prior, the true value
+        fits worse than none, so a refit from nominal stops there). The candidate is held at PROFILE
+        spreads from its nominal (both sides unless one-sided) while the own parameters are re-identified,
+        each from a fresh Jacobian; the candidate's full refit then resumes from the better of its best
+        held point and its own end, with a fresh Jacobian every iteration (a flat, curved valley such as
+        payload against the masses is not followed by Broyden updates). A refit that ends lower
+        replaces the first one. The leaders (of every group) resume with fresh Jacobians as well, so a
+        per-joint twin of a scalar effect is refined alike. All held points of all fits, and then all
+        restarts, are one batched screen each."""
+        scalar = [f for f in fits if (self.effect_of[f.mask & ~self.own] == f.name).sum() == 1
+                  and self.smooth[f.mask & ~self.own].all()]
+        best = self._held(scalar)
+        # each refit resumes from the better of its own end and its best held point, with fresh Jacobians
+        again = [(f, best[f.name][1] if f.name in best and best[f.name][0] < f.cost else f.x)
+                 for f in fits if any(f is g for g in scalar + leaders)]
+        if not again:
+            return
+        cols = [np.flatnonzero(f.mask) for f, _ in again]
+        Js = jacobians_at(self.rep, [(x, c) for (_, x), c in zip(again, cols)], self.scr.step, self.fit, self.lo, self.hi)
+        restarts = [Fit(f.name, f.mask, [x], J=Jr, group=self) for (f, x), Jr in zip(again, Js)]
+        self.scr.run(restarts, self.J, iters=ITERS, lambdas=LAMBDAS, fresh=True)
+        for (f, _), r in zip(again, restarts):
+            if r.cost < f.cost:
+                f.x, f.sim, f.cost, f.cov, f.start = r.x, r.sim, r.cost, r.cov, "refined"
+                f.history += r.history
+
+    def _held(self, fits: list[Fit]) -> dict[str, tuple[float, np.ndarray]]:
+        """Each scalar fit's profile: the own parameters refitted with the candidate held at PROFILE
+        spreads from nominal; name -> (cost with the held value's prior, the best held point)."""
+        own = np.flatnonzero(self.own)
+        held = []
+        for f in fits:
+            j = int(np.flatnonzero(f.mask & ~self.own)[0])
+            spread = self.sd[j]
+            sides = (1.0,) if self.nom[j] - self.lo[j] < spread else (1.0, -1.0)
+            values = {float(np.clip(self.nom[j] + s * k * spread, self.lo[j], self.hi[j])) for k in PROFILE for s in sides}
+            for v in sorted(values - {float(self.nom[j])}):
+                x = self.base.copy()
+                x[j] = v
+                held.append((f, j, x))
+        if not held:
+            return {}
+        Js = jacobians_at(self.rep, [(x, own) for _, _, x in held], self.scr.step, self.fit, self.lo, self.hi)
+        hold = [Fit(f.name, self.own.copy(), [x], J=Jh) for (f, _, x), Jh in zip(held, Js)]
+        if own.size:
+            self.scr.run(hold, self.J, iters=ITERS, lambdas=LAMBDAS)
+        else:
+            for h, (_, _, x) in zip(hold, held):
+                h.x, h.sim = x, simulate(self.rep, x[None], self.fit)[0]
+                h.cost = self.scr.cost(h.sim, x, h.mask)
+        best = {}
+        for h, (f, j, x) in zip(hold, held):
+            c = h.cost + ((x[j] - self.scr.mu[j]) / self.scr.sd[j]) ** 2  # the held value's own prior
+            if c < best.get(f.name, (np.inf,))[0]:
+                best[f.name] = (c, h.x)
+        return best
 
 
 def _signals(mode, spec: ModelSpec, x: np.ndarray, nthread) -> dict[str, np.ndarray]:
@@ -261,6 +323,12 @@ def _diagnose_group(spec: ModelSpec, mode, nthread: int | None = None):
             fits += new
             # shadowed effects get an augmented spec of their own, until none is left or none is visible
             todo, invisible = (shadowed, []) if len(shadowed) < len(todo) else ([], shadowed)
+        # no refit near the floor: scalar candidates get a continuation from held values, and they and the
+        # leaders resume with fresh Jacobians (`_Group.refine`)
+        if min(err(f.sim) for f in [cur] + fits) > (EXPLAINED_OK * floor) ** 2:
+            leaders = sorted(fits, key=lambda f: f.cost)[:REFINE]
+            for g in groups:
+                g.refine([f for f in fits if f.group is g], leaders)
         pinned = _pinned_refits(groups, cur, fits, err, SAME * floor)
     finally:
         for g in groups:

@@ -70,9 +70,23 @@ def simulate(sim, X: np.ndarray, group: str) -> np.ndarray:
 
 def jacobian_columns(sim, x: np.ndarray, cols: list[int], step: np.ndarray, group: str, lo, hi) -> np.ndarray:
     """Central differences of the fitted signal at x for the elements `cols`: (T*C, len(cols))."""
-    X, h = _stencil(x, cols, step, lo, hi)
-    S = simulate(sim, X, group)
-    return ((S[0::2] - S[1::2]) / h[:, None]).T
+    return jacobians_at(sim, [(x, cols)], step, group, lo, hi)[0]
+
+
+def jacobians_at(sim, points, step: np.ndarray, group: str, lo, hi) -> list[np.ndarray]:
+    """Central-difference Jacobians at several points, every stencil in one batched rollout:
+    points = [(x, cols), ...] -> [(T*C, len(cols)), ...]."""
+    stencils = [_stencil(x, list(cols), step, lo, hi) for x, cols in points]
+    rows = sum(len(X) for X, _ in stencils)
+    if not rows:
+        return [np.zeros((0, 0)) for _ in points]
+    S = simulate(sim, np.vstack([X for X, _ in stencils]), group)
+    out, k = [], 0
+    for X, h in stencils:
+        D = S[k:k + len(X)]
+        k += len(X)
+        out.append(((D[0::2] - D[1::2]) / h[:, None]).T)
+    return out
 
 
 @dataclass
@@ -83,6 +97,7 @@ class Fit:
     mask: np.ndarray  # (P,) bool: the elements this fit moves
     starts: list[np.ndarray]  # full (P,) vectors; elements outside the mask are the base point
     refresh: np.ndarray | None = None  # (P,) bool: columns to re-difference if the fit moved far
+    J: np.ndarray | None = None  # its own Jacobian (masked columns) at its first start, instead of the shared one
     # filled by the screen
     x: np.ndarray | None = None
     sim: np.ndarray | None = None
@@ -129,14 +144,17 @@ class Screen:
         return self._damped(x, system, lam), system[1]
 
     def run(self, fits: list[Fit], J0: np.ndarray, iters: int = 5, lambdas=(0.1, 1.0, 10.0),
-            lam0: float = 1e-2) -> list[Fit]:
-        """Advance every fit `iters` LM iterations; one batched rollout per iteration."""
+            lam0: float = 1e-2, fresh: bool = False) -> list[Fit]:
+        """Advance every fit `iters` LM iterations; one batched rollout per iteration. With `fresh`,
+        every iteration re-differences the active fits' columns at their current point (one more
+        batch) instead of relying on Broyden updates: for a flat, curved valley (payload vs masses)."""
         # 1. every start of every fit: its signal, then one LM step from it (two batched rollouts)
         if not fits:
             return fits
         tracks = [(f, k, s) for f in fits for k, s in enumerate(f.starts)]
         S0 = simulate(self.sim, np.array([s for _, _, s in tracks]), self.group)
-        steps = [self._step(J0[:, f.mask], S0[i], s, f.mask, lam0)[0] for i, (f, _, s) in enumerate(tracks)]
+        own_J = {id(f): (f.J if f.J is not None else J0[:, f.mask]) for f in fits}
+        steps = [self._step(own_J[id(f)], S0[i], s, f.mask, lam0)[0] for i, (f, _, s) in enumerate(tracks)]
         S1 = simulate(self.sim, np.array(steps), self.group)
         for i, (f, k, s) in enumerate(tracks):
             for x, sig in ((s, S0[i]), (steps[i], S1[i])):
@@ -146,28 +164,26 @@ class Screen:
         for f in fits:
             f.history.append(f.cost)
         # 2. re-difference the columns of fits that moved far from where J0 was taken
-        Js = {id(f): J0[:, f.mask].copy() for f in fits}
+        Js = {id(f): own_J[id(f)].copy() for f in fits}
         far = [f for f in fits if f.refresh is not None and f.refresh.any()
                and np.any(np.abs(f.x - f.starts[0])[f.refresh] > self.sd[f.refresh] / 10.0)]
         if far:
-            X, spans = [], []
-            for f in far:
-                cols = np.flatnonzero(f.refresh)
-                X.append(_stencil(f.x, cols, self.step, self.lo, self.hi))
-                spans.append(cols)
-            S = simulate(self.sim, np.vstack([x for x, _ in X]), self.group)
-            k = 0
-            for f, (_, h), cols in zip(far, X, spans):
-                D = ((S[k:k + 2 * len(cols):2] - S[k + 1:k + 2 * len(cols):2]) / h[:, None]).T
-                k += 2 * len(cols)
-                where = np.searchsorted(np.flatnonzero(f.mask), cols)
-                Js[id(f)][:, where] = D
+            spans = [np.flatnonzero(f.refresh) for f in far]
+            Ds = jacobians_at(self.sim, [(f.x, cols) for f, cols in zip(far, spans)], self.step, self.group,
+                              self.lo, self.hi)
+            for f, cols, D in zip(far, spans, Ds):
+                Js[id(f)][:, np.searchsorted(np.flatnonzero(f.mask), cols)] = D
         # 3. LM iterations: all fits' trial steps in one rollout, Broyden updates from each trial
         lam = {id(f): lam0 for f in fits}
         active = list(fits)
         for _ in range(iters):
             if not active:
                 break
+            if fresh:
+                Ds = jacobians_at(self.sim, [(f.x, np.flatnonzero(f.mask)) for f in active], self.step, self.group,
+                                  self.lo, self.hi)
+                for f, D in zip(active, Ds):
+                    Js[id(f)] = D
             # the normal equations once per fit; one solve per damping tried
             systems = {id(f): self._system(Js[id(f)], f.sim, f.x, f.mask) for f in active}
             trials = [(f, self._damped(f.x, systems[id(f)], lam[id(f)] * m), lam[id(f)] * m)
