@@ -43,6 +43,7 @@ ITERS = 5  # LM iterations of the batched screen
 LAMBDAS = (0.3, 3.0)  # LM damping trials per fit and iteration, relative to its current damping
 REFRESH_MAX = 2  # candidates with at most this many elements get their columns re-differenced
 PROFILE = (3.0, 10.0, 30.0, 100.0)  # catalogue spreads from nominal: held values of a scalar candidate's profile
+HORIZON = 0.5  # the opening of the record the refinement fits first (half: fixed, not tuned)
 REFINE = 3  # leaders of the first refits that resume with fresh Jacobians when none came near the floor
 GROUP_SHOWS = 3.0  # another measured group this many times its own floor after the leader: diagnosed on its own
 
@@ -155,7 +156,10 @@ class _Group:
         each from a fresh Jacobian; the candidate's full refit then resumes from the better of its best
         held point and its own end, with a fresh Jacobian every iteration (a flat, curved valley such as
         payload against the masses is not followed by Broyden updates). A refit that ends lower
-        replaces the first one. The leaders (of every group) resume with fresh Jacobians as well, so a
+        replaces the first one. The refit is a growing horizon: the first HORIZON of the record, where
+        the misfit is smooth in the parameters, then all of it (a hinge's friction of 2.2 N·m: on the
+        whole record the cost has a well ±2 % wide around the truth, on the pull alone it is convex).
+        The leaders (of every group) resume with fresh Jacobians as well, so a
         per-joint twin of a scalar effect is refined alike. All held points of all fits, and then all
         restarts, are one batched screen each."""
         scalar = [f for f in fits if (self.effect_of[f.mask & ~self.own] == f.name).sum() == 1
@@ -166,9 +170,13 @@ class _Group:
                  for f in fits if any(f is g for g in scalar + leaders)]
         if not again:
             return
+        # a growing horizon: first the record's opening, then all of it from there and from the start
         cols = [np.flatnonzero(f.mask) for f, _ in again]
         Js = jacobians_at(self.rep, [(x, c) for (_, x), c in zip(again, cols)], self.scr.step, self.fit, self.lo, self.hi)
-        restarts = [Fit(f.name, f.mask, [x], J=Jr, group=self) for (f, x), Jr in zip(again, Js)]
+        opened = [Fit(f.name, f.mask, [x], J=Jr) for (f, x), Jr in zip(again, Js)]
+        self.scr.opening(HORIZON).run(opened, self.J, iters=ITERS, lambdas=LAMBDAS, fresh=True)
+        Js = jacobians_at(self.rep, [(o.x, c) for o, c in zip(opened, cols)], self.scr.step, self.fit, self.lo, self.hi)
+        restarts = [Fit(f.name, f.mask, [o.x, x], J=Jr, group=self) for (f, x), o, Jr in zip(again, opened, Js)]
         self.scr.run(restarts, self.J, iters=ITERS, lambdas=LAMBDAS, fresh=True)
         for (f, _), r in zip(again, restarts):
             if r.cost < f.cost:

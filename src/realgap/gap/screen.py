@@ -15,6 +15,7 @@ the starts run one LM step each and the cheapest is kept.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -115,15 +116,28 @@ class Screen:
                  lo: np.ndarray, hi: np.ndarray, step: np.ndarray):
         self.sim, self.group, self.y, self.sigma = sim, group, target.reshape(-1), sigma
         self.mu, self.sd, self.lo, self.hi, self.step = mu, sd_prior, lo, hi, step
+        self.steps = len(target)  # time samples of the target (T, C): `opening` cuts along them
+        self.w = None  # 0/1 per flattened sample: the part of the record fitted (None: all of it)
+
+    def opening(self, frac: float) -> "Screen":
+        """The same screen fitting only the first `frac` of the record (a growing horizon: before an
+        event whose timing the parameters shift sharply, a grasp or a hinge sticking, the misfit is
+        smooth in them)."""
+        out = copy.copy(self)
+        keep = np.zeros((self.steps, self.y.size // self.steps))
+        keep[: max(1, int(frac * self.steps))] = 1.0
+        out.w = keep.reshape(-1)
+        return out
 
     def cost(self, s: np.ndarray, x: np.ndarray, mask: np.ndarray) -> float:
         """MAP objective: squared misfit over the noise + the prior on the fit's own elements."""
-        return float(((s - self.y) ** 2).sum() / self.sigma**2 + (((x - self.mu) / self.sd)[mask] ** 2).sum())
+        r2 = (s - self.y) ** 2 if self.w is None else self.w * (s - self.y) ** 2
+        return float(r2.sum() / self.sigma**2 + (((x - self.mu) / self.sd)[mask] ** 2).sum())
 
     def _system(self, J, s, x, mask):
         """Gauss-Newton normal equations of the masked elements at x: (their indices, H, gradient)."""
         idx = np.flatnonzero(mask)
-        Jw = J / self.sigma
+        Jw = J / self.sigma if self.w is None else J * (self.w / self.sigma)[:, None]
         H = Jw.T @ Jw + np.diag(1.0 / self.sd[idx] ** 2)
         g = Jw.T @ ((s - self.y) / self.sigma) + (x[idx] - self.mu[idx]) / self.sd[idx] ** 2
         return idx, H, g
