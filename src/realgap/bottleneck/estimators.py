@@ -1,8 +1,9 @@
 """Bottleneck estimators: observation history -> the bottleneck relative to the start (thesis 4.2.4).
 
 GP: exact GP, zero mean, anisotropic RBF (one length scale per input) times a signal variance
-plus Gaussian noise (Eq. 4.2), one independent GP per output in one batch (GPyTorch's
-batch-independent multi-output pattern), hyper-parameters by maximising the marginal likelihood.
+plus Gaussian noise (Eq. 4.2), one independent GP per output in one batch (the batch-independent
+multi-output pattern, as a GPyTorch batch of GPs), hyper-parameters by maximising the marginal
+likelihood.
 MLP: the thesis's baseline, two fully connected layers with leaky ReLU and tanh.
 
 Inputs and outputs are standardised on the training data (the raw inputs mix metres, radians,
