@@ -171,7 +171,7 @@ def test_tiny_train_and_evaluate_of_two_methods(files, tmp_path):
           "object_seen": np.tile(env.setup_.object_seen, (3, 1))}
     student = {"methods": ["B1", "proposed"], "objects": ["sphere_mid"], "history": 2,
                "noise": {"hand": 1e-3, "fingers": 5e-3}, "taxel_scale": 0.05, "episode": EPISODE,
-               "td3": {"seed": 0, "imitation_epochs": 3, "critic_steps": 2,
+               "td3": {"seed": 0, "imitation_epochs": 3, "critic_steps": 2, "bc_alpha": 0.1,
                        "hyper": {"total_timesteps": 6, "learning_starts": 0, "batch_size": 3, "buffer_size": 100,
                                  "action_noise": 0.1, "net_arch": [16, 16]}}}
     sc = ST.StudentConfig.from_params(student["td3"])
@@ -182,7 +182,7 @@ def test_tiny_train_and_evaluate_of_two_methods(files, tmp_path):
         cfg = ST.env_config(name, {**SS._base(student), "objects": ["sphere_mid"]}, files["skins"], files["encoders"])
         demos = ST.expert_observations(tr, cfg, 0)
         model, curve, rep = ST.train(name, cfg, demos, sc)
-        assert rep["buffer_rows"] == 3 and model.replay_buffer.size() == 3 + 6
+        assert rep["buffer_rows"] == 3 and model.replay_buffer.size() == 3 + 6 and type(model).__name__ == "TD3BC"
         assert np.allclose(model.replay_buffer.observations[:3, 0], demos["obs"])  # the expert's, first
         ST.save(model, model_dir / f"{name}.zip")
     p = {"student": student, "evaluate": {"grasp": {"objects": ["sphere_small", "box_flat"], "sim_trials": 1,
@@ -220,6 +220,8 @@ def test_bad_settings_are_refused_clearly(files):
         ST.method("B6")
     with pytest.raises(ValueError, match="unknown"):
         ST.StudentConfig.from_params({"hyper": {"total_timestep": 3}})
+    with pytest.raises(ValueError, match="bc_alpha must be >= 0"):
+        ST.StudentConfig.from_params({"hyper": {}, "bc_alpha": -1})
     with pytest.raises(ValueError, match="test objects"):
         SS.stage_train({"student": {"td3": {"hyper": {}}, "objects": ["box_tall"], "methods": ["B1"]}},
                        *(Path("/nonexistent"),) * 7)
