@@ -1,0 +1,74 @@
+"""Development runs of the tactile student on the training objects only (seeds 50000+, or the
+expert's own start states with --own): behaviour cloning or TD3+BC on an expert transitions file,
+then deterministic episodes in the method's environment. The evidence table of README "The TD3
+student and Tab. 6.1" comes from these runs. Never point it at a test object.
+
+  .venv/bin/python benchmarks/tactile_student_dev.py --data data/tactile/expert/transitions.npz --root . \
+      --duration 3.0 --runs 4 [--alpha 2.5 --steps 200 --critic 200] [--vision 0] [--own] [--save f.zip | --load f.zip]
+"""
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from realgap.tactile import student as ST
+from realgap.tactile.grasp_stage import read_transitions
+from realgap.tactile.student_env import GraspEnv
+
+ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+ap.add_argument("--data", required=True, help="tactile-expert's transitions.npz")
+ap.add_argument("--root", default=".", help="where models/tactile_student/skins.npz and models/tactile_encoders are")
+ap.add_argument("--method", default="B3")
+ap.add_argument("--epochs", type=int, default=100)
+ap.add_argument("--critic", type=int, default=0)
+ap.add_argument("--steps", type=int, default=1, help="TD3 steps after imitation")
+ap.add_argument("--alpha", type=float, default=None, help="TD3+BC alpha (default: plain TD3)")
+ap.add_argument("--duration", type=float, default=2.0)
+ap.add_argument("--vision", type=float, default=0.02)
+ap.add_argument("--runs", type=int, default=3)
+ap.add_argument("--own", action="store_true", help="the expert's own start states (its seeds 100 i + k)")
+ap.add_argument("--filter", help="expert.json: keep its successful episodes only")
+ap.add_argument("--save")
+ap.add_argument("--load")
+a = ap.parse_args()
+
+tr = read_transitions(Path(a.data))
+objs = list(dict.fromkeys(tr["episode_object"]))  # the expert's order (its seeds 100 i + k)
+if a.filter:
+    rep = json.loads(Path(a.filter).read_text())["objects"]
+    keep = np.isin(tr["episode"], np.flatnonzero([s for o in objs for s in rep[o]["success"]]))
+    tr = {k: (v[keep] if getattr(v, "shape", ())[:1] == keep.shape else v) for k, v in tr.items()}
+root = Path(a.root)
+skins, enc = str(root / "models/tactile_student/skins.npz"), str(root / "models/tactile_encoders/encoders.pt")
+ep = {"duration": 2.0, "control": 0.04, "vision_error": 0.02, "workspace": 0.03, "open": -0.35, "lift": 0.05, "hold": 1.0}
+base = {"episode": ep, "history": 3, "noise": {"hand": 1e-3, "fingers": 5e-3}, "taxel_scale": 0.05}
+cfg = ST.env_config(a.method, {**base, "objects": objs}, skins, enc)
+if a.load:
+    model = ST.load(a.load)
+else:
+    demos = ST.expert_observations(tr, cfg, 0)
+    hyper = {"total_timesteps": a.steps, "learning_starts": 0, "batch_size": 128, "buffer_size": 50000,
+             "learning_rate": 3e-4, "gamma": 0.98, "action_noise": 0.1, "net_arch": [256, 256]}
+    t = time.perf_counter()
+    model, curve, rep = ST.train(a.method, cfg, demos, ST.StudentConfig(hyper, a.epochs, a.critic, 0, a.alpha))
+    print(f"train {time.perf_counter() - t:.0f} s, BC loss {rep['imitation_loss'][-1]:.4f}, {len(demos['obs'])} demos",
+          curve[-1:] if curve else "")
+    if a.save:
+        ST.save(model, a.save)
+env = GraspEnv(None, ST.env_config(a.method, {**base, "episode": {**ep, "duration": a.duration, "vision_error": a.vision},
+                                             "objects": objs}, skins, enc))
+res = {}
+for i, obj in enumerate(objs):
+    res[obj] = []
+    for k in range(a.runs):
+        obs, _ = env.reset(seed=100 * i + k if a.own else 50000 + k, options={"object": obj})
+        done = False
+        while not done:
+            obs, r, term, trunc, info = env.step(model.predict(obs, deterministic=True)[0])
+            done = term or trunc
+        res[obj].append((bool(info["success"]), round(float(info["max_lift"]), 3)))
+n = sum(s for v in res.values() for s, _ in v)
+print(f"{vars(a)}\ndevelopment success {n}/{sum(map(len, res.values()))}", res)
