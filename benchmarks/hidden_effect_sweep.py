@@ -228,6 +228,8 @@ class Sweep:
                 after(m)
                 routes = {"plain": plain} | ({"identified": identified(plain, m)} if plain.free else {})
                 for route, spec in routes.items():
+                    if route not in self.p.get("routes", routes):
+                        continue
                     t0 = time.perf_counter()
                     d = diagnose(spec, m)
                     ok = d["verdict"] == "unexplained" and "outside the catalogue" in d["explanation"]

@@ -160,3 +160,31 @@ def test_fresh_jacobians_follow_a_curved_valley_broyden_updates_do_not_reach():
         ends[fresh] = f.cost
     assert ends[True] < 0.75 * ends[False]  # 112 against 196 (deterministic toy)
     assert ends[True] < scr.cost(sim.simulate(x0[None])["tau"].reshape(-1), x0, np.ones(2, bool))
+
+
+class _Ramp(_Valley):
+    """A toy simulator: a ramp of slope x[0] over 20 samples."""
+
+    def simulate(self, X):
+        X = np.atleast_2d(X)
+        return {"tau": (X[:, :1] * np.linspace(0.0, 1.0, 20)[None])[:, :, None]}
+
+
+def test_the_screens_opening_fits_the_first_part_of_the_record_only():
+    """`Screen.opening(0.5)` fits the record's first half: a tail the model cannot follow (an event
+    after the opening) does not bias the slope, which the whole record's fit does."""
+    from realgap.gap.screen import Fit, Screen, jacobian_columns
+
+    sim, x0 = _Ramp(), np.array([0.0])
+    y = sim.simulate(np.array([[2.0]]))["tau"][0]
+    y[10:] += 5.0  # the tail jumps: no slope fits it
+    lo, hi, step = np.full(1, -10.0), np.full(1, 10.0), np.full(1, 1e-3)
+    scr = Screen(sim, "tau", y, 0.1, x0, np.full(1, 1e3), lo, hi, step)
+    J0 = jacobian_columns(sim, x0, [0], step, "tau", lo, hi)
+    ends = {}
+    for name, s in (("opening", scr.opening(0.5)), ("whole", scr)):
+        f = Fit(name, np.ones(1, bool), [x0.copy()])
+        s.run([f], J0, iters=5, lambdas=(0.3, 3.0))
+        ends[name] = float(f.x[0])
+    assert abs(ends["opening"] - 2.0) < 1e-3
+    assert ends["whole"] > 4.0  # pulled up by the tail
