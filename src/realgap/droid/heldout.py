@@ -32,7 +32,6 @@ from realgap.gap.sensitivity import identifiability, noise_floor
 from realgap.io import atomic_write_json, atomic_write_text
 from realgap.measurements import read_measurements, write_measurements
 from realgap.sim.demo import load_command
-from realgap.sim.replay import Command, Replayer
 from realgap.spec import ModelSpec
 
 TASK = "door"
@@ -133,13 +132,12 @@ def stage_identify(p, name: str, meas_dir: Path, models_dir: Path, reports_dir: 
     m = read_measurements(meas_dir / "measurements.parquet")
     with tracking.stage_run(PIPELINE, "droid-heldout-identify", {"reality": name}, run_name=f"identify-{name}") as run:
         res = identify(init, m, cfg, progress=progress)
-        at_means = cost_at_means(init, m, cfg, res.mu)
-        tau = m.array("tau")
-        rep = Replayer(init, Command.from_measurements(m), nthread=cfg.nthread)
+        obj = DroidObjective(init, m, cfg)  # its replayer serves both
         try:
-            ida = identifiability(init, rep, res.spec.mean(), noise_floor(tau))
+            at_means = cost_at_means(obj, init.mean(), res.mu)
+            ida = identifiability(init, obj.replayer, res.spec.mean(), noise_floor(m.array("tau")))
         finally:
-            rep.close()
+            obj.close()
         specs = {"DR": init, "DROID_noDR": res.spec.with_fixed(res.spec.mean()),
                  "DROID_DR": prior_where_unidentified(res.spec, init, ida["identified"], widen)}
         for method, spec in specs.items():
@@ -159,16 +157,12 @@ def stage_identify(p, name: str, meas_dir: Path, models_dir: Path, reports_dir: 
     return out
 
 
-def cost_at_means(init: ModelSpec, m, cfg: IdentifyConfig, mu: np.ndarray) -> dict:
+def cost_at_means(obj: DroidObjective, mu_init: np.ndarray, mu: np.ndarray) -> dict:
     """Eq. 5.1 at Phi_init's mean and at Phi*'s, one batched rollout. identify's cost_init and
     cost_final are means over `popsize` samples of each distribution: Monte-Carlo estimates whose
     grasp-loss penalty (c = 10 for a lost knob) makes them noisy and, where Phi* stays wide along
     what the data do not see, larger for Phi* than for Phi_init although its mean fits better."""
-    obj = DroidObjective(init, m, cfg)
-    try:
-        J, lost = obj(np.array([init.mean(), mu]))
-    finally:
-        obj.close()
+    J, lost = obj(np.array([mu_init, mu]))
     return {"cost_at_mu_init": float(J[0]), "cost_at_mu": float(J[1]), "lost_at_mu": bool(lost[1])}
 
 
