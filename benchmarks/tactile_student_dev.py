@@ -4,7 +4,7 @@ then deterministic episodes in the method's environment. The evidence table of R
 student and Tab. 6.1" comes from these runs. Never point it at a test object.
 
   .venv/bin/python benchmarks/tactile_student_dev.py --data data/tactile/expert/transitions.npz --root . \
-      --duration 3.0 --runs 4 [--alpha 2.5 --steps 200 --critic 200] [--vision 0] [--own] [--save f.zip | --load f.zip]
+      --duration 3.0 --runs 4 [--alpha 2.5 --steps 200 --critic 200] [--vision 0] [--own] [--real] [--save f.zip | --load f.zip]
 """
 
 import argparse
@@ -30,6 +30,7 @@ ap.add_argument("--duration", type=float, default=2.0)
 ap.add_argument("--vision", type=float, default=0.02)
 ap.add_argument("--runs", type=int, default=3)
 ap.add_argument("--own", action="store_true", help="the expert's own start states (its seeds 100 i + k)")
+ap.add_argument("--real", action="store_true", help="on the stand-in's skin (else the method's training skin)")
 ap.add_argument("--filter", help="expert.json: keep its successful episodes only")
 ap.add_argument("--save")
 ap.add_argument("--load")
@@ -59,7 +60,7 @@ else:
     if a.save:
         ST.save(model, a.save)
 env = GraspEnv(None, ST.env_config(a.method, {**base, "episode": {**ep, "duration": a.duration, "vision_error": a.vision},
-                                             "objects": objs}, skins, enc))
+                                             "objects": objs}, skins, enc, reality=a.real))
 res = {}
 for i, obj in enumerate(objs):
     res[obj] = []
