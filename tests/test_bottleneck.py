@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 
 import numpy as np
@@ -184,12 +185,17 @@ def test_impedance_keeps_contact_force_bounded_at_the_set_stiffness(peg_cfg):
 
 def test_a_sliding_peg_drops_into_the_hole_and_stays(peg_cfg):
     """The slide wiggle: touched down 8 mm beside the hole, the peg slides towards a point 8 mm
-    past it, drops in on the way and stays in while the target moves on (held against the wall)."""
-    assert peg_cfg.wiggle_mode == "slide"
+    past it, drops in on the way and stays in while the target moves on (held against the wall).
+    A touch straight above the hole falls in: unstopped, it is redone `touch_retry` off, on the plate."""
+    assert peg_cfg.wiggle_mode == "slide" and peg_cfg.touch_retry > peg_cfg.clearance
     scene, motion = Scene("peg"), Motion()
-    obj = np.array([[0.46, 0.0, 0.30]])
-    batch = ep.begin(scene, motion, peg_cfg, obj, obj + [[-0.008, 0.0, 0.005]])
-    assert abs(batch.surface[0] - 0.30) < 0.0005  # the touch found the plate's surface
+    obj = np.array([[0.46, 0.0, 0.30]] * 2)
+    starts = obj + [[-0.008, 0.0, 0.005], [0.0, 0.0, 0.005]]
+    no_retry = ep.begin(scene, motion, dataclasses.replace(peg_cfg, touch_retry=0.0), obj[1:], starts[1:])
+    assert no_retry.surface[0] < 0.30 - 0.005  # the touch measured the hole's depth, not the surface
+    batch = ep.begin(scene, motion, peg_cfg, obj, starts)
+    np.testing.assert_allclose(batch.surface, 0.30, atol=0.0005)  # both touches found the plate's surface
+    batch = batch.take([0])
     obs = ep.explore(scene, motion, peg_cfg, batch, np.array([[[0.016, 0.0], [0.024, 0.0]]]))
     depth = obs["pose"][0, :, 2] + batch.start[0, 2] - 0.30
     assert (depth < -0.002).all(), depth  # in the hole after the first slide, and after the second

@@ -8,7 +8,9 @@ within `wiggle` of the start pose s (reached above the vision estimate x0):
   object at s (a guarded touch, which finds the surface), then every step slides it to the next
   point `slide_depth` below that surface. A sliding peg sweeps a band of the plate rather than a
   point and drops into the hole when it passes over it (a press only finds the hole when it lands
-  within the clearance); once in, it stays, held against the hole's wall.
+  within the clearance); once in, it stays, held against the hole's wall. A touch that lands in
+  the hole is not stopped by the surface; it is redone `touch_retry` off (on the plate), or every
+  slide would run as deep as the hole let the touch go, deeper than any slide in the training data.
 
 The observation is taken at the end of the step, held one more segment so the contact has
 settled: the tool pose relative to s and the wrist wrench tared in free space at s. The label is
@@ -48,6 +50,7 @@ class TaskConfig:
     angle_sensor: str | None = None  # reported as the opening angle (degrees) when set
     wiggle_mode: str = "press"  # "press" or "slide" (see the module doc)
     slide_depth: float = 0.004  # "slide": the target this far below the touched surface [m]
+    touch_retry: float = 0.0  # "slide": a touch nothing stopped (it fell into the hole) is redone this far off in x [m]
 
     @classmethod
     def from_params(cls, p: dict) -> "TaskConfig":
@@ -56,7 +59,7 @@ class TaskConfig:
         if unknown:
             raise KeyError(f"bottleneck task settings: unknown key(s) {sorted(unknown)}; expected {sorted(fields)}")
         cfg = cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in p.items()})
-        for k in ("spread", "vision_error", "wiggle", "lift", "press", "clearance", "slide_depth"):
+        for k in ("spread", "vision_error", "wiggle", "lift", "press", "clearance", "slide_depth", "touch_retry"):
             if not float(getattr(cfg, k)) >= 0:
                 raise ValueError(f"bottleneck task settings: {k} = {getattr(cfg, k)!r}; expected a length >= 0 [m]")
         if cfg.wiggle_mode not in WIGGLE_MODES:
@@ -128,8 +131,37 @@ def begin(scene: Scene, motion: Motion, cfg: TaskConfig, obj: np.ndarray, x0: np
     if cfg.wiggle_mode == "slide":  # the guarded touch: down at s until the object stops the tool
         down = _with_yaw(s - [0.0, 0.0, cfg.lift + cfg.press])
         sens = go(scene, motion, batch, np.stack([down, down], axis=1))
-        batch.surface = scene.tcp(sens[:, -1])[:, 2]
+        touched = scene.tcp(sens[:, -1])
+        batch.surface = touched[:, 2]
+        if cfg.touch_retry > 0:
+            _retouch(scene, motion, cfg, batch, s, down, touched)
     return batch
+
+
+def unstopped(cfg: TaskConfig, surface: np.ndarray, commanded: np.ndarray) -> np.ndarray:
+    """Touches that nothing stopped: the tool came closer to its commanded depth than half the
+    least compression a surface leaves (the touch aims `press` below the vision estimate, which is
+    at most `vision_error` above the surface: on the object the tool stays >= press - vision_error
+    above its target, the impedance spring holding K times that)."""
+    return surface - commanded < 0.5 * max(cfg.press - cfg.vision_error, 0.0)
+
+
+def _retouch(scene: Scene, motion: Motion, cfg: TaskConfig, batch: Batch, s: np.ndarray, down: np.ndarray,
+             touched: np.ndarray) -> None:
+    """A touch that fell into the hole measured the hole's depth, not the surface, and every slide
+    would then run that much deeper than the estimator's training data. Those episodes lift back to
+    s and touch again `touch_retry` in x from where the peg fell in (the hole's axis is within the
+    clearance of it, so the new touch is that far from the hole, on the plate); the others hold."""
+    redo = unstopped(cfg, batch.surface, down[:, 2])
+    if not redo.any():
+        return
+    over = np.c_[touched[:, :2] + [cfg.touch_retry, 0.0], s[:, 2]]
+    hold = np.repeat(batch.target[:, None], 4, axis=1)
+    touch = _with_yaw(over - [0.0, 0.0, cfg.lift + cfg.press])
+    up = np.c_[touched[:, :2], s[:, 2]]
+    retry = np.stack([_with_yaw(up), _with_yaw(over), touch, touch], axis=1)  # straight up out of the hole first
+    sens = go(scene, motion, batch, np.where(redo[:, None, None], retry, hold))
+    batch.surface = np.where(redo, scene.tcp(sens[:, -1])[:, 2], batch.surface)
 
 
 def wiggle_waypoints(batch: Batch, cfg: TaskConfig, offsets: np.ndarray, hold: int = 0) -> np.ndarray:
