@@ -59,5 +59,7 @@ def test_effect_outside_the_catalogue_is_unexplained(demo_a):
     # cogging-like torque ripple on joint 2, periodic in its position: no catalogued effect makes it
     q2 = m.data["q2"].to_numpy()
     m.data["tau2"] = m.data["tau2"] + 0.4 * np.sin(40.0 * q2)
-    d = diagnose(_identified(plain_spec("door"), m), m)
+    # the first refits' answer (refine=False): the refinement's verdicts on realities outside the
+    # catalogue are the sweep's (benchmarks/hidden_effect_sweep.py --parts outside): it holds the suite's time
+    d = diagnose(_identified(plain_spec("door"), m), m, refine=False)
     assert d["verdict"] == "unexplained", d["explanation"]

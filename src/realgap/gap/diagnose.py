@@ -244,9 +244,11 @@ def _one_blas_thread():
     return threadpool_limits(1, user_api="blas")
 
 
-def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = None) -> dict:
+def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = None, refine: bool = True) -> dict:
     """Rank the candidate effects; `top` is kept for the CLI (every candidate is refitted now).
     BLAS runs on one thread throughout (`_one_blas_thread`); the simulator keeps `nthread`.
+    `refine=False` skips `_Group.refine` (the continuation and growing horizon run when no refit
+    comes near the floor): the first refits' answer, at a fraction of an unexplained case's cost.
 
     The fitted group (torques) is diagnosed first. Every other measured group the model predicts
     (joint positions, the door angle) is then compared against its own noise floor, before and
@@ -255,12 +257,12 @@ def diagnose(spec: ModelSpec, measurements, top: int = 3, nthread: int | None = 
     diagnosed on its own, so an effect visible only there (encoder backlash) is found from it. When
     the torques need no effect and such a group names one, that group's diagnosis is the answer."""
     with _one_blas_thread():
-        return _diagnose(spec, measurements, nthread)
+        return _diagnose(spec, measurements, nthread, refine)
 
 
-def _diagnose(spec: ModelSpec, measurements, nthread: int | None) -> dict:
+def _diagnose(spec: ModelSpec, measurements, nthread: int | None, refine: bool = True) -> dict:
     mode = comparison_mode(measurements)
-    out, base_sig, refs = _diagnose_group(spec, mode, nthread)
+    out, base_sig, refs = _diagnose_group(spec, mode, nthread, refine)
     out["group"] = mode.fit
     cur = next(e for e in out["ranking"] if e["effect"] == "current_parameters")
     # the torques need no effect when re-identification alone brings them within EXPLAINED_OK
@@ -279,7 +281,7 @@ def _diagnose(spec: ModelSpec, measurements, nthread: int | None) -> dict:
             continue
         e = {**before[g], "after_leader": after[g]["rmse"], "after_leader_ratio": after[g]["ratio"]}
         if after[g]["ratio"] > GROUP_SHOWS:
-            sub = _diagnose_group(held, _view(mode, g), nthread)[0]
+            sub = _diagnose_group(held, _view(mode, g), nthread, refine)[0]
             sub["group"] = g
             e.update(verdict=sub["verdict"], leader=sub["ranking"][0]["effect"], explanation=sub["explanation"],
                      ranking=sub["ranking"][:5])
@@ -299,7 +301,7 @@ def _diagnose(spec: ModelSpec, measurements, nthread: int | None) -> dict:
     return out
 
 
-def _diagnose_group(spec: ModelSpec, mode, nthread: int | None = None):
+def _diagnose_group(spec: ModelSpec, mode, nthread: int | None = None, refine: bool = True):
     """The diagnosis of the mode's fitted group; also every group's signal of the spec as given and
     of the leader's refit."""
     y = mode.observed.y  # the fitted group: (N trials, T, C)
@@ -333,7 +335,7 @@ def _diagnose_group(spec: ModelSpec, mode, nthread: int | None = None):
             todo, invisible = (shadowed, []) if len(shadowed) < len(todo) else ([], shadowed)
         # no refit near the floor: scalar candidates get a continuation from held values, and they and the
         # leaders resume with fresh Jacobians (`_Group.refine`)
-        if min(err(f.sim) for f in [cur] + fits) > (EXPLAINED_OK * floor) ** 2:
+        if refine and min(err(f.sim) for f in [cur] + fits) > (EXPLAINED_OK * floor) ** 2:
             leaders = sorted(fits, key=lambda f: f.cost)[:REFINE]
             for g in groups:
                 g.refine([f for f in fits if f.group is g], leaders)
