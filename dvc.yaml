@@ -781,11 +781,13 @@ stages:
       - src/realgap/bottleneck/pipeline.py
       - src/realgap/bottleneck/episodes.py
       - src/realgap/bottleneck/estimators.py
+      - src/realgap/bottleneck/probing.py
       - src/realgap/bottleneck/env.py
       - src/realgap/bottleneck/sim.py
       - src/realgap/sim/scenes/bottleneck_peg.xml
       - src/realgap/sim/scenes/bottleneck_door.xml
       - data/bottleneck/demo
+      - data/bottleneck/explore
       - models/bottleneck/estimators
       - models/bottleneck/ppo
     params:

@@ -228,9 +228,13 @@ tactile:
     seed: 0
   expert:                      # MPPI expert on task grasp (thesis 6.2.4); M, N, lambda, filter: not in the thesis,
     objects: [box_small, cylinder_mid, sphere_mid, capsule_mid]   # chosen on these training objects only (README)
-    episodes: 1                # per object (2 before the student was built: its stages needed the time; README)
+    episodes: 16               # per object (was 1 when the expert planned on the full scene; README)
     seed: 0
     taxel_scale: 0.05          # N: touch force of an "activated" taxel (C_tactile's scaling)
+    planning:                  # plan on the rigid-pad model (no taxel slides, 2 ms), act and record in the full scene
+      model: rigid
+      timestep: 0.002
+      execution_noise: 0.05    # DART: executed action = plan + N(0, 0.05 half range); the plan's action recorded
     mppi:
       samples: 16              # M action sequences per planning step (one batched rollout)
       horizon: 5               # N planning steps (0.2 s look-ahead at control 0.04 s)
@@ -251,12 +255,13 @@ tactile:
     history: 3                 # observation frames
     noise: {hand: 1.0e-3, fingers: 5.0e-3}   # m, rad: std of the proprioception the student sees
     taxel_scale: 0.05          # N: C_tactile's scaling, the expert's
-    episode: {duration: 2.0, control: 0.04, vision_error: 0.02, workspace: 0.03, open: -0.35, lift: 0.05, hold: 1.0}
+    episode: {duration: 3.0, control: 0.04, vision_error: 0.02, workspace: 0.03, open: -0.35, lift: 0.05, hold: 1.0}
     td3:
       seed: 0
       imitation_epochs: 100    # behaviour cloning of the expert's actions before TD3
       critic_steps: 200        # critic updates on the seeded buffer before TD3
-      hyper: {total_timesteps: 50, learning_starts: 0, batch_size: 128, buffer_size: 20000, learning_rate: 3.0e-4,
+      bc_alpha: 0.1            # TD3+BC: actor loss -0.1 Q/mean|Q| + BC on the expert's (BC-dominated; README)
+      hyper: {total_timesteps: 75, learning_starts: 0, batch_size: 128, buffer_size: 20000, learning_rate: 3.0e-4,
               gamma: 0.98, action_noise: 0.1, net_arch: [256, 256]}
 
 bottleneck:               # thesis ch. 4 (realgap.bottleneck); lengths in metres
@@ -279,6 +284,7 @@ bottleneck:               # thesis ch. 4 (realgap.bottleneck); lengths in metres
       clearance: 0.002    # radial: Ø 33 mm hole, Ø 29 mm peg
       wiggle_mode: slide  # the thesis's wiggle: slide in contact (a press only finds the hole within 2 mm)
       slide_depth: 0.004  # ~5 N on the plate while sliding (README: how it was chosen)
+      touch_retry: 0.01   # a guarded touch that fell into the hole is redone 1 cm off, on the plate (README: the touch in the hole)
       demo: {waypoints: [[0.0, 0.0, 0.03, 0.0]], hold: 4}   # 3 cm down along the tool axis
       success: {sensor: tcp_in_object, index: 2, sign: -1, threshold: 0.015}   # 15 mm deep
       reality: {friction_scale: 1.4, geom_size: {peg: 0.0005}, ft_bias: [0.8, -0.5, 1.5, 0.03, -0.02, 0.01],
@@ -320,6 +326,7 @@ bottleneck:               # thesis ch. 4 (realgap.bottleneck); lengths in metres
     adaptive_min_steps: 10
     adaptive_sigmas: 1.0  # stop once the aggregate's sigma is below the clearance (the issue's rule; README)
     aggregate: inverse_variance   # HD+GP's weights (eq_4_4 or inverse_variance; README: chosen on development episodes)
+    active: {rule: max_variance, candidates: 8, samples: 16}   # active probing (issue 5c; README: set before any run, not tuned)
     reality: {tests: 10, steps: 50}
   evaluate:
     keys: {peg: peg, door: door_knob}   # metrics.json key -> task
