@@ -107,28 +107,34 @@ def evaluate_critic(model, steps: int, batch_size: int = 256) -> list[float]:
     """TD3's critic updates alone (clipped double-Q targets of the current actor, target smoothing,
     Polyak targets) on the replay buffer: the critic learns the imitated actor's values before the
     actor follows its gradient. -> the loss per step."""
-    import torch as th
-    import torch.nn.functional as F
     from stable_baselines3.common.utils import polyak_update
 
     if not hasattr(model, "critic_target") or not hasattr(model, "target_policy_noise"):
         raise ValueError(f"critic evaluation: {type(model).__name__} is not TD3")
     losses = []
     for _ in range(steps):
-        data = model.replay_buffer.sample(batch_size)
-        with th.no_grad():
-            noise = (th.randn_like(data.actions) * model.target_policy_noise).clamp(
-                -model.target_noise_clip, model.target_noise_clip)
-            nxt = (model.actor_target(data.next_observations) + noise).clamp(-1, 1)
-            q = th.min(th.cat(model.critic_target(data.next_observations, nxt), dim=1), dim=1, keepdim=True)[0]
-            target = data.rewards + (1 - data.dones) * model.gamma * q
-        loss = sum(F.mse_loss(c, target) for c in model.critic(data.observations, data.actions))
-        model.critic.optimizer.zero_grad()
-        loss.backward()
-        model.critic.optimizer.step()
+        losses.append(float(_critic_step(model, model.replay_buffer.sample(batch_size))))
         polyak_update(model.critic.parameters(), model.critic_target.parameters(), model.tau)
-        losses.append(float(loss.detach()))
     return losses
+
+
+def _critic_step(model, data):
+    """One TD3 critic update on a replay batch (clipped double-Q target with target policy
+    smoothing), as SB3's TD3.train does it. -> the loss, detached."""
+    import torch as th
+    import torch.nn.functional as F
+
+    with th.no_grad():
+        noise = (th.randn_like(data.actions) * model.target_policy_noise).clamp(
+            -model.target_noise_clip, model.target_noise_clip)
+        nxt = (model.actor_target(data.next_observations) + noise).clamp(-1, 1)
+        q = th.min(th.cat(model.critic_target(data.next_observations, nxt), dim=1), dim=1, keepdim=True)[0]
+        target = data.rewards + (1 - data.dones) * model.gamma * q
+    loss = sum(F.mse_loss(c, target) for c in model.critic(data.observations, data.actions))
+    model.critic.optimizer.zero_grad()
+    loss.backward()
+    model.critic.optimizer.step()
+    return loss.detach()
 
 
 @lru_cache(maxsize=1)
@@ -165,16 +171,7 @@ def td3bc_class():
             for _ in range(gradient_steps):
                 self._n_updates += 1
                 data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)
-                with th.no_grad():  # TD3's clipped double-Q target with target policy smoothing
-                    noise = (th.randn_like(data.actions) * self.target_policy_noise).clamp(
-                        -self.target_noise_clip, self.target_noise_clip)
-                    nxt = (self.actor_target(data.next_observations) + noise).clamp(-1, 1)
-                    q = th.min(th.cat(self.critic_target(data.next_observations, nxt), dim=1), dim=1, keepdim=True)[0]
-                    target = data.rewards + (1 - data.dones) * self.gamma * q
-                loss = sum(F.mse_loss(c, target) for c in self.critic(data.observations, data.actions))
-                self.critic.optimizer.zero_grad()
-                loss.backward()
-                self.critic.optimizer.step()
+                _critic_step(self, data)
                 if self._n_updates % self.policy_delay == 0:
                     q = self.critic.q1_forward(data.observations, self.actor(data.observations))
                     idx = th.randint(len(X), (batch_size,), generator=self._demo_rng)
