@@ -1,10 +1,13 @@
 """Development runs of the tactile student on the training objects only (seeds 50000+, or the
 expert's own start states with --own): behaviour cloning or TD3+BC on an expert transitions file,
-then deterministic episodes in the method's environment. The evidence table of README "The TD3
-student and Tab. 6.1" comes from these runs. Never point it at a test object.
+optionally with DAgger rounds after the imitation (--dagger, the expert of params.yaml's
+tactile.expert relabelling the student's states), then deterministic episodes in the method's
+environment. The evidence tables of README "The TD3 student and Tab. 6.1" come from these runs.
+Never point it at a test object.
 
   .venv/bin/python benchmarks/tactile_student_dev.py --data data/tactile/expert/transitions.npz --root . \
       --duration 3.0 --runs 4 [--alpha 2.5 --steps 200 --critic 200] [--vision 0] [--own] [--real] [--save f.zip | --load f.zip]
+      [--dagger 2 --dagger-episodes 4 --beta 0.5 --beta-decay 0.5 --refit 30] [--json benchmarks/results/x.json]
 """
 
 import argparse
@@ -13,8 +16,11 @@ import time
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from realgap.tactile import student as ST
+from realgap.tactile import student_dagger as DG
+from realgap.tactile import student_stage as SS
 from realgap.tactile.grasp_stage import read_transitions
 from realgap.tactile.student_env import GraspEnv
 
@@ -34,7 +40,14 @@ ap.add_argument("--real", action="store_true", help="on the stand-in's skin (els
 ap.add_argument("--filter", help="expert.json: keep its successful episodes only")
 ap.add_argument("--save")
 ap.add_argument("--load")
+ap.add_argument("--dagger", type=int, default=0, help="DAgger rounds after the imitation")
+ap.add_argument("--dagger-episodes", type=int, default=4)
+ap.add_argument("--beta", type=float, default=0.5)
+ap.add_argument("--beta-decay", type=float, default=0.5)
+ap.add_argument("--refit", type=int, default=30, help="BC epochs on the aggregate after each round")
+ap.add_argument("--json", help="write the settings and results here")
 a = ap.parse_args()
+t_start = time.perf_counter()
 
 tr = read_transitions(Path(a.data))
 objs = list(dict.fromkeys(tr["episode_object"]))  # the expert's order (its seeds 100 i + k)
@@ -46,7 +59,8 @@ root = Path(a.root)
 skins, enc = str(root / "models/tactile_student/skins.npz"), str(root / "models/tactile_encoders/encoders.pt")
 ep = {"duration": 2.0, "control": 0.04, "vision_error": 0.02, "workspace": 0.03, "open": -0.35, "lift": 0.05, "hold": 1.0}
 base = {"episode": ep, "history": 3, "noise": {"hand": 1e-3, "fingers": 5e-3}, "taxel_scale": 0.05}
-cfg = ST.env_config(a.method, {**base, "objects": objs}, skins, enc)
+cfg = ST.env_config(a.method, {**base, "episode": {**ep, "duration": a.duration}, "objects": objs}, skins, enc)
+rep = {}
 if a.load:
     model = ST.load(a.load)
 else:
@@ -54,14 +68,23 @@ else:
     hyper = {"total_timesteps": a.steps, "learning_starts": 0, "batch_size": 128, "buffer_size": 50000,
              "learning_rate": 3e-4, "gamma": 0.98, "action_noise": 0.1, "net_arch": [256, 256]}
     t = time.perf_counter()
-    model, curve, rep = ST.train(a.method, cfg, demos, ST.StudentConfig(hyper, a.epochs, a.critic, 0, a.alpha))
-    print(f"train {time.perf_counter() - t:.0f} s, BC loss {rep['imitation_loss'][-1]:.4f}, {len(demos['obs'])} demos",
+    dc = DG.DaggerConfig(a.dagger, a.dagger_episodes, a.beta, a.beta_decay, a.refit)
+    expert = None
+    if a.dagger:
+        t_p = yaml.safe_load((root / "params.yaml").read_text())["tactile"]
+        expert = SS.dagger_expert(t_p, root / "models/tactile/omega.npz")
+    model, curve, rep = ST.train(a.method, cfg, demos, ST.StudentConfig(hyper, a.epochs, a.critic, 0, a.alpha),
+                                 dc, expert)
+    rep["train_s"] = round(time.perf_counter() - t, 1)
+    print(f"train {rep['train_s']:.0f} s, BC loss {rep['imitation_loss'][-1]:.4f}, {len(demos['obs'])} demos",
           curve[-1:] if curve else "")
+    for r in rep["dagger"]:
+        print("dagger round", r)
     if a.save:
         ST.save(model, a.save)
 env = GraspEnv(None, ST.env_config(a.method, {**base, "episode": {**ep, "duration": a.duration, "vision_error": a.vision},
                                              "objects": objs}, skins, enc, reality=a.real))
-res = {}
+res, t_eval = {}, time.perf_counter()
 for i, obj in enumerate(objs):
     res[obj] = []
     for k in range(a.runs):
@@ -71,5 +94,13 @@ for i, obj in enumerate(objs):
             obs, r, term, trunc, info = env.step(model.predict(obs, deterministic=True)[0])
             done = term or trunc
         res[obj].append((bool(info["success"]), round(float(info["max_lift"]), 3)))
-n = sum(s for v in res.values() for s, _ in v)
-print(f"{vars(a)}\ndevelopment success {n}/{sum(map(len, res.values()))}", res)
+n, total = sum(s for v in res.values() for s, _ in v), sum(map(len, res.values()))
+print(f"{vars(a)}\ndevelopment success {n}/{total}", res)
+if a.json:
+    lo, hi = SS.clopper_pearson(n, total)
+    out = {"settings": vars(a), "development_success": [n, total], "ci95": [round(lo, 3), round(hi, 3)], "runs": res,
+           "dagger": rep.get("dagger", []), "imitation_loss_last": (rep.get("imitation_loss") or [None])[-1],
+           "train_s": rep.get("train_s"), "eval_s": round(time.perf_counter() - t_eval, 1),
+           "wall_s": round(time.perf_counter() - t_start, 1)}
+    Path(a.json).parent.mkdir(parents=True, exist_ok=True)
+    Path(a.json).write_text(json.dumps(out, indent=1))

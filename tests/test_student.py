@@ -62,6 +62,15 @@ def _closing(env):
     return a
 
 
+@pytest.fixture(scope="module")
+def tiny_expert():
+    """A two-sample, one-step MPPI on the rigid-pad planning model (its models compiled once here)."""
+    from realgap.rl.mppi import MPPIConfig
+    from realgap.tactile import student_dagger as DG
+
+    return DG.Expert(MPPIConfig(samples=2, horizon=1, noise=0.1), G.Planning("rigid", 0.002))
+
+
 def test_the_observation_carries_the_encoders_latent_of_the_current_touch(files):
     for reality, key in ((False, "sim_encoder"), (True, "real_encoder")):
         cfg = _cfg(files, reality=reality, noise={"hand": 0.0, "fingers": 0.0})
@@ -155,9 +164,12 @@ def test_imitation_brings_the_actor_to_the_demonstrated_actions_and_td3bc_keeps_
     assert td3 > 100 * imitated and td3bc < 0.02 * td3, errs  # plain TD3 leaves the imitation; TD3+BC keeps it
 
 
-def test_tiny_train_and_evaluate_of_two_methods(files, tmp_path):
-    """Demonstrations from three controlled steps, two methods trained for a few steps each,
-    evaluated in sim and on the stand-in's skin: the table's numbers follow from the runs."""
+def test_tiny_train_and_evaluate_of_two_methods(files, tiny_expert, tmp_path):
+    """Demonstrations from three controlled steps, two methods trained for a few steps each (the
+    proposed one with two DAgger rounds whose labels join BC, TD3+BC and the buffer), evaluated in
+    sim and on the stand-in's skin: the table's numbers follow from the runs."""
+    from realgap.tactile import student_dagger as DG
+
     env = SE.GraspEnv(None, _cfg(files, tactile="none"))
     env.reset(seed=3)
     a = _closing(env)
@@ -178,13 +190,24 @@ def test_tiny_train_and_evaluate_of_two_methods(files, tmp_path):
     model_dir = tmp_path / "students"
     model_dir.mkdir()
     shutil.copy(files["skins"], model_dir / SS.SKINS)
+    dc = DG.DaggerConfig.from_dict({"rounds": 2, "episodes": 2, "beta": 0.5, "refit_epochs": 2})
     for name in student["methods"]:
         cfg = ST.env_config(name, {**SS._base(student), "objects": ["sphere_mid"]}, files["skins"], files["encoders"])
         demos = ST.expert_observations(tr, cfg, 0)
-        model, curve, rep = ST.train(name, cfg, demos, sc)
-        assert rep["buffer_rows"] == 3 and model.replay_buffer.size() == 3 + 6 and type(model).__name__ == "TD3BC"
+        dagger = name == "proposed"
+        model, curve, rep = ST.train(name, cfg, demos, sc, dc if dagger else None, tiny_expert if dagger else None)
+        labelled = 12 if dagger else 0  # 2 rounds x 2 episodes x 3 steps
+        assert rep["buffer_rows"] == 3 and type(model).__name__ == "TD3BC"
+        assert model.replay_buffer.size() == 3 + labelled + 6  # the expert's, the rounds' executed steps, TD3's own
         assert np.allclose(model.replay_buffer.observations[:3, 0], demos["obs"])  # the expert's, first
+        X, _ = model._demos  # TD3+BC keeps the aggregate: the expert's demonstrations, then the labelled states
+        assert len(X) == 3 + labelled and np.allclose(X[:3].numpy(), demos["obs"])
+        assert np.allclose(model.replay_buffer.observations[3:3 + labelled, 0], X[3:].numpy())
+        if dagger:
+            assert [r["aggregate"] for r in rep["dagger"]] == [9, 15] and [r["beta"] for r in rep["dagger"]] == [0.5, 0.25]
         ST.save(model, model_dir / f"{name}.zip")
+    with pytest.raises(ValueError, match="need the expert"):
+        ST.train("B1", cfg, demos, sc, dc, None)
     p = {"student": student, "evaluate": {"grasp": {"objects": ["sphere_small", "box_flat"], "sim_trials": 1,
                                                     "real_trials": 1, "seed": 100}}}
     res = SS.evaluate_students(p, model_dir, Path(files["encoders"]))
@@ -220,8 +243,49 @@ def test_bad_settings_are_refused_clearly(files):
         ST.method("B6")
     with pytest.raises(ValueError, match="unknown"):
         ST.StudentConfig.from_params({"hyper": {"total_timestep": 3}})
+    with pytest.raises(ValueError, match="beta"):
+        from realgap.tactile import student_dagger as DG
+
+        DG.DaggerConfig.from_dict({"beta": 2})
     with pytest.raises(ValueError, match="bc_alpha must be >= 0"):
         ST.StudentConfig.from_params({"hyper": {}, "bc_alpha": -1})
     with pytest.raises(ValueError, match="test objects"):
         SS.stage_train({"student": {"td3": {"hyper": {}}, "objects": ["box_tall"], "methods": ["B1"]}},
                        *(Path("/nonexistent"),) * 7)
+
+
+def test_dagger_labels_the_students_own_states_with_the_expert(files, tiny_expert, monkeypatch):
+    """Every state the student acts in is handed (mapped onto the planning model) to one MPPI step,
+    whose action becomes that state's label; β = 0 executes the student's, β = 1 the expert's."""
+    from realgap.rl.mppi import MPPI
+    from realgap.tactile import student_dagger as DG
+
+    planned, student_states = [], []
+    step = MPPI.step
+
+    def spy(self, current):
+        planned.append(current.qpos.copy())
+        a = step(self, current)
+        planned[-1] = (planned[-1], a.copy())
+        return a
+
+    monkeypatch.setattr(MPPI, "step", spy)
+    env = SE.GraspEnv(None, _cfg(files, tactile="none"))
+    own = None
+
+    def act(obs):  # a student that squeezes, recording the full scene's state it acts in
+        student_states.append(env.data.qpos.copy())
+        return own
+
+    env.reset(seed=5)
+    own = _closing(env)
+    ep = DG.relabelled_episode(env, act, tiny_expert, "sphere_mid", seed=7, beta=0.0)
+    assert len(ep["obs"]) == len(planned) == len(student_states) == 3 and not ep["by_expert"].any()
+    to_plan = G.StateMap(env.model, tiny_expert._models["sphere_mid"])
+    for (q_plan, a), q_full, label, run in zip(planned, student_states, ep["actions"], ep["executed"]):
+        assert np.allclose(q_plan[to_plan.q_plan], q_full[to_plan.q_full])  # the expert saw the student's state
+        assert np.allclose(label, np.r_[a, 0.0], atol=1e-6) and np.allclose(run, own)
+    assert not np.allclose(ep["actions"], ep["executed"])
+    ep1 = DG.relabelled_episode(env, act, tiny_expert, "sphere_mid", seed=7, beta=1.0)
+    assert ep1["by_expert"].all() and np.allclose(ep1["executed"], ep1["actions"])
+

@@ -14,7 +14,8 @@ Training: the expert's transitions, converted to the method's observations (`exp
 go into TD3's replay buffer (`realgap.rl.seeding`); the actor first imitates them and the critic
 learns their values (the thesis: the student "first imitated the expert and then improved upon
 itself through self-exploratory training"), then TD3 learns in the method's environment through
-`realgap.rl.algorithms.train`.
+`realgap.rl.algorithms.train`. Optionally between imitation and the critic: DAgger rounds, the
+expert relabelling the states the imitating student visits (`student_dagger`).
 """
 
 from __future__ import annotations
@@ -119,10 +120,14 @@ class StudentConfig:
         return "td3" if self.bc_alpha is None else "td3bc"
 
 
-def train(name: str, cfg: SE.GraspEnvConfig, demos: dict, sc: StudentConfig):
-    """One method's TD3 student: buffer seeded with `demos` (its observations), imitation, critic
-    evaluation, then TD3 in its environment. -> (SB3 model, learning curve, seeding report)."""
-    report: dict = {}
+def train(name: str, cfg: SE.GraspEnvConfig, demos: dict, sc: StudentConfig, dagger=None, expert=None):
+    """One method's TD3 student: buffer seeded with `demos` (its observations), imitation, DAgger
+    rounds (`dagger`: a student_dagger.DaggerConfig with rounds > 0, relabelled by `expert`, a
+    student_dagger.Expert), critic evaluation, then TD3 in its environment. TD3+BC keeps the
+    aggregated demonstrations. -> (SB3 model, learning curve, seeding report)."""
+    report: dict = {"dagger": []}
+    if dagger is not None and dagger.rounds and expert is None:
+        raise ValueError("student: DAgger rounds need the expert (student_dagger.Expert) to relabel the states")
     hyper = {**sc.hyper}
     if len(demos["obs"]) < int(hyper.get("batch_size", 256)):
         hyper["batch_size"] = len(demos["obs"])  # a buffer of few demonstrations still trains
@@ -131,9 +136,15 @@ def train(name: str, cfg: SE.GraspEnvConfig, demos: dict, sc: StudentConfig):
         report["buffer_rows"] = seeding.seed_buffer(model, *(demos[f] for f in seeding.FIELDS), timeouts=demos["dones"])
         report["imitation_loss"] = seeding.imitate(model, demos["obs"], demos["actions"], sc.imitation_epochs,
                                                    seed=sc.seed)
+        agg = demos
+        if dagger is not None and dagger.rounds:
+            from realgap.tactile import student_dagger
+
+            agg, report["dagger"] = student_dagger.run(model, SE.GraspEnv(None, cfg), demos, list(cfg.objects),
+                                                       expert, dagger, sc.seed)
         report["critic_loss"] = seeding.evaluate_critic(model, sc.critic_steps, int(hyper["batch_size"]))
-        if sc.bc_alpha is not None:  # TD3's own updates keep the imitation (TD3+BC)
-            model.set_demonstrations(demos["obs"], demos["actions"], sc.bc_alpha, seed=sc.seed)
+        if sc.bc_alpha is not None:  # TD3's own updates keep the imitation (TD3+BC), of the aggregate
+            model.set_demonstrations(agg["obs"], agg["actions"], sc.bc_alpha, seed=sc.seed)
 
     tc = algorithms.TrainConfig(env_id=envs.GRASP_ID, env=cfg.to_dict(), algorithm=sc.algorithm, hyper=hyper,
                                 seed=sc.seed)

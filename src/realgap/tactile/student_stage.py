@@ -22,8 +22,9 @@ from realgap.tactile import pipeline as P
 from realgap.tactile import reality
 from realgap.tactile import sensor as S
 from realgap.tactile import student as ST
+from realgap.tactile import student_dagger as DG
 from realgap.tactile import student_skin as SK
-from realgap.tactile.grasp_stage import PIPELINE, read_transitions, training_objects
+from realgap.tactile.grasp_stage import PIPELINE, pad_dynamics, planning_from_params, read_transitions, training_objects
 
 SKINS = "skins.npz"
 
@@ -65,16 +66,29 @@ def _base(s) -> dict:
             "taxel_scale": float(s["taxel_scale"])}
 
 
+def dagger_expert(p, omega_file: Path | None) -> DG.Expert:
+    """The expert that relabels the students' states: tactile-expert's MPPI settings, planning model
+    and pads (Ω*'s means), with `tactile.workers` rollout threads."""
+    from realgap.rl.mppi import MPPIConfig
+
+    e = p["expert"]
+    return DG.Expert(MPPIConfig.from_params({**e["mppi"], "nthread": p["workers"]}),
+                     planning_from_params(e.get("planning")), pad_dynamics(omega_file), float(e["taxel_scale"]))
+
+
 def stage_train(p, calib_dir: Path, indent_dir: Path, omega_file: Path, encoders_file: Path,
                 expert_file: Path, model_dir: Path, report_dir: Path) -> dict:
     s = p["student"]
     sc = ST.StudentConfig.from_params(s["td3"])
+    dc = DG.DaggerConfig.from_dict(s.get("dagger"))
     objects = [o.name for o in training_objects(list(s["objects"]))]
     names = _methods(s["methods"])
     tr = read_transitions(expert_file)
+    expert = dagger_expert(p, omega_file) if dc.rounds else None
     model_dir, t0 = Path(model_dir), time.perf_counter()
     with tracking.stage_run(PIPELINE, "tactile-train", {"methods": ",".join(names), **{
-            f"td3.{k}": v for k, v in sc.hyper.items()}, "imitation_epochs": sc.imitation_epochs}) as run:
+            f"td3.{k}": v for k, v in sc.hyper.items()}, "imitation_epochs": sc.imitation_epochs,
+            **{f"dagger.{k}": v for k, v in dc.__dict__.items()}}) as run:
         skins = build_skins(p, calib_dir, indent_dir, omega_file).save(model_dir / SKINS)
         report = {"methods": {}, "expert_transitions": int(len(tr["costs"])), "objects": objects}
         curves: dict = {}
@@ -82,13 +96,14 @@ def stage_train(p, calib_dir: Path, indent_dir: Path, omega_file: Path, encoders
             t = time.perf_counter()
             cfg = ST.env_config(name, {**_base(s), "objects": objects}, str(skins), str(encoders_file))
             demos = ST.expert_observations(tr, cfg, sc.seed)
-            model, curve, seeded = ST.train(name, cfg, demos, sc)
+            model, curve, seeded = ST.train(name, cfg, demos, sc, dc, expert)
             ST.save(model, model_dir / f"{name}.zip")
             last = curve[-1] if curve else {}
             report["methods"][name] = {
                 "obs_dim": cfg.obs_dim, "buffer_rows_seeded": seeded["buffer_rows"],
                 "imitation_loss": [round(seeded["imitation_loss"][i], 5) for i in (0, -1)] if seeded["imitation_loss"] else [],
                 "critic_loss_last": round(seeded["critic_loss"][-1], 4) if seeded["critic_loss"] else None,
+                "dagger": seeded["dagger"],
                 "train_success_recent": last.get("success_rate"), "train_return_recent": last.get("return_mean"),
                 "wall_s": round(time.perf_counter() - t, 1)}
             curves[name] = curve
