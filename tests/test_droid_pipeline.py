@@ -6,7 +6,9 @@ import json
 import numpy as np
 import pytest
 
+from realgap import params as pv
 from realgap.droid import pipeline
+from realgap.tracking import project_root
 
 
 @pytest.fixture(scope="module")
@@ -24,10 +26,14 @@ def test_pipeline_tiny_profile(tiny, monkeypatch):
     d = {k: root / k for k in ("demo", "meas", "models", "reports")}
     for v in d.values():
         v.mkdir()
-    pipeline.stage_demo(p, d["demo"])
-    pipeline.stage_measure(p, d["demo"], d["meas"])
-    ident = pipeline.stage_identify(p, d["meas"], d["models"], d["reports"], progress=False)
-    ev = pipeline.stage_evaluate(p, d["meas"], d["models"], d["reports"])
+    # each stage reads its params through the view its DVC stage gets: an undeclared key fails here
+    def v(stage):
+        return pv.pipeline_view({"droid": p}, stage, project_root())
+
+    pipeline.stage_demo(v("droid-demo"), d["demo"])
+    pipeline.stage_measure(v("droid-measure"), d["demo"], d["meas"])
+    ident = pipeline.stage_identify(v("droid-identify"), d["meas"], d["models"], d["reports"], progress=False)
+    ev = pipeline.stage_evaluate(v("droid-evaluate"), d["meas"], d["models"], d["reports"])
 
     # the cost falls from Phi_init
     for name, v in ident["variants"].items():
@@ -55,6 +61,11 @@ def test_pipeline_tiny_profile(tiny, monkeypatch):
     stages = set(runs["tags.stage"])
     assert {"droid-demo", "droid-measure", "droid-identify", "droid-evaluate"} <= stages
     assert "metrics.cost_final" in runs and runs["metrics.cost_final"].notna().any()
+    # the inputs each run read, hashed at its start: code deps and declared params
+    demo = runs[runs["tags.stage"] == "droid-demo"].iloc[0]
+    assert demo["tags.dvc.param:droid.demo"] and demo["tags.dvc.dep:src/realgap/droid/collect.py"] != "missing"
+    assert demo["tags.dvc_inputs_md5"] != "none"
+    assert not list(root.rglob("*.tmp*")), "an atomic write left its temporary file"
 
 
 def test_unknown_identify_setting_is_refused(droid_params):

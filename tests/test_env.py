@@ -120,12 +120,18 @@ def test_ppo_learns_to_open_the_door(tmp_path, init_spec):
     assert late > early + 5.0, (early, late)
 
 
-def test_tiny_train_and_transfer_stages(tmp_path, droid_params):
-    """droid-methods, -train and -transfer end to end on a tiny budget: every output, with the documented keys."""
+def test_tiny_train_and_transfer_stages(tmp_path, droid_params, monkeypatch):
+    """droid-methods, -train and -transfer end to end on a tiny budget: every output, with the
+    documented keys; each stage reads its params through its DVC stage's view (an undeclared key
+    fails here) and is one MLflow run."""
+    from realgap import params as pv
     from realgap.droid.methods import stage_methods
     from realgap.droid.training import stage_train
     from realgap.droid.transfer import stage_transfer
+    from realgap.tracking import project_root
 
+    monkeypatch.setenv("REALGAP_MLFLOW", "1")
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{tmp_path / 'mlflow.db'}")
     p = json.loads(json.dumps(droid_params))
     # in process, one PPO update each: what is checked here is the stages' outputs, not learning
     # (test_ppo_learns_to_open_the_door), and spawned workers' imports cost more than the training
@@ -140,11 +146,15 @@ def test_tiny_train_and_transfer_stages(tmp_path, droid_params):
     (tmp_path / "rep" / "evaluate.json").write_text(json.dumps(
         {"datasets": {"door": {"identified": ["hinge_damping.damping", "hinge_friction.frictionloss"]}}}))
     methods = tmp_path / "methods"
-    stage_methods(p, models, tmp_path / "rep", methods)
-    train_metrics = stage_train(p, methods, tmp_path / "pol", tmp_path / "rep", progress=False)
+
+    def v(stage):
+        return pv.pipeline_view({"droid": p}, stage, project_root())
+
+    stage_methods(v("droid-methods"), models, tmp_path / "rep", methods)
+    train_metrics = stage_train(v("droid-train"), methods, tmp_path / "pol", tmp_path / "rep", progress=False)
     assert set(train_metrics) == {"DR_seed0", "DROID_noDR_seed0", "DROID_DR_seed0", "DROID_DR_cma_seed0",
                                   "DROID_DR_knob-5cm_seed0"}
-    out = stage_transfer(p, methods, tmp_path / "pol", tmp_path / "rep")
+    out = stage_transfer(v("droid-transfer"), methods, tmp_path / "pol", tmp_path / "rep")
     t = json.loads((tmp_path / "rep" / "transfer.json").read_text())
     assert set(t) == {"DR", "DROID_noDR", "DROID_DR", "DROID_DR_cma"}
     for m in t.values():
@@ -154,6 +164,10 @@ def test_tiny_train_and_transfer_stages(tmp_path, droid_params):
     assert "DROID_DR_knob-5cm" in out["generalisation"]
     for f in ("table_5_2.md", "transfer/fig5_6_angles.png", "transfer/learning_curves.png", "learning_curves.csv"):
         assert (tmp_path / "rep" / f).stat().st_size > 0
+    import mlflow
+
+    mlflow.set_tracking_uri(f"sqlite:///{tmp_path / 'mlflow.db'}")
+    assert {"droid-methods", "droid-train", "droid-transfer"} <= set(mlflow.search_runs(experiment_names=["droid"])["tags.stage"])
 
 
 def test_droid_dr_keeps_the_prior_where_the_torques_identify_nothing(init_spec):

@@ -1,5 +1,6 @@
-"""Every droid stage function, run the way its DVC stage runs it: with a params view of exactly
-the keys dvc.yaml declares for it (tiny budgets). A stage that reads an undeclared key fails here."""
+"""dvc.yaml's params lists and the params view a stage reads through. The stage functions run through
+their views end to end in test_droid_pipeline (demo to evaluate) and test_env (methods to transfer),
+and the flow's tasks in test_flow: a stage that reads an undeclared key fails there."""
 
 import re
 
@@ -17,56 +18,6 @@ STAGES = ("droid-demo", "droid-measure", "droid-identify", "droid-evaluate", "dr
 
 def _stages() -> dict:
     return yaml.safe_load(DVC.read_text())["stages"]
-
-
-def _tiny() -> dict:
-    from conftest import committed_params  # the committed params: a user's `effects add` must not change tests
-
-    p = committed_params()
-    d = p["droid"]
-    d["measure"].update(n_trials=2, variants=["door"])
-    d["identify"].update(popsize=8, elite=3, max_iter=2, min_iter=1, warm_iters=2)
-    d["policy"].update(eval_runs=1, knob_shifts=[-0.05], workers=1, seeds=1)
-    d["policy"]["ppo"].update(total_timesteps=256, n_envs=2, n_steps=64, batch_size=64, n_epochs=1)
-    return p
-
-
-def _view(params: dict, stage: str):
-    return pv.view(params, pv.declared_params(stage, DVC), stage)["droid"]
-
-
-def test_every_droid_stage_reads_only_what_it_declares(tmp_path, monkeypatch):
-    from realgap.droid import methods, pipeline, training, transfer
-
-    monkeypatch.setenv("REALGAP_MLFLOW", "1")  # tracking reads the params it logs through the view too
-    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{tmp_path / 'mlflow.db'}")
-    p = _tiny()
-    d = {k: tmp_path / k for k in ("demo", "meas", "models", "reports", "methods", "policies")}
-    for v in d.values():
-        v.mkdir()
-    pipeline.stage_demo(_view(p, "droid-demo"), d["demo"])
-    pipeline.stage_measure(_view(p, "droid-measure"), d["demo"], d["meas"])
-    pipeline.stage_identify(_view(p, "droid-identify"), d["meas"], d["models"], d["reports"], progress=False)
-    pipeline.stage_evaluate(_view(p, "droid-evaluate"), d["meas"], d["models"], d["reports"])
-    methods.stage_methods(_view(p, "droid-methods"), d["models"], d["reports"], d["methods"])
-    training.stage_train(_view(p, "droid-train"), d["methods"], d["policies"], d["reports"], progress=False)
-    out = transfer.stage_transfer(_view(p, "droid-transfer"), d["methods"], d["policies"], d["reports"])
-    assert set(out["generalisation"]) == {"DROID_DR_knob-5cm"}
-    for f in ("identify.json", "evaluate.json", "table_5_1.md", "torque_before_after.csv", "train.json",
-              "learning_curves.csv", "table_5_2.md", "transfer/fig5_6_angles.png", "transfer/learning_curves.png"):
-        assert (d["reports"] / f).stat().st_size > 0, f
-    assert not list(tmp_path.rglob("*.tmp*")), "an atomic write left its temporary file"
-
-    import mlflow
-
-    mlflow.set_tracking_uri(f"sqlite:///{tmp_path / 'mlflow.db'}")
-    runs = mlflow.search_runs(experiment_names=["droid"])
-    top = runs[runs["tags.mlflow.parentRunId"].isna()] if "tags.mlflow.parentRunId" in runs else runs
-    assert set(STAGES) <= set(top["tags.stage"])
-    # the inputs each run read, hashed at its start: code deps and declared params
-    demo = top[top["tags.stage"] == "droid-demo"].iloc[0]
-    assert demo["tags.dvc.param:droid.demo"] and demo["tags.dvc.dep:src/realgap/droid/collect.py"] != "missing"
-    assert demo["tags.dvc_inputs_md5"] != "none"
 
 
 def test_every_stage_script_builds_the_view_of_its_own_stage():
