@@ -680,8 +680,11 @@ stages:
       - src/realgap/tactile/grasp_cost.py
       - src/realgap/tactile/sensor.py
       - src/realgap/tactile/reality.py
+      - src/realgap/tactile/student_dagger.py
+      - src/realgap/tactile/grasp_stage.py
       - src/realgap/rl/algorithms.py
       - src/realgap/rl/seeding.py
+      - src/realgap/rl/mppi.py
       - data/tactile/calibration
       - data/tactile/indent
       - models/tactile/omega.npz
@@ -694,6 +697,9 @@ stages:
       - tactile.reality
       - tactile.evaluate.baseline_samples
       - tactile.student
+      - tactile.expert.mppi
+      - tactile.expert.planning
+      - tactile.expert.taxel_scale
     outs:
       - models/tactile_student
     metrics:

@@ -263,6 +263,13 @@ tactile:
       bc_alpha: 0.1            # TD3+BC: actor loss -0.1 Q/mean|Q| + BC on the expert's (BC-dominated; README)
       hyper: {total_timesteps: 75, learning_starts: 0, batch_size: 128, buffer_size: 20000, learning_rate: 3.0e-4,
               gamma: 0.98, action_noise: 0.1, net_arch: [256, 256]}
+    dagger:                    # the expert relabels the imitating student's states before the critic (README)
+      rounds: 0                # 0: BC only
+      episodes: 4              # student episodes per round, the training objects in turn
+      beta: 0.5                # round 0: a step executes the expert's action with this probability ...
+      beta_decay: 0.5          # ... round i: beta * beta_decay^i
+      refit_epochs: 30         # BC epochs on the aggregate after each round
+      seed: 20000              # rollout seeds: apart from the expert's (0+), development (50000+), evaluation (100000+)
 
 bottleneck:               # thesis ch. 4 (realgap.bottleneck); lengths in metres
   seed: 0
