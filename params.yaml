@@ -264,7 +264,7 @@ tactile:
       hyper: {total_timesteps: 75, learning_starts: 0, batch_size: 128, buffer_size: 20000, learning_rate: 3.0e-4,
               gamma: 0.98, action_noise: 0.1, net_arch: [256, 256]}
     dagger:                    # the expert relabels the imitating student's states before the critic (README)
-      rounds: 0                # 0: BC only
+      rounds: 0                # 0: BC only (development objects: DAgger did not help, README)
       episodes: 4              # student episodes per round, the training objects in turn
       beta: 0.5                # round 0: a step executes the expert's action with this probability ...
       beta_decay: 0.5          # ... round i: beta * beta_decay^i
