@@ -41,3 +41,13 @@ def fresh_droid_params():
 def droid_params(fresh_droid_params):
     """A fresh copy of the droid section for each test: tests may edit it freely."""
     return fresh_droid_params()
+
+
+@pytest.fixture(scope="session")
+def stage_view():
+    """stage_view(droid_section, "droid-x"): the params view that DVC stage's script gets (only
+    its declared keys), so a stage reading an undeclared key fails in the test that runs it."""
+    from realgap import params as pv
+    from realgap.tracking import project_root
+
+    return lambda p, stage: pv.pipeline_view({"droid": p}, stage, project_root())

@@ -6,7 +6,6 @@ import json
 import numpy as np
 import pytest
 
-from realgap import params as pv
 from realgap.droid import pipeline
 from realgap.tracking import project_root
 
@@ -19,7 +18,7 @@ def tiny(tmp_path_factory, fresh_droid_params):
     return p, tmp_path_factory.mktemp("droid")
 
 
-def test_pipeline_tiny_profile(tiny, monkeypatch):
+def test_pipeline_tiny_profile(tiny, monkeypatch, stage_view):
     p, root = tiny
     monkeypatch.setenv("REALGAP_MLFLOW", "1")
     monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{root / 'mlflow.db'}")
@@ -27,13 +26,13 @@ def test_pipeline_tiny_profile(tiny, monkeypatch):
     for v in d.values():
         v.mkdir()
     # each stage reads its params through the view its DVC stage gets: an undeclared key fails here
-    def v(stage):
-        return pv.pipeline_view({"droid": p}, stage, project_root())
+    def view(stage):
+        return stage_view(p, stage)
 
-    pipeline.stage_demo(v("droid-demo"), d["demo"])
-    pipeline.stage_measure(v("droid-measure"), d["demo"], d["meas"])
-    ident = pipeline.stage_identify(v("droid-identify"), d["meas"], d["models"], d["reports"], progress=False)
-    ev = pipeline.stage_evaluate(v("droid-evaluate"), d["meas"], d["models"], d["reports"])
+    pipeline.stage_demo(view("droid-demo"), d["demo"])
+    pipeline.stage_measure(view("droid-measure"), d["demo"], d["meas"])
+    ident = pipeline.stage_identify(view("droid-identify"), d["meas"], d["models"], d["reports"], progress=False)
+    ev = pipeline.stage_evaluate(view("droid-evaluate"), d["meas"], d["models"], d["reports"])
 
     # the cost falls from Phi_init
     for name, v in ident["variants"].items():
@@ -115,8 +114,6 @@ def _heldout_params(fresh_droid_params):
     """The committed droid section with the working tree's droid.heldout (tiny budgets)."""
     import yaml
 
-    from realgap.tracking import project_root
-
     p = fresh_droid_params()
     p["heldout"] = yaml.safe_load((project_root() / "params.yaml").read_text())["droid"]["heldout"]
     p["measure"].update(n_trials=2)
@@ -133,8 +130,6 @@ def _template_view(p: dict, template: str, item: str):
     import yaml
 
     from realgap.params import view
-    from realgap.tracking import project_root
-
     do = yaml.safe_load((project_root() / "dvc.yaml").read_text())["stages"][template]["do"]
     return view({"droid": p}, [str(k).replace("${item}", item) for k in do["params"]], f"{template}@{item}")["droid"]
 

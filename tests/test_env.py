@@ -120,15 +120,13 @@ def test_ppo_learns_to_open_the_door(tmp_path, init_spec):
     assert late > early + 5.0, (early, late)
 
 
-def test_tiny_train_and_transfer_stages(tmp_path, droid_params, monkeypatch):
+def test_tiny_train_and_transfer_stages(tmp_path, droid_params, monkeypatch, stage_view):
     """droid-methods, -train and -transfer end to end on a tiny budget: every output, with the
     documented keys; each stage reads its params through its DVC stage's view (an undeclared key
     fails here) and is one MLflow run."""
-    from realgap import params as pv
     from realgap.droid.methods import stage_methods
     from realgap.droid.training import stage_train
     from realgap.droid.transfer import stage_transfer
-    from realgap.tracking import project_root
 
     monkeypatch.setenv("REALGAP_MLFLOW", "1")
     monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{tmp_path / 'mlflow.db'}")
@@ -148,7 +146,7 @@ def test_tiny_train_and_transfer_stages(tmp_path, droid_params, monkeypatch):
     methods = tmp_path / "methods"
 
     def v(stage):
-        return pv.pipeline_view({"droid": p}, stage, project_root())
+        return stage_view(p, stage)
 
     stage_methods(v("droid-methods"), models, tmp_path / "rep", methods)
     train_metrics = stage_train(v("droid-train"), methods, tmp_path / "pol", tmp_path / "rep", progress=False)
