@@ -2,6 +2,7 @@
 randomisation over any spec'd env, the algorithm registry, train/evaluate and save/load."""
 
 import re
+import tempfile
 from pathlib import Path
 
 import gymnasium as gym
@@ -127,11 +128,13 @@ def test_algorithm_registry_offers_ppo_dqn_td3_sac_and_checks_the_action_space(t
 
 
 @pytest.mark.parametrize("name", ["td3", "sac"])
-def test_off_policy_algorithms_train_on_the_door(name):
+def test_off_policy_algorithms_train_on_the_door(name, tmp_path, monkeypatch):
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # where SB3's default logger would make a folder
     cfg = algorithms.TrainConfig(algorithm=name, env={"max_steps": 20},
                                  hyper={"total_timesteps": 60, "learning_starts": 20, "batch_size": 16, "buffer_size": 200})
     model, curve = algorithms.train(cfg)
     assert model.num_timesteps >= 60 and curve and {"return_mean", "length_mean", "success_rate"} <= set(curve[-1])
+    assert not list(tmp_path.glob("SB3-*")), "a training left an SB3 log folder in the temp dir"
 
 
 def _params(model):

@@ -293,6 +293,11 @@ def train(config: TrainConfig, progress: Callable[[int], Any] | None = None, nam
         model = algo.cls()("MlpPolicy", venv, seed=config.seed, device="cpu", verbose=0, **cfg.kwargs(torch, **extra))
         if replay_seed is not None:
             replay_seed(model)
+    # SB3's default logger makes an empty tempdir/SB3-<time> folder per training even at verbose 0;
+    # the curve above is the record, so the logger gets no outputs and no folder
+    from stable_baselines3.common.logger import Logger
+
+    model.set_logger(Logger(folder=None, output_formats=[]))
 
     class Checkpoint(BaseCallback):
         def _on_rollout_end(self) -> None:
