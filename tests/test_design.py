@@ -173,3 +173,22 @@ def test_design_command_line(still, toy, tmp_path):
     bad = runner.invoke(app, ["design", "--data", str(data), "--model", str(model), "--command-out", str(cmd),
                               "--segment", "cartwheel"])
     assert bad.exit_code == 2 and "cartwheel" in bad.output and "still, swing" in bad.output
+
+
+def test_design_refuses_a_segment_that_loses_the_grasp(demo_a, droid_params):
+    """Known answer (README, the 1-spring door of Fig. 5.2d): simulated at that door's values the
+    twist's closer pulls the knob out of the pads after the demonstration; on the free door it holds."""
+    from realgap.droid import heldout
+    from realgap.gap.reality import reality_spec
+
+    spec = ModelSpec.from_dict(droid_params["model"])
+    mode = comparison_mode(Reality(reality_spec("door"), seed=0).measure(demo_a, n_trials=1))
+    twist = [s for s in dz.segments(mode.task, mode.command) if s.name == "twist"]
+
+    def at(name):
+        truth = Reality(heldout.hidden_spec(name)).hidden_values()
+        return np.array([truth[n] for n in spec.free_names])
+
+    lost = {name: dz.grasp_lost_at(mode, spec, at(name), twist, nthread=2)["twist"] for name in ("door", "door_1spring")}
+    assert lost["door"] is None
+    assert lost["door_1spring"] is not None and lost["door_1spring"] > mode.command.t[-1]

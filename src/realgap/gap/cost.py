@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+LOST_DISTANCE = 0.03  # m between the held knob and the grip site that counts as the grasp lost
+
 
 def rmse_to_trials(sim: np.ndarray, real: np.ndarray) -> np.ndarray:
     """RMSE over time and channels between each simulation (B,T,C) and each trial (N,T,C): (B,N)."""
@@ -30,7 +32,7 @@ def lost_grasp(knob_offset: np.ndarray, phase: np.ndarray, distance: float) -> n
 
 
 def droid_cost(sig: dict[str, np.ndarray], tau_real: np.ndarray, phase: np.ndarray,
-               penalty: float = 10.0, lost_distance: float = 0.03, fit: str = "tau") -> tuple[np.ndarray, np.ndarray]:
+               penalty: float = 10.0, lost_distance: float = LOST_DISTANCE, fit: str = "tau") -> tuple[np.ndarray, np.ndarray]:
     """J(phi) per simulation: mean RMSE of the fitted group (joint torques, N·m) to the real trials,
     + `penalty` if the grasp was lost (the task's `grip_penalty` term: `phase` not all False)."""
     lost = lost_grasp(sig["knob_offset"], phase, lost_distance) if phase.any() else np.zeros(len(sig[fit]), bool)

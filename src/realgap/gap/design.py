@@ -18,6 +18,12 @@ and those that act through stick and slip (as `gap.uncertainty` flags them). The
 assumes white noise; `identify`'s sigma also counts the residual's autocorrelation, so the
 sigma measured after recording is somewhat larger.
 
+Safety. In a task that grasps (Eq. 5.1's grasp-loss term), a candidate whose appended record,
+simulated at the spec's mean, moves the held object more than LOST_DISTANCE from the grip site
+while the fingers are closed is refused (`refused`, with the time the grasp is lost): a record
+whose grasp is lost is one the identification cannot fit (a twist designed on a free door pulls
+the knob out of the pads on a door with a closer spring).
+
 Blind spots. A catalogued effect the spec lacks, or a free parameter of the spec, is a blind
 spot of these data when a plausible change of it (PLAUSIBLE catalogue spreads from where it
 is) changes no compared signal group by more than BLIND of that group's noise floor (RMS
@@ -38,6 +44,7 @@ import copy
 import numpy as np
 
 from realgap.gap.compare import compared_groups
+from realgap.gap.cost import LOST_DISTANCE, grasp_phase
 from realgap.gap.drift import reference
 from realgap.gap.noise import noise_floor_of
 from realgap.gap.sensitivity import jacobian
@@ -94,6 +101,25 @@ def _noise(mode, group: str | None = None) -> tuple[float, int]:
     if not (np.isfinite(nf.sigma) and nf.sigma > 0):
         raise ValueError(f"no noise floor for these measurements: {'; '.join(nf.notes)}")
     return float(nf.sigma), int(y.shape[0])
+
+
+def grasp_lost_at(mode, spec: ModelSpec, x: np.ndarray, segs: list, nthread: int | None = None,
+                  distance: float = LOST_DISTANCE) -> dict[str, float | None]:
+    """Per candidate, the time [s] at which the grasp is lost when the recorded command with it
+    appended is simulated at x (None: kept). Empty for tasks that do not grasp."""
+    if "grip_penalty" not in mode.task.cost_terms:
+        return {}
+    out = {}
+    for seg in segs:
+        m = extended(mode, seg)
+        sim = m.simulator(spec, nthread=nthread)
+        try:
+            offset = sim.simulate(np.asarray(x, float)[None])["knob_offset"][0]
+        finally:
+            sim.close()
+        lost = grasp_phase(m.command.gripper_cmd) & (np.linalg.norm(offset, axis=-1) > distance)
+        out[seg.name] = float(m.command.t[np.argmax(lost)]) if lost.any() else None
+    return out
 
 
 # ---- information and prediction ---------------------------------------------------------------
@@ -157,10 +183,19 @@ def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str
     out = {"task": mode.task.name, "noise_floor": s, "trials": N, "unit": mode.unit,
            "unidentified": [names[k] for k in U], "why": why,
            "sigma_now": dict(zip(names, sd_now.tolist())), "prior_sigma": dict(zip(names, sd0.tolist())),
-           "proposals": [], "method": "expected Fisher information at the spec's mean; D-optimal on the "
-                                     "unidentified elements; white-noise prediction"}
+           "proposals": [], "refused": [], "method": "expected Fisher information at the spec's mean; D-optimal "
+                                                   "on the unidentified elements; white-noise prediction"}
     if not segs:
         out["message"] = f"task {mode.task.name} has no candidate segments (Task.segments)"
+        return out
+    lost = grasp_lost_at(mode, spec, x, segs, nthread)
+    out["refused"] = [{"segment": seg.name, "description": seg.description, "grasp_lost_at_s": lost[seg.name],
+                       "reason": f"simulated at the spec's mean the grasp is lost at {lost[seg.name]:.2f} s "
+                                 f"(held object > {LOST_DISTANCE:g} m from the grip site)"}
+                      for seg in segs if lost.get(seg.name) is not None]
+    segs = [seg for seg in segs if lost.get(seg.name) is None]
+    if not segs:
+        out["message"] = "every candidate segment loses the grasp when simulated at the spec's mean"
         return out
     after = {seg.name: information(extended(mode, seg), spec, x, v, nthread) for seg in segs}
     ranked = rank(info_now, after, sd0, names, U)

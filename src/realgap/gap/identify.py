@@ -14,7 +14,7 @@ import cma
 import numpy as np
 from tqdm.auto import tqdm
 
-from realgap.gap.cost import droid_cost, grasp_phase
+from realgap.gap.cost import LOST_DISTANCE, droid_cost, grasp_phase
 from realgap.gap.leastsq import map_fit, trusted_jacobian
 from realgap.gap.linear import linear_fit
 from realgap.gap.noise import noise_floor_of
@@ -31,7 +31,7 @@ class IdentifyConfig:
     tol: float = 2e-3  # stop when the best cost improves by less than this fraction ...
     patience: int = 10  # ... over this many generations
     penalty: float = 10.0  # c of Eq. 5.1 when the simulated gripper loses the knob
-    lost_distance: float = 0.03  # m between knob and grip site that counts as lost
+    lost_distance: float = LOST_DISTANCE  # m between knob and grip site that counts as lost
     max_resample: int = 50
     warm_start: bool = True  # start CMA-ES at the regularised least-squares (MAP) estimate
     warm_iters: int = 10
