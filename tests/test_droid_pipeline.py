@@ -197,3 +197,26 @@ def test_intervals_count_the_seeds():
     assert s["seeds_runs95"][0] < s["binomial95"][0] and s["seeds_runs95"][1] >= s["binomial95"][1] - 1e-9
     spread = intervals.summarise(np.tile([True, True, False], 10), np.repeat(np.arange(3), 10), 2000, seed=0)  # every seed 2/3
     assert spread["seeds_runs95"][1] - spread["seeds_runs95"][0] < s["seeds_runs95"][1] - s["seeds_runs95"][0]
+
+
+def test_two_heldout_tables_agree_when_rates_fall_inside_each_others_intervals():
+    """issue 12's rerun check: close rates agree; a run whose DROID w/ DR fails half the time does not,
+    and its verdict on the 80 % target differs; a reality in one table only is listed, not compared."""
+    from realgap.droid import heldout, intervals
+
+    def cell(k, n=30):
+        return {"rate": k / n, "binomial95": list(intervals.wilson(k, n)), "seeds_runs95": [k / n, k / n]}
+
+    def table(droid_dr, extra=()):
+        row = {m: {"sim": cell(28), "real": cell(droid_dr if m == "DROID_DR" else 15)} for m in heldout.METHODS}
+        return {"realities": {"door_2spring": row, **{r: row for r in extra}}}
+
+    same = heldout.agreement(table(28), table(26, extra=("sample5",)))
+    assert same["all_rates_agree"] and same["conclusions_agree"] and same["only_one"] == ["sample5"]
+    assert same["verdicts"]["door_2spring"]["droid_dr_target_met"] == [True, True]
+    near = heldout.agreement(table(27), table(25))  # 25/30: rates agree, the target's lower end (70 %) is missed
+    assert near["all_rates_agree"] and not near["conclusions_agree"]
+    apart = heldout.agreement(table(28), table(15))
+    assert not apart["all_rates_agree"] and not apart["conclusions_agree"]
+    assert [c["method"] for c in apart["cells"] if not c["agree"]] == ["DROID_DR"]
+    assert not heldout.agreement(table(28), table(26), interval="seeds_runs95")["all_rates_agree"]

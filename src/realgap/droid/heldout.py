@@ -276,3 +276,30 @@ def stage_table(p, reports_dir: Path, realities: list[str], md_path: Path, json_
            "mean": summary}
     atomic_write_json(Path(json_path), out)
     return out
+
+
+# ---------------------------------------------------------------- two runs' agreement
+
+def agreement(a: dict, b: dict, interval: str = "binomial95") -> dict:
+    """Two `droid_heldout.json` tables of the same realities (issue 12's rerun check): per reality, method
+    and world, whether each run's rate lies inside the other's `interval` ('binomial95' or
+    'seeds_runs95'), and whether the conclusion "DROID w/ DR succeeds >= 80 % in reality, lower end
+    >= 70 %" is the same in both. Realities in only one table are listed, not compared."""
+    ra, rb = a["realities"], b["realities"]
+    cells, verdicts = [], {}
+
+    def inside(c: dict, d: dict) -> bool:
+        return d[interval][0] - 1e-12 <= c["rate"] <= d[interval][1] + 1e-12
+
+    for r in sorted(set(ra) & set(rb)):
+        for m in METHODS:
+            for w in ("sim", "real"):
+                ca, cb = ra[r][m][w], rb[r][m][w]
+                cells.append({"reality": r, "method": m, "where": w, "rates": [ca["rate"], cb["rate"]],
+                              "agree": bool(inside(ca, cb) and inside(cb, ca))})
+        meets = [x[r]["DROID_DR"]["real"]["rate"] >= 0.8 and x[r]["DROID_DR"]["real"]["binomial95"][0] >= 0.7
+                 for x in (ra, rb)]
+        verdicts[r] = {"droid_dr_target_met": meets, "agree": meets[0] == meets[1]}
+    return {"interval": interval, "cells": cells, "verdicts": verdicts,
+            "only_one": sorted(set(ra) ^ set(rb)),
+            "all_rates_agree": all(c["agree"] for c in cells), "conclusions_agree": all(v["agree"] for v in verdicts.values())}

@@ -1,0 +1,43 @@
+"""Do two runs of the held-out profile agree? (issue 12: "every rate inside the other run's interval")
+
+    python benchmarks/heldout_rerun.py RUN_A/reports/droid_heldout.json RUN_B/reports/droid_heldout.json [--tag T]
+
+Per reality, method and world (sim, reality): both rates and whether each lies inside the other run's
+95 % Wilson interval (and, stricter, the seeds-and-runs bootstrap interval); per reality whether both
+runs reach the same verdict on "DROID w/ DR >= 80 % in reality, lower end >= 70 %". Writes
+results/heldout_rerun[_T].json. A comparison, not a timing: it reads two finished runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from _common import environment, write_json
+
+from realgap.droid.heldout import agreement
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("a", type=Path)
+    ap.add_argument("b", type=Path)
+    ap.add_argument("--tag", default="")
+    args = ap.parse_args()
+    a, b = (json.loads(f.read_text()) for f in (args.a, args.b))
+    res = {k: agreement(a, b, k) for k in ("binomial95", "seeds_runs95")}
+    print("| reality | method | world | run A | run B | inside each other's Wilson | ... bootstrap |\n|---|---|---|---|---|---|---|")
+    for c, s in zip(res["binomial95"]["cells"], res["seeds_runs95"]["cells"]):
+        print(f"| {c['reality']} | {c['method']} | {c['where']} | {100 * c['rates'][0]:.0f} % | {100 * c['rates'][1]:.0f} % | "
+              f"{'yes' if c['agree'] else 'NO'} | {'yes' if s['agree'] else 'NO'} |")
+    for r, v in res["binomial95"]["verdicts"].items():
+        print(f"{r}: DROID w/ DR target met {v['droid_dr_target_met']} -> {'same' if v['agree'] else 'DIFFERENT'} verdict")
+    print(f"all rates agree (Wilson): {res['binomial95']['all_rates_agree']}; "
+          f"(bootstrap): {res['seeds_runs95']['all_rates_agree']}; conclusions agree: {res['binomial95']['conclusions_agree']}")
+    write_json("heldout_rerun" + (f"_{args.tag}" if args.tag else ""),
+               {"a": str(args.a), "b": str(args.b), **res, "environment": environment()})
+
+
+if __name__ == "__main__":
+    main()
