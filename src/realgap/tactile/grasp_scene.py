@@ -119,7 +119,7 @@ def _hand_xml(obj: Object, height: float) -> str:
     <geom name="table" type="box" size="0.3 0.3 0.01" pos="0 0 -0.01" contype="0" conaffinity="4"/>
     <body name="object" pos="0 0 {obj.half_height:.6g}">
       <freejoint name="object"/>
-      <geom name="object" {geom} contype="5" conaffinity="10" friction="0.8 0.01 0.001" solref="0.005 1"/>
+      <geom name="object" {geom} contype="5" conaffinity="10" condim="4" friction="0.8 0.01 0.001" solref="0.005 1"/>
       <site name="object" size="0.002"/>
     </body>
     <body name="hand" pos="0 0 {height:.6g}" gravcomp="1">

@@ -40,7 +40,7 @@
     <geom name="table" size="0.3 0.3 0.01" pos="0 0 -0.01" type="box" contype="0" conaffinity="4"/>
     <body name="object" pos="0 0 0.03">
       <joint name="object" type="free" armature="0" damping="0"/>
-      <geom name="object" size="0.02 0.02 0.03" type="box" contype="5" conaffinity="10" friction="0.8 0.01 0.001" solref="0.005" mass="0.08"/>
+      <geom name="object" size="0.02 0.02 0.03" type="box" contype="5" conaffinity="10" condim="4" friction="0.8 0.01 0.001" solref="0.005" mass="0.08"/>
       <site name="object" size="0.002"/>
     </body>
     <body name="hand" pos="0 0 0.122" gravcomp="1">
