@@ -43,6 +43,9 @@ def test_closing_the_fingers_presses_both_pads_and_lifting_lowers_the_cost():
     closed = cost.terms(s1)
     assert (s1[L.index_taxels] > 0.01).sum() >= 5 and (s1[L.thumb_taxels] > 0.01).sum() >= 5
     assert closed["tactile"] < -2.0 and closed["hand"] < open_terms["hand"]
+    obj_id = model.geom("object").id  # the object's torsional friction acts in its contacts (condim 4)
+    dims = {int(data.contact.dim[i]) for i in range(data.ncon) if obj_id in data.contact.geom[i]}
+    assert dims == {4}
     # the expert's rigid-pad planning model takes this state over by joint name and reads the same grasp
     pm = GS.planning_model(obj)
     assert pm.nv == model.nv - 144 and pm.opt.timestep == 2 * GS.TIMESTEP
