@@ -13,13 +13,18 @@ Per reality (the default `door` and sampled held-out realities `Task.sample_real
    element's Jacobian trusted) and the calibrated sigma there.
 Target (issue 12): the finger frictions' sigma falls by >= 3x and the hidden values lie within 2 sigma.
 
-Run:  python benchmarks/design.py [--seeds 1 2] [--threads 2]   (results/design.json)
+Run:  python benchmarks/design.py [--seeds 1 2] [--variants door_2spring] [--set sigma0=30 max_iter=100]
+      [--threads 2] [--out NAME]   (results/NAME.json; --set changes the re-identification only,
+      step 3: step 1 keeps droid.identify's settings, as the pipeline's Phi*)
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
+
+import yaml
 
 import numpy as np
 from _common import droid_params, environment, load_spec, write_json
@@ -31,14 +36,17 @@ from realgap.gap.noise import noise_floor_of
 from realgap.gap.uncertainty import calibrated
 from realgap.gap.reality import Noise, Reality, reality_spec, sampled_reality_spec
 from realgap.sim.demo import DemoConfig, make_demo
+from realgap.spec import ModelSpec
+from realgap.tasks import get_task
 
 FOCUS = "finger_friction"  # the effect the demonstration's torques do not identify (issue 12)
 POLISH = 8  # Levenberg-Marquardt iterations of the diagnostic polish (fixed before it was run)
 
 
-def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int) -> dict:
+def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid: dict | None = None) -> dict:
     mp = p["measure"]
     cfg = IdentifyConfig.from_params(p, nthread=threads)
+    cfg1 = dataclasses.replace(cfg, **(reid or {}))
     demo = make_demo(DemoConfig(start_pose=p["demo"]["start_pose"], open_angle_deg=p["demo"]["open_angle_deg"],
                                 rate=p["demo"]["rate"]))
     reality = Reality(hidden, Noise(**mp["noise"]), mp["trial_jitter"], seed=seed)
@@ -50,11 +58,15 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int) -> di
     t0 = time.perf_counter()
     d = design(r0.spec, m0, nthread=threads)
     t_design = time.perf_counter() - t0
+    if not d["proposals"]:  # every candidate loses the grasp at Phi*: nothing safe to record
+        return {"reality": name, "reidentify_overrides": reid or {}, "unidentified": d["unidentified"],
+                "ranking": [], "refused": d.get("refused"), "recorded": None, "elements": [],
+                "cost": {"before": r0.cost_final}, "wall_s": {"identify_demo": t_id0, "design": t_design}}
     best = d["proposals"][0]
     m1 = Reality(hidden, Noise(**mp["noise"]), mp["trial_jitter"], seed=seed + 1).measure(
         command_with(m0, best["segment"]), n_trials=mp["n_trials"], nthread=threads)
     t0 = time.perf_counter()
-    r1 = identify(spec, m1, cfg, progress=False)
+    r1 = identify(spec, m1, cfg1, progress=False)
     t_id1 = time.perf_counter() - t0
     rows = []
     for k, n in enumerate(spec.free_names):
@@ -70,7 +82,7 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int) -> di
     # is a miss the optimiser's or the data's? Eq. 5.1 on demonstration + segment at the hidden values
     # and at the estimate (one batched rollout)
     # and a diagnostic beyond identify: a Gauss-Newton polish from its estimate, every element trusted
-    obj = DroidObjective(spec, m1, cfg)
+    obj = DroidObjective(spec, m1, cfg1)
     try:
         at = obj(np.array([[_hidden(truth, n) for n in spec.free_names], r1.mu]))[0]
         x, _, _ = map_fit(obj.replayer, obj.tau_real.mean(axis=0), noise_floor_of(obj.tau_real, obj.t).sigma,
@@ -82,7 +94,7 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int) -> di
                                  for k, n in enumerate(spec.free_names)}}
     finally:
         obj.close()
-    return {"reality": name, "unidentified": d["unidentified"],
+    return {"reality": name, "reidentify_overrides": reid or {}, "unidentified": d["unidentified"],
             "ranking": [{k: r[k] for k in ("segment", "information_gain")} for r in d["proposals"]],
             "recorded": best["segment"], "elements": rows,
             "focus_min_fall": min(r["fall"] for r in focus),
@@ -99,25 +111,48 @@ def _hidden(truth: dict, element: str):
 
 
 def hash_seed(name: str) -> int:
-    """A noise seed per sampled reality that does not depend on which others run with it."""
-    return 1 + int(name.split("/")[1])
+    """A noise seed per reality that does not depend on which others run with it (the default door
+    keeps 0, as before variants were added; a variant takes 100 + its index among the task's)."""
+    if name == "door":
+        return 0
+    if "/" in name:
+        return 1 + int(name.split("/")[1])
+    return 100 + list(get_task("door").variants).index(name)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seeds", type=int, nargs="*", default=[1, 2], help="sampled realities (Task.sample_reality)")
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--no-default", action="store_true", help="the sampled realities only")
+    ap.add_argument("--variants", nargs="*", default=[], help="door variants beside the default (e.g. door_2spring)")
+    ap.add_argument("--no-default", action="store_true", help="the sampled realities and --variants only")
+    ap.add_argument("--set", nargs="*", default=[], help="re-identification overrides of droid.identify, key=value")
+    ap.add_argument("--model-set", nargs="*", default=[],
+                    help="EFFECT.PARAM=YAML laid over droid.model for both identifications, "
+                         "e.g. hinge_spring.rest_angle='{mean: 0.0, std: 0.05}'")
     ap.add_argument("--out", default="design", help="results/NAME.json")
     a = ap.parse_args()
     p = droid_params()
     spec, source = load_spec()
+    if a.model_set:
+        d = spec.to_dict()
+        for item in a.model_set:
+            key, value = item.split("=", 1)
+            eff, par = key.split(".", 1)
+            d["effects"][eff][par] = yaml.safe_load(value)
+        spec, source = ModelSpec.from_dict(d, source=f"{source} + {' '.join(a.model_set)}"), f"{source} + {' '.join(a.model_set)}"
+    reid = {k: yaml.safe_load(v) for k, v in (s.split("=", 1) for s in a.set)}
     cases = ([] if a.no_default else [("door", reality_spec("door"))]) + \
+        [(v, reality_spec(v)) for v in a.variants] + \
         [(f"sample/{s}", sampled_reality_spec("door", s)) for s in a.seeds]
     out = []
     for k, (name, hidden) in enumerate(cases):
-        r = one_reality(name, hidden, p, spec, a.threads, seed=p["seed"] + 500 + 2 * (k if name == "door" else hash_seed(name)))
+        r = one_reality(name, hidden, p, spec, a.threads, seed=p["seed"] + 500 + 2 * hash_seed(name), reid=reid)
         out.append(r)
+        if r["recorded"] is None:
+            print(f"{name}: every candidate refused ({r['refused']}); identify {r['wall_s']['identify_demo']:.0f} s")
+            write_json(a.out, {"spec": source, "cases": out, "environment": environment()})
+            continue
         print(f"{name}: recorded {r['recorded']} (ranking {', '.join(x['segment'] for x in r['ranking'])}); "
               f"identify {r['wall_s']['identify_demo']:.0f} s + {r['wall_s']['identify_with_segment']:.0f} s, "
               f"design {r['wall_s']['design']:.0f} s")

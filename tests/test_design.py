@@ -192,3 +192,35 @@ def test_design_refuses_a_segment_that_loses_the_grasp(demo_a, droid_params):
     lost = {name: dz.grasp_lost_at(mode, spec, at(name), twist, nthread=2)["twist"] for name in ("door", "door_1spring")}
     assert lost["door"] is None
     assert lost["door_1spring"] is not None and lost["door_1spring"] > mode.command.t[-1]
+    # judged over a distribution: narrow ones about each door's values give the same verdicts, in
+    # every draw; design refuses by the share of draws that lose the grasp
+    narrow = {name: spec.with_distribution(at(name), np.diag((0.01 * spec.std()) ** 2)) for name in lost}
+    risk = {name: dz.grasp_risk(mode, s, twist, nthread=2, n=4)["twist"] for name, s in narrow.items()}
+    assert risk["door"]["share"] == 0.0 and risk["door"]["lost_at_s"] is None
+    assert risk["door_1spring"]["share"] == 1.0 and risk["door_1spring"]["lost_at_s"] > mode.command.t[-1]
+
+
+def test_close_segments_let_the_door_back_and_keep_the_grasp(demo_a, droid_params):
+    """Known answer on development reality sample 3 (a closer spring): simulated at its hidden
+    values, holding the door open (`pause`) lets the spring pull the knob out of the pads, while
+    `close` lets the door back to where the demonstration found it and keeps the grasp."""
+    from realgap.droid import heldout
+    from realgap.gap.reality import reality_spec
+    from realgap.sim.segments import CLOSE_S
+
+    spec = ModelSpec.from_dict(droid_params["model"])
+    mode = comparison_mode(Reality(reality_spec("door"), seed=0).measure(demo_a, n_trials=1))
+    segs = [s for s in dz.segments(mode.task, mode.command) if s.name in ("pause", "close")]
+    assert [s.name for s in segs] == ["pause", "close"]
+    close = segs[1].command
+    assert close.t[-1] == pytest.approx(CLOSE_S + 1.0, abs=2e-3)
+    hidden = heldout.hidden_spec("sample3")  # every value fixed, the spring's rest angle too
+    lost = dz.grasp_lost_at(mode, hidden, np.zeros(len(hidden.free_names)), segs, nthread=2)
+    assert lost["pause"] is not None and lost["close"] is None
+    # the door is back at its start: the hinge angle simulated at the nominal values returns near 0
+    sim = dz.extended(mode, segs[1]).simulator(spec, nthread=1)
+    try:
+        angle = sim.simulate(spec.mean()[None])["door_angle"][0, -1, 0]
+    finally:
+        sim.close()
+    assert abs(angle) < np.deg2rad(5.0)

@@ -18,11 +18,15 @@ and those that act through stick and slip (as `gap.uncertainty` flags them). The
 assumes white noise; `identify`'s sigma also counts the residual's autocorrelation, so the
 sigma measured after recording is somewhat larger.
 
-Safety. In a task that grasps (Eq. 5.1's grasp-loss term), a candidate whose appended record,
-simulated at the spec's mean, moves the held object more than LOST_DISTANCE from the grip site
-while the fingers are closed is refused (`refused`, with the time the grasp is lost): a record
-whose grasp is lost is one the identification cannot fit (a twist designed on a free door pulls
-the knob out of the pads on a door with a closer spring).
+Safety. In a task that grasps (Eq. 5.1's grasp-loss term), a candidate whose appended record
+moves the held object more than LOST_DISTANCE from the grip site while the fingers are closed
+loses the grasp, and a record whose grasp is lost is one the identification cannot fit (a twist
+designed on a free door pulls the knob out of the pads on a door with a closer spring). Each
+candidate is simulated at RISK_SAMPLES draws of the spec's distribution (its mean the first, one
+batched rollout) and refused (`refused`, with the share and the median time the grasp is lost)
+when more than RISK_REFUSE of them lose it. Not at the mean alone: the parameters that decide a
+grasp are the ones the data do not pin down (finger frictions, the door's and knob's masses that
+trade against each other), and at their mean the verdict flips with the noise of one recording.
 
 Blind spots. A catalogued effect the spec lacks, or a free parameter of the spec, is a blind
 spot of these data when a plausible change of it (PLAUSIBLE catalogue spreads from where it
@@ -57,6 +61,9 @@ from realgap.tasks import resolve
 PLAUSIBLE = 3.0  # catalogue spreads: a plausible unseen change (the drift threshold's 3 spreads)
 NOISE_OK = 1.1  # diagnose's: an RMSE within this factor of the noise floor reads as noise
 BLIND = float(np.sqrt(NOISE_OK**2 - 1.0))  # RMS change / floor below which diagnose cannot see it
+RISK_SAMPLES = 16  # draws of the spec's distribution (its mean the first) a grasp is judged on
+RISK_REFUSE = 0.5  # refused when more than this share of them lose the grasp (the median draw does)
+RISK_SEED = 0  # the draws are fixed: the same spec and data give the same verdict
 
 
 # ---- candidates -----------------------------------------------------------------------------
@@ -107,6 +114,26 @@ def grasp_lost_at(mode, spec: ModelSpec, x: np.ndarray, segs: list, nthread: int
                   distance: float = LOST_DISTANCE) -> dict[str, float | None]:
     """Per candidate, the time [s] at which the grasp is lost when the recorded command with it
     appended is simulated at x (None: kept). Empty for tasks that do not grasp."""
+    times = _lost_times(mode, spec, np.asarray(x, float)[None], segs, nthread, distance)
+    return {k: (None if np.isnan(v[0]) else float(v[0])) for k, v in times.items()}
+
+
+def grasp_risk(mode, spec: ModelSpec, segs: list, nthread: int | None = None, n: int = RISK_SAMPLES,
+               seed: int = RISK_SEED) -> dict[str, dict]:
+    """Per candidate, over the spec's mean and n - 1 draws of its distribution: the share of them
+    that lose the grasp and the median time [s] at which those do (None when none does)."""
+    X = np.vstack([spec.mean()[None], spec.sample(np.random.default_rng(seed), n - 1)]) if n > 1 else spec.mean()[None]
+    out = {}
+    for name, t in _lost_times(mode, spec, X, segs, nthread).items():
+        lost = ~np.isnan(t)
+        out[name] = {"share": float(lost.mean()), "samples": int(len(t)),
+                     "lost_at_s": float(np.median(t[lost])) if lost.any() else None}
+    return out
+
+
+def _lost_times(mode, spec: ModelSpec, X: np.ndarray, segs: list, nthread: int | None = None,
+                distance: float = LOST_DISTANCE) -> dict[str, np.ndarray]:
+    """Per candidate, (S,) times [s] the grasp is lost at each row of X (nan: kept), one rollout each."""
     if "grip_penalty" not in mode.task.cost_terms:
         return {}
     out = {}
@@ -114,11 +141,11 @@ def grasp_lost_at(mode, spec: ModelSpec, x: np.ndarray, segs: list, nthread: int
         m = extended(mode, seg)
         sim = m.simulator(spec, nthread=nthread)
         try:
-            offset = sim.simulate(np.asarray(x, float)[None])["knob_offset"][0]
+            offset = sim.simulate(X)["knob_offset"]
         finally:
             sim.close()
-        lost = grasp_phase(m.command.gripper_cmd) & (np.linalg.norm(offset, axis=-1) > distance)
-        out[seg.name] = float(m.command.t[np.argmax(lost)]) if lost.any() else None
+        lost = grasp_phase(m.command.gripper_cmd)[None] & (np.linalg.norm(offset, axis=-1) > distance)
+        out[seg.name] = np.where(lost.any(1), m.command.t[np.argmax(lost, axis=1)], np.nan)
     return out
 
 
@@ -188,14 +215,19 @@ def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str
     if not segs:
         out["message"] = f"task {mode.task.name} has no candidate segments (Task.segments)"
         return out
-    lost = grasp_lost_at(mode, spec, x, segs, nthread)
-    out["refused"] = [{"segment": seg.name, "description": seg.description, "grasp_lost_at_s": lost[seg.name],
-                       "reason": f"simulated at the spec's mean the grasp is lost at {lost[seg.name]:.2f} s "
-                                 f"(held object > {LOST_DISTANCE:g} m from the grip site)"}
-                      for seg in segs if lost.get(seg.name) is not None]
-    segs = [seg for seg in segs if lost.get(seg.name) is None]
+    risk = grasp_risk(mode, spec, segs, nthread)
+    out["grasp_risk"] = risk
+    refuse = {k for k, r in risk.items() if r["share"] > RISK_REFUSE}
+    out["refused"] = [{"segment": seg.name, "description": seg.description, "grasp_lost_at_s": risk[seg.name]["lost_at_s"],
+                       "grasp_lost_share": risk[seg.name]["share"],
+                       "reason": f"simulated at {risk[seg.name]['samples']} draws of the spec's distribution the grasp "
+                                 f"is lost in {risk[seg.name]['share']:.0%} of them (median at "
+                                 f"{risk[seg.name]['lost_at_s']:.2f} s; held object > {LOST_DISTANCE:g} m from the grip site)"}
+                      for seg in segs if seg.name in refuse]
+    segs = [seg for seg in segs if seg.name not in refuse]
     if not segs:
-        out["message"] = "every candidate segment loses the grasp when simulated at the spec's mean"
+        out["message"] = ("every candidate segment loses the grasp in more than "
+                          f"{RISK_REFUSE:.0%} of the spec's draws")
         return out
     after = {seg.name: information(extended(mode, seg), spec, x, v, nthread) for seg in segs}
     ranked = rank(info_now, after, sd0, names, U)

@@ -10,7 +10,12 @@ nominal scene, splined to the command's rate. The segments differ in what they l
 * `twist`   turns the hand about the fingers' closing axis: the pads twist on the bar
             against their torsional friction (the door's hinge cannot give way);
 * `pull_fast` opens the door a further 15 deg in 0.6 s: inertia and damping at another speed;
-* `push`    pushes the door back by 15 deg (the grasp in the other direction, at another angle).
+* `push`    pushes the door back by 15 deg (the grasp in the other direction, at another angle);
+* `close`, `close_twist`, `close_slide` first let the door back to where the demonstration found
+            it, then hold, twist or slide there. A door-closer spring pulls the knob out of the pads
+            whenever the hand holds the door open (on the 2-spring door even a pause loses the grasp
+            within a second); with the door back at its closed angle the spring's load is gone, so
+            these are the friction probes a door with a closer allows.
 """
 
 from __future__ import annotations
@@ -35,6 +40,7 @@ class Motion:
     duration: float  # s
     # (t array) -> (door angle change [rad], vertical shift [m], twist about the closing axis [rad])
     path: object
+    close: float = 0.0  # s: first let the door back by the demonstration's opening (0: start where it ends)
 
 
 @dataclass(frozen=True)
@@ -55,6 +61,9 @@ def _zero(t):
     return np.zeros_like(t)
 
 
+CLOSE_S = 1.5  # s to let the door back (the `close*` segments); chosen on development realities (README)
+
+
 DOOR_MOTIONS = (
     Motion("pause", "hold the knob still for 1.5 s (nothing new moves)", 1.5, lambda t: (_zero(t), _zero(t), _zero(t))),
     Motion("slide", "slide the closed hand 3 cm up the knob bar and back (the pads slide on it)", 2.0,
@@ -66,6 +75,12 @@ DOOR_MOTIONS = (
            lambda t: (np.deg2rad(15.0) * _minjerk(t / 0.6), _zero(t), _zero(t))),
     Motion("push", "push the door back 15 deg and return (the grasp loaded the other way)", 2.0,
            lambda t: (_there_and_back(-np.deg2rad(15.0), 0.8, 0.2)(t), _zero(t), _zero(t))),
+    Motion("close", f"let the door back to where the demonstration found it in {CLOSE_S:g} s and hold 1 s", 1.0,
+           lambda t: (_zero(t), _zero(t), _zero(t)), close=CLOSE_S),
+    Motion("close_twist", "let the door back, then turn the closed hand 5 deg and back (no spring load on the pads)",
+           2.0, lambda t: (_zero(t), _zero(t), _there_and_back(np.deg2rad(5.0), 0.8, 0.2)(t)), close=CLOSE_S),
+    Motion("close_slide", "let the door back, then slide the hand 3 cm up the knob bar and back", 2.0,
+           lambda t: (_zero(t), _there_and_back(0.03, 0.8, 0.2)(t), _zero(t)), close=CLOSE_S),
 )
 
 
@@ -90,8 +105,12 @@ def motion_command(end: Command, motion: Motion, model: mujoco.MjModel, rate: fl
     jid = m.joint("door_hinge").id
     hinge, z = d.xanchor[jid].copy(), d.xaxis[jid].copy()  # the hinge's axis (vertical) and a point on it
     rate = rate or 1.0 / float(np.median(np.diff(end.t)))
-    tw = np.arange(0.0, motion.duration + 1e-9, waypoint_dt)
-    dangle, dz, twist = (np.broadcast_to(np.asarray(v, float), tw.shape) for v in motion.path(tw))
+    length = motion.close + motion.duration
+    tw = np.arange(0.0, length + 1e-9, waypoint_dt)
+    dangle, dz, twist = (np.broadcast_to(np.asarray(v, float), tw.shape).copy()
+                         for v in motion.path(np.maximum(tw - motion.close, 0.0)))
+    if motion.close > 0:
+        dangle -= _opening(m, d, jid, hinge, z, pos0) * _minjerk(tw / motion.close)
     q, qs, worst, last = q_end, [], 0.0, None
     for a, h, w in zip(dangle, dz, twist):
         if last is not None and np.allclose((a, h, w), last, rtol=0.0, atol=1e-12):
@@ -106,10 +125,25 @@ def motion_command(end: Command, motion: Motion, model: mujoco.MjModel, rate: fl
         qs.append(q)
     if worst > 1e-3:
         raise RuntimeError(f"segment {motion.name}: IK did not reach the path (worst pose error {worst:.4f})")
-    t = np.arange(0.0, motion.duration + 1e-9, 1.0 / rate)
+    t = np.arange(0.0, length + 1e-9, 1.0 / rate)
     q_cmd = CubicSpline(tw, np.array(qs), axis=0, bc_type="clamped")(t)
     grip = None if end.gripper_cmd is None else np.full(len(t), end.gripper_cmd[-1])
     return Command(t=t, q_cmd=q_cmd, gripper_cmd=grip)
+
+
+def _opening(m, d, jid: int, hinge: np.ndarray, z: np.ndarray, grip: np.ndarray) -> float:
+    """The angle [rad] about the hinge axis `z` from the closed door's knob to the grip site: how far
+    the demonstration opened the door (its arm pose in `d` is left as it was)."""
+    adr = m.jnt_qposadr[jid]
+    q_door = d.qpos[adr]
+    d.qpos[adr] = 0.0
+    mujoco.mj_kinematics(m, d)
+    knob = d.site_xpos[m.site("knob").id] - hinge
+    d.qpos[adr] = q_door
+    mujoco.mj_kinematics(m, d)
+    g = grip - hinge
+    knob, g = knob - (knob @ z) * z, g - (g @ z) * z  # in the plane the door turns in
+    return float(np.arctan2(np.cross(knob, g) @ z, knob @ g))
 
 
 def door_segments(task, demo: Command) -> list[Segment]:
