@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import os
 from pathlib import Path
@@ -20,6 +21,18 @@ def params(stage: str) -> ParamsView:
 
 def folder(*parts: str) -> Path:
     return io.folder(ROOT, *parts)
+
+
+def elsewhere(ap: argparse.ArgumentParser, a: argparse.Namespace, flag: str, out: str = "out") -> Path | None:
+    """The folder `--out` names when `--flag` asks for a run apart from the stage's own, made;
+    None for the stage as dvc.yaml runs it. One without the other is refused, so a run on other
+    inputs can never overwrite the stage's outputs."""
+    if (getattr(a, flag) is None) != (getattr(a, out) is None):
+        ap.error(f"--{flag} and --{out} go together: a run apart from the stage's must not overwrite its outputs")
+    where = getattr(a, out)
+    if where is not None:
+        where.mkdir(parents=True, exist_ok=True)
+    return where
 
 
 @contextlib.contextmanager

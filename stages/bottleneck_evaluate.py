@@ -7,7 +7,7 @@ folder (bottleneck_execute.py --seed N --out DIR) into DIR2.
 import argparse
 from pathlib import Path
 
-from _common import ROOT, folder, params
+from _common import ROOT, elsewhere, folder, params
 
 from realgap.bottleneck.report import stage_evaluate
 
@@ -16,9 +16,6 @@ if __name__ == "__main__":
     ap.add_argument("--data", type=Path, help="execute folder (default data/bottleneck/execute)")
     ap.add_argument("--out", type=Path, help="reports folder (default reports/bottleneck)")
     a = ap.parse_args()
-    if (a.data is None) != (a.out is None):
-        ap.error("--data and --out go together: another execute folder's scores must not overwrite the stage's reports")
-    if a.out is not None:
-        a.out.mkdir(parents=True, exist_ok=True)
+    out = elsewhere(ap, a, "data")
     stage_evaluate(params("bottleneck-evaluate"), a.data or ROOT / "data/bottleneck/execute",
-                   a.out or folder("reports", "bottleneck"))
+                   out or folder("reports", "bottleneck"))

@@ -9,7 +9,7 @@ seed) into DIR, for a check apart from the default test seed; `bottleneck_evalua
 import argparse
 from pathlib import Path
 
-from _common import ROOT, folder, params
+from _common import ROOT, elsewhere, folder, params
 
 from realgap.bottleneck.pipeline import stage_execute
 
@@ -18,12 +18,10 @@ if __name__ == "__main__":
     ap.add_argument("--seed", type=int, help="evaluation seed instead of bottleneck.seed (with --out)")
     ap.add_argument("--out", type=Path, help="output folder (default data/bottleneck/execute)")
     a = ap.parse_args()
-    if (a.seed is None) != (a.out is None):
-        ap.error("--seed and --out go together: another seed's episodes must not overwrite the stage's outputs")
+    out = elsewhere(ap, a, "seed")
     p = params("bottleneck-execute")
     if a.seed is not None:
         p = {**p, "seed": a.seed}
-        a.out.mkdir(parents=True, exist_ok=True)
     stage_execute(p, ROOT / "data/bottleneck/demo", ROOT / "models/bottleneck/estimators",
-                  ROOT / "models/bottleneck/ppo", a.out or folder("data", "bottleneck", "execute"),
+                  ROOT / "models/bottleneck/ppo", out or folder("data", "bottleneck", "execute"),
                   explore_dir=ROOT / "data/bottleneck/explore")
