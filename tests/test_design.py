@@ -224,3 +224,21 @@ def test_close_segments_let_the_door_back_and_keep_the_grasp(demo_a, droid_param
     finally:
         sim.close()
     assert abs(angle) < np.deg2rad(5.0)
+
+
+def test_diagnose_proposes_no_motion_that_loses_the_grasp(demo_a, droid_params):
+    """On the 1-spring door the twist pulls the knob out of the pads (the test above): the blind
+    spots' exposing motions leave it out and name it refused."""
+    from realgap.droid import heldout
+
+    spec = ModelSpec.from_dict(droid_params["model"])
+    truth = Reality(heldout.hidden_spec("door_1spring")).hidden_values()
+    at = np.array([truth[n] for n in spec.free_names])
+    narrow = spec.with_distribution(at, np.diag((0.01 * spec.std()) ** 2))
+    mode = comparison_mode(Reality(heldout.hidden_spec("door_1spring"), seed=0).measure(demo_a, n_trials=2))
+    d = {"ranking": [], "explanation": "", "group": mode.fit}
+    dz.annotate_diagnosis(d, narrow, mode, nthread=2)
+    b = d["blind_spots"]
+    proposed = {e["segment"] for x in b["effects"] + b["parameters"] for e in x["expose"]}
+    assert "twist" in b["refused_segments"] and "twist" not in proposed
+    assert proposed  # something safe is still proposed

@@ -34,7 +34,8 @@ is) changes no compared signal group by more than BLIND of that group's noise fl
 over the record). BLIND = sqrt(NOISE_OK^2 - 1): a change below it leaves diagnose's RMSE
 within NOISE_OK of the floor, so its verdict would be `noise` however real the effect is.
 For each blind spot the candidates are simulated with the same change; those that bring it
-above BLIND expose it, the largest first.
+above BLIND expose it, the largest first. A candidate that loses the grasp (Safety, above) is
+not proposed, here or for ties (`refused_segments`).
 
 Ties. Two effects that fit the data alike are simulated at their refitted values under each
 candidate; the candidate whose predictions differ most (RMS over the appended record, in
@@ -122,7 +123,9 @@ def grasp_risk(mode, spec: ModelSpec, segs: list, nthread: int | None = None, n:
                seed: int = RISK_SEED) -> dict[str, dict]:
     """Per candidate, over the spec's mean and n - 1 draws of its distribution: the share of them
     that lose the grasp and the median time [s] at which those do (None when none does)."""
-    X = np.vstack([spec.mean()[None], spec.sample(np.random.default_rng(seed), n - 1)]) if n > 1 else spec.mean()[None]
+    X = spec.mean()[None]
+    if n > 1 and spec.free:
+        X = np.vstack([X, spec.sample(np.random.default_rng(seed), n - 1)])
     out = {}
     for name, t in _lost_times(mode, spec, X, segs, nthread).items():
         lost = ~np.isnan(t)
@@ -363,7 +366,18 @@ def annotate_diagnosis(d: dict, spec: ModelSpec, mode, nthread: int | None = Non
     group = d.get("group", mode.fit)
     view = mode if group == mode.fit else _view(mode, group)
     segs = segments(mode.task, mode.command)  # IK of every candidate: built once for the whole diagnosis
+    risk: dict[str, dict] = {}
+
+    def safe(name: str) -> bool:
+        """A motion is proposed only if it keeps the grasp (as `design` judges it), checked when first proposed."""
+        if name not in risk:
+            risk.update(grasp_risk(mode, spec, [s for s in segs if s.name == name], nthread))
+        return risk.get(name, {"share": 0.0})["share"] <= RISK_REFUSE
+
     d["blind_spots"] = blind_spots(spec, mode, nthread, segs)
+    for entry in d["blind_spots"]["effects"] + d["blind_spots"]["parameters"]:
+        entry["expose"] = [e for e in entry["expose"] if safe(e["segment"])]
+    d["blind_spots"]["refused_segments"] = sorted(k for k, r in risk.items() if r["share"] > RISK_REFUSE)
     text = blind_text(d["blind_spots"])
     if text:
         d["explanation"] += "; " + text
@@ -373,7 +387,8 @@ def annotate_diagnosis(d: dict, spec: ModelSpec, mode, nthread: int | None = Non
         for k, t in enumerate(e.get("ties", [])):
             key = frozenset({e["effect"], t})
             if key not in done:
-                done[key] = separation(spec, view, e, by[t], nthread, segs) if t in by else []
+                done[key] = [r for r in separation(spec, view, e, by[t], nthread, segs) if safe(r["segment"])] \
+                    if t in by else []
             best = done[key][0] if done[key] else None
             if best is not None and best["separation"] > best["separation_now"]:
                 e.setdefault("tell_apart_motion", {})[t] = best
