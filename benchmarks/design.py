@@ -24,9 +24,8 @@ import argparse
 import dataclasses
 import time
 
-import yaml
-
 import numpy as np
+import yaml
 from _common import droid_params, environment, load_spec, write_json
 
 from realgap.gap.design import command_with, design
@@ -140,13 +139,14 @@ def main():
             key, value = item.split("=", 1)
             eff, par = key.split(".", 1)
             d["effects"][eff][par] = yaml.safe_load(value)
-        spec, source = ModelSpec.from_dict(d, source=f"{source} + {' '.join(a.model_set)}"), f"{source} + {' '.join(a.model_set)}"
+        source = f"{source} + {' '.join(a.model_set)}"
+        spec = ModelSpec.from_dict(d, source=source)
     reid = {k: yaml.safe_load(v) for k, v in (s.split("=", 1) for s in a.set)}
     cases = ([] if a.no_default else [("door", reality_spec("door"))]) + \
         [(v, reality_spec(v)) for v in a.variants] + \
         [(f"sample/{s}", sampled_reality_spec("door", s)) for s in a.seeds]
     out = []
-    for k, (name, hidden) in enumerate(cases):
+    for name, hidden in cases:
         r = one_reality(name, hidden, p, spec, a.threads, seed=p["seed"] + 500 + 2 * hash_seed(name), reid=reid)
         out.append(r)
         if r["recorded"] is None:

@@ -123,6 +123,8 @@ def grasp_risk(mode, spec: ModelSpec, segs: list, nthread: int | None = None, n:
                seed: int = RISK_SEED) -> dict[str, dict]:
     """Per candidate, over the spec's mean and n - 1 draws of its distribution: the share of them
     that lose the grasp and the median time [s] at which those do (None when none does)."""
+    if "grip_penalty" not in mode.task.cost_terms:
+        return {}
     X = spec.mean()[None]
     if n > 1 and spec.free:
         X = np.vstack([X, spec.sample(np.random.default_rng(seed), n - 1)])
@@ -371,8 +373,9 @@ def annotate_diagnosis(d: dict, spec: ModelSpec, mode, nthread: int | None = Non
     def safe(name: str) -> bool:
         """A motion is proposed only if it keeps the grasp (as `design` judges it), checked when first proposed."""
         if name not in risk:
-            risk.update(grasp_risk(mode, spec, [s for s in segs if s.name == name], nthread))
-        return risk.get(name, {"share": 0.0})["share"] <= RISK_REFUSE
+            one = [s for s in segs if s.name == name]
+            risk[name] = grasp_risk(mode, spec, one, nthread).get(name, {"share": 0.0})  # {}: no grasp to lose
+        return risk[name]["share"] <= RISK_REFUSE
 
     d["blind_spots"] = blind_spots(spec, mode, nthread, segs)
     for entry in d["blind_spots"]["effects"] + d["blind_spots"]["parameters"]:
