@@ -24,11 +24,15 @@ def grasp_phase(gripper_cmd: np.ndarray) -> np.ndarray:
     return gripper_cmd <= lo + 0.1 * (hi - lo)
 
 
+def lost_mask(knob_offset: np.ndarray, phase: np.ndarray, distance: float) -> np.ndarray:
+    """Per simulation and sample (B, T): the fingers closed and the knob more than `distance` [m]
+    from the grip site (the one definition of a lost grasp)."""
+    return phase[None] & (np.linalg.norm(knob_offset, axis=-1) > distance)
+
+
 def lost_grasp(knob_offset: np.ndarray, phase: np.ndarray, distance: float) -> np.ndarray:
     """Per simulation (B,), whether the knob left the grip site by more than `distance` [m]."""
-    if not phase.any():
-        return np.zeros(knob_offset.shape[0], bool)
-    return (np.linalg.norm(knob_offset[:, phase], axis=-1) > distance).any(axis=1)
+    return lost_mask(knob_offset, phase, distance).any(axis=1)
 
 
 def droid_cost(sig: dict[str, np.ndarray], tau_real: np.ndarray, phase: np.ndarray,

@@ -49,7 +49,7 @@ import copy
 import numpy as np
 
 from realgap.gap.compare import compared_groups
-from realgap.gap.cost import LOST_DISTANCE, grasp_phase
+from realgap.gap.cost import LOST_DISTANCE, grasp_phase, lost_mask
 from realgap.gap.drift import reference
 from realgap.gap.noise import noise_floor_of
 from realgap.gap.sensitivity import jacobian
@@ -149,7 +149,7 @@ def _lost_times(mode, spec: ModelSpec, X: np.ndarray, segs: list, nthread: int |
             offset = sim.simulate(X)["knob_offset"]
         finally:
             sim.close()
-        lost = grasp_phase(m.command.gripper_cmd)[None] & (np.linalg.norm(offset, axis=-1) > distance)
+        lost = lost_mask(offset, grasp_phase(m.command.gripper_cmd), distance)
         out[seg.name] = np.where(lost.any(1), m.command.t[np.argmax(lost, axis=1)], np.nan)
     return out
 
