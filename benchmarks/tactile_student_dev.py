@@ -45,6 +45,8 @@ ap.add_argument("--dagger-episodes", type=int, default=4)
 ap.add_argument("--beta", type=float, default=0.5)
 ap.add_argument("--beta-decay", type=float, default=0.5)
 ap.add_argument("--refit", type=int, default=30, help="BC epochs on the aggregate after each round")
+ap.add_argument("--history", type=int, default=3, help="observation frames")
+ap.add_argument("--frame", default="world", help="the base targets' frame: world or seen (student_env.FRAMES)")
 ap.add_argument("--json", help="write the settings and results here")
 a = ap.parse_args()
 t_start = time.perf_counter()
@@ -58,7 +60,7 @@ if a.filter:
 root = Path(a.root)
 skins, enc = str(root / "models/tactile_student/skins.npz"), str(root / "models/tactile_encoders/encoders.pt")
 ep = {"duration": 2.0, "control": 0.04, "vision_error": 0.02, "workspace": 0.03, "open": -0.35, "lift": 0.05, "hold": 1.0}
-base = {"episode": ep, "history": 3, "noise": {"hand": 1e-3, "fingers": 5e-3}, "taxel_scale": 0.05}
+base = {"episode": ep, "history": a.history, "noise": {"hand": 1e-3, "fingers": 5e-3}, "taxel_scale": 0.05, "action_frame": a.frame}
 cfg = ST.env_config(a.method, {**base, "episode": {**ep, "duration": a.duration}, "objects": objs}, skins, enc)
 rep = {}
 if a.load:

@@ -73,3 +73,32 @@ def test_bad_settings_are_refused(field, value, words):
         MPPIConfig(**{field: value})
     with pytest.raises(ValueError, match="unknown"):
         MPPIConfig.from_params({"samples": 8, "lambda": 1.0})
+
+
+TWO = """<mujoco><worldbody><body><joint name="x" type="slide" axis="1 0 0"/><joint name="y" type="slide" axis="0 1 0"/>
+<joint name="z" type="slide" axis="0 0 1"/><geom type="sphere" size="0.05" mass="1"/></body></worldbody>
+<actuator><motor joint="x" ctrlrange="-1 1"/><motor joint="y" ctrlrange="-1 1"/><motor joint="z" ctrlrange="-1 1"/></actuator></mujoco>"""
+
+
+def test_noise_along_a_basis_moves_its_actuators_together_and_leaves_the_rest():
+    model = mujoco.MjModel.from_xml_string(TWO)
+    basis = np.array([[1.0], [1.0], [0.0]])  # x and y together, z never
+    with MPPI(model, lambda s, d, a: np.zeros(len(a)), MPPIConfig(samples=500, noise=0.1, seed=2), basis=basis) as mppi:
+        e = mppi.samples()[1:] / mppi.sigma
+    assert np.allclose(e[..., 0], e[..., 1]) and np.all(e[..., 2] == 0)
+    assert abs(e[..., 0].std() - 1.0) < 0.05
+    with pytest.raises(ValueError, match="one row per actuator"):
+        MPPI(model, _cost, MPPIConfig(), basis=np.ones((2, 1)))
+
+
+def test_flexion_synergy_closes_each_fingers_flexion_joints_together():
+    from realgap.tactile import grasp as G
+    from realgap.tactile import grasp_scene as GS
+
+    b = G.synergy_basis("flexion")
+    assert G.synergy_basis("none") is None and b.shape == (len(GS.ACTUATORS), len(GS.BASE) + len(GS.FINGERS))
+    for f, col in zip(GS.FINGERS, b.T[len(GS.BASE):]):
+        moved = {a for a, w in zip(GS.ACTUATORS, col) if w}
+        assert moved == {f"{f}_j{i}" for i in (1, 2, 3)}
+    with pytest.raises(ValueError, match="synergy"):
+        G.Planning(synergy="pinch")

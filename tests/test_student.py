@@ -123,6 +123,27 @@ def test_expert_transitions_become_exactly_the_environments_observations(files):
         ST.expert_observations({k: v for k, v in tr.items() if k != "object_seen"}, cfg, seed=0)
 
 
+def test_seen_frame_actions_drive_the_hand_as_the_experts_world_actions_do(files):
+    """The expert's world-frame action, converted to the "seen" frame as its transitions are, puts the
+    same controls on the hand; a world-frame policy and a seen-frame one act alike."""
+    world, seen = (SE.GraspEnv(None, _cfg(files, action_frame=f)) for f in ("world", "seen"))
+    for env in (world, seen):
+        env.reset(seed=3)
+    a = _closing(world)
+    a[:2] += [0.01, -0.02]  # move the base off the vision estimate, not only close
+    rel = SE.to_frame(a, seen.setup_.object_seen, "seen")
+    assert np.allclose(rel[:2], a[:2] - seen.setup_.object_seen[:2]) and np.allclose(rel[2:], a[2:])
+    world.step(a)
+    seen.step(rel)
+    assert np.allclose(world.data.ctrl, seen.data.ctrl) and np.allclose(world.data.qpos, seen.data.qpos)
+    tr = {"obs": np.zeros((1, len(G.STATE_NAMES))), "next_obs": np.zeros((1, len(G.STATE_NAMES))), "actions": a[None],
+          "rewards": np.zeros(1), "dones": np.ones(1), "episode": np.zeros(1, int),
+          "object_seen": seen.setup_.object_seen[None]}
+    assert np.allclose(ST.expert_observations(tr, _cfg(files, action_frame="seen"), 0)["actions"][0], rel)
+    with pytest.raises(ValueError, match="action_frame"):
+        _cfg(files, action_frame="hand")
+
+
 def test_imitation_brings_the_actor_to_the_demonstrated_actions_and_td3bc_keeps_it():
     import gymnasium as gym
     from stable_baselines3 import TD3

@@ -70,8 +70,13 @@ class MPPI:
     """MPPI on `model` with action bounds from its actuators' ctrlrange and a trajectory cost."""
 
     def __init__(self, model: mujoco.MjModel, cost: Cost, config: MPPIConfig = MPPIConfig(),
-                 nominal: np.ndarray | None = None):
+                 nominal: np.ndarray | None = None, basis: np.ndarray | None = None):
         self.model, self.cost, self.cfg = model, cost, config
+        # basis (nu, k): the noise is drawn in k directions of the action space (e.g. a hand's
+        # flexion synergies) instead of in every actuator; None: every actuator independently
+        self.basis = None if basis is None else np.asarray(basis, float)
+        if self.basis is not None and (self.basis.ndim != 2 or self.basis.shape[0] != model.nu):
+            raise ValueError(f"MPPI basis has shape {self.basis.shape}; expected ({model.nu}, k), one row per actuator")
         self.low, self.high = model.actuator_ctrlrange[:, 0].copy(), model.actuator_ctrlrange[:, 1].copy()
         if np.any(self.high <= self.low):
             raise ValueError("MPPI needs every actuator to have a ctrlrange (ctrllimited) with low < high")
@@ -95,12 +100,15 @@ class MPPI:
     def samples(self) -> np.ndarray:
         """(M, N, nu) action sequences: the plan, then the plan plus low-pass-filtered noise."""
         c = self.cfg
-        w = self.rng.standard_normal((c.samples - 1, c.horizon, self.model.nu))
+        k = self.model.nu if self.basis is None else self.basis.shape[1]
+        w = self.rng.standard_normal((c.samples - 1, c.horizon, k))
         a = c.smoothing
         e = np.empty_like(w)
         e[:, 0] = w[:, 0]
         for k in range(1, c.horizon):  # over the horizon's few knots, not over simulation steps
             e[:, k] = a * e[:, k - 1] + np.sqrt(1 - a * a) * w[:, k]
+        if self.basis is not None:
+            e = e @ self.basis.T
         seqs = self.plan[None] + e * self.sigma
         return np.clip(np.concatenate([self.plan[None], seqs]), self.low, self.high)
 

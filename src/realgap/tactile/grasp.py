@@ -159,6 +159,24 @@ class StateMap:
         return e
 
 
+SYNERGIES = ("none", "flexion")
+
+
+def synergy_basis(name: str) -> np.ndarray | None:
+    """The MPPI noise basis (nu, k) of synergy `name` over `grasp_scene.ACTUATORS`: the base's three
+    axes apart, and per finger one flexion direction (its three flexion joints together, the
+    abduction joint held where the plan has it). Sampled joint by joint, the planner's fingers
+    random-walk into a different grasp every episode, equally good for the cost, and a student
+    cloning them averages those grasps into none (README); along one flexion per finger, the
+    expert's grasps differ in how far the fingers close, not in their shape. None: no basis."""
+    if name == "none":
+        return None
+    cols = [np.eye(len(GS.ACTUATORS))[i] for i in range(len(GS.BASE))]
+    for f in GS.FINGERS:
+        cols.append(np.array([a.startswith(f"{f}_") and not a.endswith("_j0") for a in GS.ACTUATORS], float))
+    return np.stack(cols, axis=1)
+
+
 @dataclass(frozen=True)
 class Planning:
     """Where the expert plans: `full` (the scene it acts in) or `rigid` (rigid pads,
@@ -169,10 +187,13 @@ class Planning:
     model: str = "full"
     timestep: float = GS.TIMESTEP
     execution_noise: float = 0.0
+    synergy: str = "none"  # the fingers' sampling noise: every joint apart (none) or along `flexion`
 
     def __post_init__(self):
         if self.model not in ("full", "rigid"):
             raise ValueError(f"tactile.expert.planning.model {self.model!r}; expected full or rigid")
+        if self.synergy not in SYNERGIES:
+            raise ValueError(f"tactile.expert.planning.synergy {self.synergy!r}; expected one of {', '.join(SYNERGIES)}")
         if self.model == "full" and self.timestep != GS.TIMESTEP:
             raise ValueError(f"tactile.expert.planning.timestep {self.timestep}: the full scene runs at {GS.TIMESTEP} s")
         if not (self.timestep > 0 and self.execution_noise >= 0):
@@ -198,7 +219,7 @@ def expert_episode(obj: GS.Object, ep: Episode, cfg: MPPIConfig, seed: int, taxe
     half = (m.actuator_ctrlrange[:, 1] - m.actuator_ctrlrange[:, 0]) / 2
     noise = np.random.default_rng([seed, 1])
     obs, acts, costs, zs = [observe(m, d, L)], [], [], []
-    with MPPI(pm, plan_cost, cfg, nominal=d.ctrl.copy()) as mppi:
+    with MPPI(pm, plan_cost, cfg, nominal=d.ctrl.copy(), basis=synergy_basis(planning.synergy)) as mppi:
         for _ in range(ep.steps):  # one planning step each: a batched rollout, then the action applied
             a = mppi.step(to_plan(d))
             run = a + planning.execution_noise * half * noise.standard_normal(len(a)) if planning.execution_noise else a

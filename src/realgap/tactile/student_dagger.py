@@ -27,6 +27,7 @@ from realgap.rl.mppi import MPPI, MPPIConfig
 from realgap.tactile import grasp as G
 from realgap.tactile import grasp_scene as GS
 from realgap.tactile import sensor as S
+from realgap.tactile import student_env as SE
 from realgap.tactile.grasp_cost import GraspCost, Layout
 
 FIELDS = ("obs", "actions", "rewards", "next_obs", "dones")
@@ -80,7 +81,8 @@ class Expert:
             pm = env.model
         cost = GraspCost(Layout.of(pm), st.hand0, st.object_true, taxel_scale=self.taxel_scale)
         cfg = replace(self.mppi, substeps=int(round(env.ep.control / pm.opt.timestep)), seed=seed)
-        return MPPI(pm, cost, cfg, nominal=env.data.ctrl.copy()), G.StateMap(env.model, pm)
+        return MPPI(pm, cost, cfg, nominal=env.data.ctrl.copy(),
+                    basis=G.synergy_basis(self.planning.synergy)), G.StateMap(env.model, pm)
 
 
 def relabelled_episode(env, act, expert: Expert, obj: str, seed: int, beta: float) -> dict:
@@ -95,7 +97,8 @@ def relabelled_episode(env, act, expert: Expert, obj: str, seed: int, beta: floa
     done, info = False, {}
     with mppi:
         while not done:
-            label = np.r_[mppi.step(to_plan(env.data)), 0.0]  # the expert never ungrasps
+            label = SE.to_frame(np.r_[mppi.step(to_plan(env.data)), 0.0],  # the expert never ungrasps
+                                env.setup_.object_seen, env.cfg.action_frame)
             use = coin.random() < beta
             run = label if use else np.asarray(act(obs), float)
             nxt, r, term, trunc, info = env.step(run)

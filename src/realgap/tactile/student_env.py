@@ -38,6 +38,7 @@ from realgap.tactile.grasp_cost import GraspCost, reward
 
 ENV_ID = "realgap/TactileGrasp-v0"
 TACTILE = ("none", "raw", "latent")
+FRAMES = ("world", "seen")  # the base targets' frame: the world's, or about the object's vision estimate
 POS_SCALE = 0.05  # m: positions in the observation are divided by this
 NOISE = {"hand": 1e-3, "fingers": 5e-3}  # std [m], [rad] of the proprioception the policy sees
 IDX = {"hand": slice(0, 3), "fingers": slice(3, 11), "taxels": slice(18, 18 + 2 * S.N_TAXELS)}  # in G.observe's state
@@ -57,8 +58,11 @@ class GraspEnvConfig:
     history: int = 3
     noise: dict = field(default_factory=lambda: dict(NOISE))
     taxel_scale: float = 0.05  # N, C_tactile's scaling (the expert's)
+    action_frame: str = "world"  # base targets in the world (the expert's) or about the vision estimate
 
     def __post_init__(self):
+        if self.action_frame not in FRAMES:
+            raise ValueError(f"grasp env: action_frame {self.action_frame!r}; expected one of {', '.join(FRAMES)}")
         if self.tactile not in TACTILE:
             raise ValueError(f"grasp env: tactile {self.tactile!r}; expected one of {', '.join(TACTILE)}")
         if self.model not in SK.MODELS:
@@ -157,6 +161,16 @@ class Observer:
         return np.concatenate([*frames, seen / POS_SCALE]).astype(np.float32)
 
 
+def to_frame(actions: np.ndarray, seen: np.ndarray, frame: str) -> np.ndarray:
+    """World-frame actions (..., 12), e.g. the expert's, in the student's `frame`: with "seen" the base's
+    x, y targets become offsets from the object's vision estimate `seen` (..., 3), so a policy need not
+    learn to copy its input's position into its output (the env adds it back)."""
+    a = np.array(actions, dtype=np.float32, copy=True)
+    if frame == "seen":
+        a[..., :2] -= np.asarray(seen)[..., :2]
+    return a
+
+
 def histories(frames: np.ndarray, k: int) -> np.ndarray:
     """(T, d) frames -> (T, k·d): each step with its k − 1 predecessors, oldest first; the
     episode's first frame repeated before its start (as the env's reset fills its history)."""
@@ -229,6 +243,8 @@ class GraspEnv(gym.Env):
     def step(self, action):
         a = np.clip(np.asarray(action, float), self.action_space.low, self.action_space.high)
         ctrl = a[:-1].copy()
+        if self.cfg.action_frame == "seen":
+            ctrl[:2] = np.clip(ctrl[:2] + self.setup_.object_seen[:2], *self.model.actuator_ctrlrange[:2].T)
         if a[-1] > 0.5:
             ctrl[3:] = self.open_ctrl
         sens = advance(self.model, self.data, ctrl, self.ep.substeps)

@@ -63,7 +63,7 @@ def _methods(names) -> list[str]:
 
 def _base(s) -> dict:
     return {"episode": dict(s["episode"]), "history": int(s["history"]), "noise": dict(s["noise"]),
-            "taxel_scale": float(s["taxel_scale"])}
+            "taxel_scale": float(s["taxel_scale"]), "action_frame": str(s.get("action_frame", "world"))}
 
 
 def dagger_expert(p, omega_file: Path | None) -> DG.Expert:
