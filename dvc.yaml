@@ -257,6 +257,7 @@ stages:
         - src/realgap/droid/heldout.py
         - src/realgap/droid/policy.py
         - src/realgap/droid/training.py
+        - src/realgap/droid/env.py
         - src/realgap/rl
         - src/realgap/sim
         - src/realgap/effects
@@ -273,6 +274,7 @@ stages:
         - droid.measure.noise.tau
         - droid.heldout.policy.seeds
         - droid.heldout.policy.total_timesteps
+        - droid.heldout.policy.gate
       outs:
         - models/droid_heldout_policies/${item}
   droid-heldout-dr:
@@ -284,6 +286,7 @@ stages:
         - src/realgap/droid/heldout.py
         - src/realgap/droid/policy.py
         - src/realgap/droid/training.py
+        - src/realgap/droid/env.py
         - src/realgap/rl
         - src/realgap/sim
         - src/realgap/effects
@@ -301,6 +304,7 @@ stages:
         - droid.measure.noise.tau
         - droid.heldout.policy.seeds
         - droid.heldout.policy.total_timesteps
+        - droid.heldout.policy.gate
       outs:
         - models/droid_heldout_policies/DR
   droid-heldout-transfer:

@@ -80,6 +80,9 @@ droid:
       seeds: 3
       eval_runs: 30           # per cell, run k by training seed k mod seeds
       total_timesteps: 200000
+      # training check in simulation only (realgap.droid.policy.Gate): a policy opening its own
+      # training distribution in < 80 % of 10 episodes is retrained with seed + 100 k, k <= 2
+      gate: {runs: 10, success: 0.8, retries: 2}
     bootstrap: 2000           # replicates of the seeds-and-runs bootstrap
 
 # Sewing pipeline (thesis ch. 3). Default profile sized for `dvc repro --glob 'sewing-*'` in

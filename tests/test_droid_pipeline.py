@@ -120,7 +120,8 @@ def _heldout_params(fresh_droid_params):
     p["identify"].update(popsize=8, elite=3, max_iter=2, min_iter=1, warm_start=False)
     p["policy"].update(workers=1)  # in process: a spawned worker's imports cost more than 256 PPO steps
     p["policy"]["ppo"].update(n_envs=2, n_steps=64, batch_size=64, n_epochs=1)
-    p["heldout"]["policy"].update(seeds=2, eval_runs=2, total_timesteps=256)
+    p["heldout"]["policy"].update(seeds=2, eval_runs=2, total_timesteps=256,
+                                  gate={"runs": 2, "success": 0.0})  # the check runs; its retries: the test below
     p["heldout"].update(bootstrap=200, realities=["sample1"], run=["heldout"])
     return p
 
@@ -154,7 +155,8 @@ def test_heldout_one_reality_end_to_end_tiny(tmp_path, demo_a, fresh_droid_param
     assert ident["cost_at_mu"] < ident["cost_at_mu_init"] and not ident["lost_at_mu"]
     assert {n for n, e in ident["elements"].items() if e["sigma"] > 0} == set(ident["elements"])
     assert list(ident["elements"]) == heldout.prior(p).free_names
-    heldout.stage_train(_template_view(p, "droid-heldout-train", r), models, tmp_path / "pol" / r)
+    trained = heldout.stage_train(_template_view(p, "droid-heldout-train", r), models, tmp_path / "pol" / r)
+    assert all(t["gate"]["passed"] and len(t["gate"]["attempts"]) == 1 for t in trained.values())
     heldout.stage_train_dr(_template_view(p, "droid-heldout-dr", "heldout"), tmp_path / "pol" / "DR")
     out = heldout.stage_transfer(_template_view(p, "droid-heldout-transfer", r), r, models, tmp_path / "pol" / "DR",
                                  tmp_path / "pol" / r, rep / r / "transfer.json")
@@ -220,3 +222,27 @@ def test_two_heldout_tables_agree_when_rates_fall_inside_each_others_intervals()
     assert not apart["all_rates_agree"] and not apart["conclusions_agree"]
     assert [c["method"] for c in apart["cells"] if not c["agree"]] == ["DROID_DR"]
     assert not heldout.agreement(table(28), table(26), interval="seeds_runs95")["all_rates_agree"]
+
+
+def test_a_policy_that_fails_its_simulation_check_is_retrained_with_new_seeds_and_the_best_kept(tmp_path):
+    """The held-out profile's training check: a tiny PPO that cannot open the door fails a 100 %
+    gate, is retrained twice with seeds + 100 k, every attempt's gate success is recorded, the best
+    attempt stays under the job's name and no attempt's file is left behind; at a 0 % gate one
+    training suffices."""
+    import json
+
+    from realgap.droid.policy import Gate, TrainJob, train
+    from realgap.spec import plain_spec
+
+    ppo = {"n_envs": 2, "n_steps": 64, "batch_size": 64, "n_epochs": 1, "total_timesteps": 128}
+    spec = plain_spec("door").to_dict()
+    strict = train(TrainJob("p", spec, {}, ppo, 5, str(tmp_path / "p.zip"), {"runs": 2, "success": 1.0, "retries": 2}))
+    g = strict["gate"]
+    assert [a["seed"] for a in g["attempts"]] == [5, 105, 205] and not g["passed"]
+    best = max(g["attempts"], key=lambda a: a["gate_success"])
+    assert g["kept_seed"] == best["seed"] == json.loads((tmp_path / "p.zip.curve.json").read_text())["seed"]
+    assert sorted(f.name for f in tmp_path.iterdir()) == ["p.zip", "p.zip.curve.json"]
+    easy = train(TrainJob("q", spec, {}, ppo, 5, str(tmp_path / "q.zip"), {"runs": 2, "success": 0.0}))
+    assert [a["seed"] for a in easy["gate"]["attempts"]] == [5] and easy["gate"]["passed"]
+    with pytest.raises(ValueError, match="unknown"):
+        Gate.from_dict({"episodes": 3})

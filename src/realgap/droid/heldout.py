@@ -171,7 +171,7 @@ def _jobs(p, methods: tuple, methods_dir: Path, out_dir: Path) -> list[TrainJob]
     hp = p["heldout"]["policy"]
     ppo = {**p["policy"]["ppo"], "total_timesteps": int(hp["total_timesteps"])}
     return [TrainJob(f"{m}_seed{s}", ModelSpec.load(Path(methods_dir) / f"{m}.yaml").to_dict(), env_config(p),
-                     ppo, p["seed"] + s, str(Path(out_dir) / f"{m}_seed{s}.zip"))
+                     ppo, p["seed"] + s, str(Path(out_dir) / f"{m}_seed{s}.zip"), dict(hp.get("gate") or {}))
             for m in methods for s in range(int(hp["seeds"]))]
 
 
@@ -187,7 +187,8 @@ def stage_train(p, methods_dir: Path, out_dir: Path, methods: tuple = TRAINED, p
     Path(out_dir).mkdir(parents=True, exist_ok=True)
     results = train_many(_jobs(p, methods, methods_dir, out_dir), workers=p["policy"]["workers"], progress=progress)
     out = {r["name"]: {"train_s": r["train_s"], "timesteps": r["timesteps"],
-                       "final_success_rate": r["curve"][-1]["success_rate"] if r["curve"] else 0.0} for r in results}
+                       "final_success_rate": r["curve"][-1]["success_rate"] if r["curve"] else 0.0,
+                       **({"gate": r["gate"]} if "gate" in r else {})} for r in results}
     atomic_write_json(Path(out_dir) / "train.json", out)
     return out
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from multiprocessing import get_context
 from pathlib import Path
 
@@ -27,6 +27,33 @@ from realgap.rl.envs import DOOR_ID
 
 
 @dataclass(frozen=True)
+class Gate:
+    """A training check in simulation only: after training, the policy runs `runs` episodes in the
+    distribution it was trained on (episode seeds `seed` + the training seed, apart from every
+    evaluation's); below `success` it is retrained with seed + `seed_step` · attempt, at most
+    `retries` times, and the best attempt is kept. A PPO run that never learned to open its own
+    simulated door says nothing about transfer; this keeps such runs out of the tables. runs 0: off."""
+
+    runs: int = 0
+    success: float = 0.8
+    retries: int = 2
+    seed: int = 3000
+    seed_step: int = 100
+
+    def __post_init__(self):
+        if self.runs < 0 or self.retries < 0 or self.seed_step < 1 or not 0 <= self.success <= 1:
+            raise ValueError(f"policy gate: expected runs >= 0, retries >= 0, seed_step >= 1 and success in [0, 1], "
+                             f"got {self}")
+
+    @classmethod
+    def from_dict(cls, d) -> "Gate":
+        from realgap.params import config_from_dict
+
+        return config_from_dict(cls, d or {}, "policy gate", runs=int, success=float, retries=int, seed=int,
+                                seed_step=int)
+
+
+@dataclass(frozen=True)
 class TrainJob:
     name: str
     spec: dict  # ModelSpec.to_dict() of the distribution (or point) trained on
@@ -34,10 +61,45 @@ class TrainJob:
     ppo: dict = field(default_factory=dict)  # PPOConfig fields
     seed: int = 0
     out: str = "policy.zip"
+    gate: dict = field(default_factory=dict)  # Gate fields; empty: no check
 
 
 def train(job: TrainJob, progress: bool = False) -> dict:
-    """Train one policy; write `job.out` (SB3 zip) and `<out>.curve.json`; return the curve."""
+    """Train one policy (retrained while it fails its `gate`); write `job.out` (SB3 zip) and
+    `<out>.curve.json`; return the curve, and with a gate every attempt's seed and sim success."""
+    gate = Gate.from_dict(job.gate)
+    if not gate.runs:
+        return _train_once(job, progress)
+    from realgap.droid.env import make_env
+    from realgap.spec import ModelSpec
+
+    env = make_env(ModelSpec.from_dict(job.spec), job.env)
+    attempts, best = [], None
+    for k in range(gate.retries + 1):
+        out = job.out if k == 0 else f"{job.out}.retry{k}.zip"
+        res = _train_once(replace(job, seed=job.seed + gate.seed_step * k, out=out), progress)
+        rate = float(evaluate(out, env, gate.runs, seed=gate.seed + job.seed).success.mean())
+        attempts.append({"seed": res["seed"], "gate_success": rate, "train_s": res["train_s"]})
+        if best is None or rate > best[0]:
+            best = (rate, out, res)
+        if rate >= gate.success:
+            break
+    rate, out, res = best
+    for k in range(1, len(attempts)):  # the kept attempt becomes job.out; the others go
+        other = f"{job.out}.retry{k}.zip"
+        if other == out:
+            Path(other).replace(job.out)
+            Path(other + ".curve.json").replace(job.out + ".curve.json")
+        else:
+            Path(other).unlink(missing_ok=True)
+            Path(other + ".curve.json").unlink(missing_ok=True)
+    result = {**res, "name": job.name, "train_s": sum(a["train_s"] for a in attempts),
+              "gate": {**asdict(gate), "attempts": attempts, "kept_seed": res["seed"], "passed": rate >= gate.success}}
+    atomic_write_text(str(job.out) + ".curve.json", json.dumps(result, indent=1))
+    return result
+
+
+def _train_once(job: TrainJob, progress: bool = False) -> dict:
     cfg = PPOConfig.from_dict(job.ppo)
     env_cfg = DoorEnvConfig.from_dict(job.env)
     bar = None
