@@ -5,7 +5,9 @@ Observation: the last `history` frames of noisy proprioception and touch, plus t
 is per `tactile`: nothing (Baseline 1), the two fingertips' frames (144, Baselines 2–3) or their
 encoder latents (2 × 16, Baselines 4–5 and the proposed method); a frame is a skin's signal over
 its calibration scale (`student_skin`). Action (12): 3 base position targets [m], 8 finger joint
-targets [rad] and an ungrasp bit (> 0.5: the fingers go back to the open posture). Reward
+targets [rad] and an ungrasp bit (> 0.5: the fingers go back to the open posture); with
+`action_frame` "seen" the base's x, y targets are offsets from the vision estimate, within the same
+±range, clipped to the actuators' range once the estimate is added back. Reward
 R = 5 − C/10 with C of Eq. 6.2 (`grasp_cost`), the expert's. One control period is one
 `mujoco.rollout` call over its physics steps (`realgap.rl.mppi.advance`), never a Python loop.
 
