@@ -188,3 +188,34 @@ def test_the_screens_opening_fits_the_first_part_of_the_record_only():
         ends[name] = float(f.x[0])
     assert abs(ends["opening"] - 2.0) < 1e-3
     assert ends["whole"] > 4.0  # pulled up by the tail
+
+
+class _LateRamp(_Valley):
+    """A toy door: a ramp of slope x[0] that starts halfway through 40 samples and drops to 0 where it
+    passes 1.4 (the grasp slipping: the drop's timing moves with the slope)."""
+
+    def simulate(self, X):
+        X = np.atleast_2d(X)
+        t = np.linspace(0.0, 1.0, 40)[None]
+        ramp = X[:, :1] * np.maximum(0.0, t - 0.5)
+        return {"tau": np.where(ramp < 1.4, ramp, 0.0)[:, :, None]}
+
+
+def test_a_growing_horizon_reaches_an_effect_seen_only_between_the_half_and_an_event():
+    """`Screen.grow`: fitted on the first half the slope is unseen; on the whole record the drop
+    makes the cost non-convex; the openings 0.5 then 0.75 see the ramp before the drop and land on it."""
+    from realgap.gap.screen import Fit, Screen, jacobian_columns
+
+    sim, x0 = _LateRamp(), np.array([0.5])
+    y = sim.simulate(np.array([[4.0]]))["tau"][0]  # the drop at t = 0.85
+    lo, hi, step = np.full(1, 0.0), np.full(1, 10.0), np.full(1, 1e-3)
+    scr = Screen(sim, "tau", y, 0.01, x0, np.full(1, 1e3), lo, hi, step)
+    J0 = jacobian_columns(sim, x0, [0], step, "tau", lo, hi)
+    ends = {}
+    for horizons in ((0.5,), (0.5, 0.75)):
+        f, = scr.grow([Fit("ramp", np.ones(1, bool), [x0.copy()])], J0, horizons)
+        whole = Fit("ramp", np.ones(1, bool), [f.x], J=jacobian_columns(sim, f.x, [0], step, "tau", lo, hi))
+        scr.run([whole], J0, iters=5, lambdas=(0.3, 3.0), fresh=True)
+        ends[horizons] = float(whole.x[0])
+    assert abs(ends[(0.5, 0.75)] - 4.0) < 1e-2
+    assert abs(ends[(0.5,)] - 4.0) > 0.5

@@ -43,7 +43,13 @@ ITERS = 5  # LM iterations of the batched screen
 LAMBDAS = (0.3, 3.0)  # LM damping trials per fit and iteration, relative to its current damping
 REFRESH_MAX = 2  # candidates with at most this many elements get their columns re-differenced
 PROFILE = (3.0, 10.0, 30.0, 100.0)  # catalogue spreads from nominal: held values of a scalar candidate's profile
-HORIZON = 0.5  # the opening of the record the refinement fits first (half: fixed, not tuned)
+# a stick-slip candidate's elements held together at 1 and 2 catalogue spreads (the prior's own range): while
+# the grasp sticks, its columns are zero and a refit from nominal never moves (3x finger friction, dev seed 7)
+ROUGH = (1.0, 2.0)
+# openings of the record the refinement fits first, growing: half, then three quarters (the remainder
+# halved), then all of it. One opening (0.5) missed a 6 N·m/rad door spring: the door moves only in
+# the record's second half and the grasp slips in its last quarter (development seed 7: 4.23x -> 1.08x)
+HORIZONS = (0.5, 0.75)
 REFINE = 3  # leaders of the first refits that resume with fresh Jacobians when none came near the floor
 GROUP_SHOWS = 3.0  # another measured group this many times its own floor after the leader: diagnosed on its own
 
@@ -151,30 +157,34 @@ class _Group:
     def refine(self, fits: list[Fit], leaders: list[Fit]) -> None:
         """Continuation for scalar candidates whose cost is not convex together with the own parameters
         (a stiff spring or a large hinge friction: with the hinge damping at its prior, the true value
-        fits worse than none, so a refit from nominal stops there). The candidate is held at PROFILE
-        spreads from its nominal (both sides unless one-sided) while the own parameters are re-identified,
+        fits worse than none, so a refit from nominal stops there), and for stick-slip candidates (finger
+        friction: while the grasp sticks a small change does nothing, so the columns at nominal are zero).
+        The candidate is held at PROFILE spreads from its nominal, a stick-slip one's elements together at
+        ROUGH spreads (both sides unless one-sided), while the own parameters are re-identified,
         each from a fresh Jacobian; the candidate's full refit then resumes from the better of its best
         held point and its own end, with a fresh Jacobian every iteration (a flat, curved valley such as
         payload against the masses is not followed by Broyden updates). A refit that ends lower
-        replaces the first one. The refit is a growing horizon: the first HORIZON of the record, where
-        the misfit is smooth in the parameters, then all of it (a hinge's friction of 2.2 N·m: on the
-        whole record the cost has a well ±2 % wide around the truth, on the pull alone it is convex).
+        replaces the first one. The refit is a growing horizon (`Screen.grow`): the openings HORIZONS of
+        the record, where the misfit is smooth in the parameters, then all of it (a hinge's friction of
+        2.2 N·m: on the whole record the cost has a well ±2 % wide around the truth, on the pull alone it
+        is convex; a 6 N·m/rad spring: ±2 % on the whole record, where the grasp slips at its end).
         The leaders (of every group) resume with fresh Jacobians as well, so a
         per-joint twin of a scalar effect is refined alike. All held points of all fits, and then all
         restarts, are one batched screen each."""
-        scalar = [f for f in fits if (self.effect_of[f.mask & ~self.own] == f.name).sum() == 1
-                  and self.smooth[f.mask & ~self.own].all()]
-        best = self._held(scalar)
+        profiled = [f for f in fits if ((self.effect_of[f.mask & ~self.own] == f.name).sum() == 1
+                                      and self.smooth[f.mask & ~self.own].all())
+                    or not self.smooth[f.mask & ~self.own].any()]
+        best = self._held(profiled)
         # each refit resumes from the better of its own end and its best held point, with fresh Jacobians
         again = [(f, best[f.name][1] if f.name in best and best[f.name][0] < f.cost else f.x)
-                 for f in fits if any(f is g for g in scalar + leaders)]
+                 for f in fits if any(f is g for g in profiled + leaders)]
         if not again:
             return
         # a growing horizon: first the record's opening, then all of it from there and from the start
         cols = [np.flatnonzero(f.mask) for f, _ in again]
         Js = jacobians_at(self.rep, [(x, c) for (_, x), c in zip(again, cols)], self.scr.step, self.fit, self.lo, self.hi)
         opened = [Fit(f.name, f.mask, [x], J=Jr) for (f, x), Jr in zip(again, Js)]
-        self.scr.opening(HORIZON).run(opened, self.J, iters=ITERS, lambdas=LAMBDAS, fresh=True)
+        opened = self.scr.grow(opened, self.J, HORIZONS, iters=ITERS, lambdas=LAMBDAS)
         Js = jacobians_at(self.rep, [(o.x, c) for o, c in zip(opened, cols)], self.scr.step, self.fit, self.lo, self.hi)
         restarts = [Fit(f.name, f.mask, [o.x, x], J=Jr, group=self) for (f, x), o, Jr in zip(again, opened, Js)]
         self.scr.run(restarts, self.J, iters=ITERS, lambdas=LAMBDAS, fresh=True)
@@ -184,19 +194,21 @@ class _Group:
                 f.history += r.history
 
     def _held(self, fits: list[Fit]) -> dict[str, tuple[float, np.ndarray]]:
-        """Each scalar fit's profile: the own parameters refitted with the candidate held at PROFILE
-        spreads from nominal; name -> (cost with the held value's prior, the best held point)."""
+        """Each profiled fit's profile: the own parameters refitted with the candidate held away from
+        nominal, a scalar at PROFILE spreads, a stick-slip candidate's elements together at ROUGH
+        spreads; name -> (cost with the held values' prior, the best held point)."""
         own = np.flatnonzero(self.own)
         held = []
         for f in fits:
-            j = int(np.flatnonzero(f.mask & ~self.own)[0])
-            spread = self.sd[j]
-            sides = (1.0,) if self.nom[j] - self.lo[j] < spread else (1.0, -1.0)
-            values = {float(np.clip(self.nom[j] + s * k * spread, self.lo[j], self.hi[j])) for k in PROFILE for s in sides}
-            for v in sorted(values - {float(self.nom[j])}):
+            js = np.flatnonzero(f.mask & ~self.own)
+            spread, nom, lo, hi = self.sd[js], self.nom[js], self.lo[js], self.hi[js]
+            sides = (1.0,) if np.all(nom - lo < spread) else (1.0, -1.0)
+            grid = PROFILE if self.smooth[js].all() else ROUGH
+            values = {tuple(np.clip(nom + s * k * spread, lo, hi)) for k in grid for s in sides} - {tuple(nom)}
+            for v in sorted(values):
                 x = self.base.copy()
-                x[j] = v
-                held.append((f, j, x))
+                x[js] = v
+                held.append((f, js, x))
         if not held:
             return {}
         Js = jacobians_at(self.rep, [(x, own) for _, _, x in held], self.scr.step, self.fit, self.lo, self.hi)
@@ -208,8 +220,8 @@ class _Group:
                 h.x, h.sim = x, simulate(self.rep, x[None], self.fit)[0]
                 h.cost = self.scr.cost(h.sim, x, h.mask)
         best = {}
-        for h, (f, j, x) in zip(hold, held):
-            c = h.cost + ((x[j] - self.scr.mu[j]) / self.scr.sd[j]) ** 2  # the held value's own prior
+        for h, (f, js, x) in zip(hold, held):
+            c = h.cost + float((((x[js] - self.scr.mu[js]) / self.scr.sd[js]) ** 2).sum())  # the held values' prior
             if c < best.get(f.name, (np.inf,))[0]:
                 best[f.name] = (c, h.x)
         return best

@@ -129,6 +129,20 @@ class Screen:
         out.w = keep.reshape(-1)
         return out
 
+    def grow(self, fits: list[Fit], J0: np.ndarray, horizons, iters: int = 5, lambdas=(0.3, 3.0)) -> list[Fit]:
+        """A growing horizon: the fits on each opening of `horizons` in turn, each from where the last
+        ended with Jacobians differenced there (one batch per opening). An effect that shows only after
+        the record's first half (a door-closer spring, once the door moves) and shifts an event in its
+        last part (the grasp slipping) is fitted on the part between: smooth, yet seen. Returns the
+        fits of the last opening (their `x` is where the whole record's fit should resume)."""
+        for k, h in enumerate(horizons):
+            if k:
+                Js = jacobians_at(self.sim, [(f.x, np.flatnonzero(f.mask)) for f in fits], self.step, self.group,
+                                  self.lo, self.hi)
+                fits = [Fit(f.name, f.mask, [f.x], J=Jf) for f, Jf in zip(fits, Js)]
+            self.opening(h).run(fits, J0, iters=iters, lambdas=lambdas, fresh=True)
+        return fits
+
     def cost(self, s: np.ndarray, x: np.ndarray, mask: np.ndarray) -> float:
         """MAP objective: squared misfit over the noise + the prior on the fit's own elements."""
         r2 = (s - self.y) ** 2 if self.w is None else self.w * (s - self.y) ** 2
