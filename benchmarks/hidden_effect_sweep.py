@@ -121,9 +121,13 @@ def size_values(task: str, effect: str, m_probe, sizes=SIZES) -> list[tuple[list
         sim.close()
 
 
-def identified(spec, m):
+def identified(spec, m, start: dict | None = None):
     """`spec` fitted to m with narrow sigmas, as `identify --out` writes it: in replay a short MAP least
-    squares (identify's warm start; its CMA-ES takes minutes), in inverse dynamics identify itself."""
+    squares (identify's warm start; its CMA-ES takes minutes), in inverse dynamics identify itself.
+    `start` (element name -> value: the previous fit's values and diagnose's refit of the effect just
+    added) is a second start of the least squares, the cheaper end kept: from the prior a stick-slip
+    effect's columns are zero while the grasp sticks, and the least squares never moves it (CMA-ES's
+    samples would)."""
     if not spec.free:
         return spec
     mode = comparison_mode(m)
@@ -133,8 +137,14 @@ def identified(spec, m):
         res = identify(spec, m, IdentifyConfig(seed=0), progress=False)
         return spec.with_distribution(res.mu, np.diag((0.05 * spec.std()) ** 2))
     rep = mode.simulator(spec)
+    y, floor = mode.observed.y.mean(axis=0), noise_floor(mode.observed.y)
     try:
-        x, _, _ = map_fit(rep, mode.observed.y.mean(axis=0), noise_floor(mode.observed.y), iters=6, group=mode.fit)
+        x, _, hist = map_fit(rep, y, floor, iters=6, group=mode.fit)
+        if start:
+            x0 = np.array([start.get(n, v) for n, v in zip(spec.free_names, spec.mean())])
+            x2, _, hist2 = map_fit(rep, y, floor, iters=6, group=mode.fit, x0=x0)
+            if hist2[-1] < hist[-1]:
+                x = x2
     finally:
         rep.close()
     return spec.with_distribution(x, np.diag((0.05 * spec.std()) ** 2))
@@ -187,6 +197,8 @@ class Sweep:
         pool = candidates(plain_spec(task))
         for k in range(self.p["mixtures"]):
             effects = sorted(rng.choice(pool, 3, replace=False).tolist())
+            if self.p.get("mixes") is not None and k not in self.p["mixes"]:
+                continue  # drawn all the same: mixture k is the same three effects in every share
             hidden = sum((size_values(task, e, probe, (MIX_SIZE,))[0][0] for e in effects), [])
             for seed in self.p["seeds"]:
                 m = Reality(with_values(reality_spec(VARIANT[task]), hidden), seed=200 + 10 * k + seed).measure(
@@ -203,8 +215,10 @@ class Sweep:
                                   "explanation": d["explanation"]})
                     if d["verdict"] == "noise" or top["effect"] == "current_parameters" or top["effect"] in spec.effects:
                         break
-                    base = add_effect(base, top["effect"])  # at the prior: identify it anew
-                    spec = identified(base, m)
+                    # at the prior, identified anew, and also from where the previous fit and the refit left it
+                    start = dict(zip(spec.free_names, spec.mean())) | top["fitted"]
+                    base = add_effect(base, top["effect"])
+                    spec = identified(base, m, start)
                 added = [s["leader"] for s in steps if s["leader"] != "current_parameters"]
                 found = [e for e in effects if e in added or any(e in s["ties"] for s in steps if s["leader"] in added)]
                 twins = [s["leader"] for s in steps if s["leader"] in added and s["leader"] not in effects]
@@ -392,6 +406,7 @@ def main():
     ap.add_argument("--effects", nargs="*", default=None, help="only these single effects (a share of the sweep)")
     ap.add_argument("--sizes", nargs="*", type=float, default=None, help="only these sizes (a share of the sweep)")
     ap.add_argument("--routes", nargs="*", default=None, help="only these routes (plain, identified) of the single effects")
+    ap.add_argument("--mixes", nargs="*", type=int, default=None, help="only these mixtures (0-based; a share)")
     ap.add_argument("--tag", default="", help="suffix of the results file (shares run side by side)")
     ap.add_argument("--reidentify", action="store_true", help="with --merge: identify the rows the screen's refit "
                     "left above 1.3x (see `reidentify`)")
@@ -412,6 +427,8 @@ def main():
         sw.p = {**sw.p, "sizes": tuple(args.sizes)}
     if args.routes:
         sw.p = {**sw.p, "routes": tuple(args.routes)}
+    if args.mixes is not None:
+        sw.p = {**sw.p, "mixes": tuple(args.mixes)}
     if args.effects:
         sw.p = {**sw.p, "effects": {t: [e for e in candidates(plain_spec(t)) if e in args.effects] for t in args.tasks}}
     for task in args.tasks:
