@@ -100,8 +100,8 @@ class MPPI:
     def samples(self) -> np.ndarray:
         """(M, N, nu) action sequences: the plan, then the plan plus low-pass-filtered noise."""
         c = self.cfg
-        k = self.model.nu if self.basis is None else self.basis.shape[1]
-        w = self.rng.standard_normal((c.samples - 1, c.horizon, k))
+        dims = self.model.nu if self.basis is None else self.basis.shape[1]
+        w = self.rng.standard_normal((c.samples - 1, c.horizon, dims))
         a = c.smoothing
         e = np.empty_like(w)
         e[:, 0] = w[:, 0]
