@@ -212,19 +212,24 @@ class Sweep:
                     steps.append({"leader": top["effect"], "ties": top["ties"], "verdict": d["verdict"],
                                   "rmse": d["rmse"], "rmse_after": top["rmse_after"], "noise_floor": d["noise_floor"],
                                   "drift": [x["text"] for x in d["drift"]] + [x["text"] for x in top["drift"]],
-                                  "explanation": d["explanation"]})
+                                  "explanation": d["explanation"],
+                                  "ranking": [{"effect": e["effect"], "rmse_after": e["rmse_after"], "ties": e["ties"]}
+                                              for e in d["ranking"][:6]]})
                     if d["verdict"] == "noise" or top["effect"] == "current_parameters" or top["effect"] in spec.effects:
                         break
-                    # at the prior, identified anew, and also from where the previous fit and the refit left it
-                    start = dict(zip(spec.free_names, spec.mean())) | top["fitted"]
+                    # at the prior, identified anew, and also from where diagnose's refit left every element
+                    start = dict(zip(spec.free_names, spec.mean())) | top["refit"]
                     base = add_effect(base, top["effect"])
                     spec = identified(base, m, start)
                 added = [s["leader"] for s in steps if s["leader"] != "current_parameters"]
                 found = [e for e in effects if e in added or any(e in s["ties"] for s in steps if s["leader"] in added)]
+                # hidden effects an added one reproduces exactly (a payload inside link_inertia): no data can add them
+                within = [e for e in effects if e not in found and any(e in base.catalogue[a].contains for a in added)]
                 twins = [s["leader"] for s in steps if s["leader"] in added and s["leader"] not in effects]
                 warned = all(any(s["drift"]) for s in steps if s["leader"] in twins)
                 row = {"task": task, "hidden_effects": effects, "hidden": hidden, "seed": seed, "added": added,
-                       "found": found, "all_added": len(found) == 3, "twins": twins, "twins_warned": warned,
+                       "found": found, "all_added": len(found) == 3, "nested": within,
+                       "all_covered": len(found) + len(within) == 3, "twins": twins, "twins_warned": warned,
                        "final_verdict": steps[-1]["verdict"], "final_rmse_ratio": steps[-1]["rmse"] / steps[-1]["noise_floor"],
                        "steps": steps, "seconds": time.perf_counter() - t0}
                 self.mixtures.append(row)
@@ -315,6 +320,7 @@ def summary(rows, mixtures, outside) -> dict:
                                              "closed": float(np.mean([r["closed"] for r in sel]))}
     if mixtures:
         out["mixtures"] = {"n": len(mixtures), "all_added": float(np.mean([r["all_added"] for r in mixtures])),
+                           "all_added_or_nested": float(np.mean([r.get("all_covered", r["all_added"]) for r in mixtures])),
                            "twin_without_warning": int(sum(not r["twins_warned"] for r in mixtures))}
     if outside:
         out["outside"] = {"n": len(outside), "ok": float(np.mean([r["ok"] for r in outside]))}
@@ -386,7 +392,8 @@ def markdown(rec: dict) -> str:
         lines += ["", "| task | hidden | added (in order) | all three | twins (drift warned) | final |", "|---|---|---|---|---|---|"]
         for m in rec["mixtures"]:
             lines.append(f"| {m['task']} | {' + '.join(m['hidden_effects'])} | {', '.join(m['added'])} | "
-                         f"{'yes' if m['all_added'] else 'no (' + str(len(m['found'])) + '/3)'} | "
+                         f"{'yes' if m['all_added'] else 'no (' + str(len(m['found'])) + '/3)'}"
+                         f"{'; ' + ', '.join(m['nested']) + ' nested in an added effect' if m.get('nested') else ''} | "
                          f"{', '.join(m['twins']) or '–'}{' (yes)' if m['twins'] and m['twins_warned'] else ''} | "
                          f"{m['final_verdict']} {m['final_rmse_ratio']:.2f}× |")
     if rec["outside"]:

@@ -196,3 +196,62 @@ def test_a_channel_that_got_worse_is_flagged(excitation):
     assert w["rise"] > 0.5 and "sensor_bias" in w["reason"] and "traded" in w["reason"]
     assert after["per_channel_change"]["tau1"]["change"] < -0.5
     assert compare(plain_spec("arm"), m, previous=before)["worse_channels"] == []
+
+
+def test_a_spec_with_link_mass_keeps_it_when_link_inertia_is_a_candidate(excitation):
+    """link_inertia writes the links' masses too: screened beside link_mass it would overwrite the spec's
+    own masses, and re-identification would fit without them (a refit worse than the spec as given)."""
+    m = _measure(excitation, ["link_mass.mass=5.2,0.7,3.4,3.4,1.3,1.6,0.78", "payload=0.3"])
+    spec = add_effect(plain_spec("arm"), "link_mass")
+    res = identify(spec, m, IdentifyConfig(seed=0), progress=False)
+    d = diagnose(res.spec, m)
+    cur = next(e for e in d["ranking"] if e["effect"] == "current_parameters")
+    assert cur["rmse_after"] <= d["rmse"] + 0.01 * d["noise_floor"], (cur["rmse_after"], d["rmse"])
+    top = d["ranking"][0]
+    assert top["effect"] == "payload" and top["fitted"]["payload.mass"] == pytest.approx(0.3, rel=0.1), d["explanation"]
+    # the refit of every element, the spec's own too: where an identification with payload added can start
+    assert set(top["refit"]) == set(add_effect(res.spec, "payload").free_names)
+    assert compare(add_effect(res.spec, "payload").with_distribution(
+        np.array([top["refit"][n] for n in add_effect(res.spec, "payload").free_names]),
+        np.eye(len(top["refit"])) * 1e-12), m)["rmse"] == pytest.approx(top["rmse_after"], rel=0.02)
+
+
+def test_an_effect_nested_in_the_spec_is_named_and_its_nesting_holds(excitation):
+    """link_inertia declares it contains payload and link_mass: their torque columns lie in its span, and
+    the diagnosis of a spec with link_inertia says they cannot be told apart. A pair not declared (payload
+    in link_mass) is not nested: the check can fail."""
+    from realgap.gap.sensitivity import jacobian
+
+    mode = comparison_mode(_measure(excitation, trials=2))
+    spec = add_effect(add_effect(add_effect(plain_spec("arm"), "link_inertia"), "payload"), "link_mass")
+    sim = mode.simulator(spec)
+    try:
+        J = jacobian(sim, spec.mean(), 0.5 * spec.std(), "tau")
+    finally:
+        sim.close()
+    of = np.array([e.effect for e in spec.free])
+
+    def unexplained(a, b):  # the share of a's columns outside the span of b's
+        A, B = J[:, of == a], J[:, of == b]
+        res = A - B @ np.linalg.lstsq(B, A, rcond=None)[0]
+        return float(np.linalg.norm(res) / np.linalg.norm(A))
+
+    assert spec.catalogue["link_inertia"].contains == ("link_mass", "payload")
+    assert unexplained("payload", "link_inertia") < 1e-3 and unexplained("link_mass", "link_inertia") < 1e-3
+    assert unexplained("payload", "link_mass") > 0.1
+    d = diagnose(add_effect(plain_spec("arm"), "link_inertia"), _measure(excitation, ["payload=0.3"]))
+    assert {(x["effect"], x["in"]) for x in d["nested"]} == {("payload", "link_inertia"), ("link_mass", "link_inertia")}
+    assert "payload is contained in link_inertia" in d["explanation"]
+
+
+def test_link_masses_and_a_payload_together_are_preferred_to_every_inertial_parameter(excitation):
+    """Heavier links and a payload at once: only link_inertia (which contains both) fits alone, but the
+    two together fit as well, so the diagnosis leads with one of them and names the other."""
+    m = _measure(excitation, ["link_mass.mass=5.6,0.7,3.6,3.2,1.4,1.3,0.95", "payload=0.3"])
+    d = diagnose(plain_spec("arm"), m)
+    by = {e["effect"]: e for e in d["ranking"]}
+    assert by["link_inertia"]["rmse_after"] < by["link_mass"]["rmse_after"] - 0.05 * d["noise_floor"]
+    lead = d["ranking"][0]
+    assert lead["effect"] == "link_mass" and lead["together"]["effects"] == ["link_mass", "payload"], d["explanation"]
+    assert lead["together"]["rmse_after"] <= 1.1 * d["noise_floor"]
+    assert "link_mass and payload together" in d["explanation"]

@@ -49,6 +49,7 @@ def effects_list(task: Optional[str] = typer.Option(None, help="only effects for
         for e in t.effects:
             row = rows.setdefault(e.name, {
                 "name": e.name, "kind": e.kind, "physics": e.physics, "tasks": [], "notes": e.notes,
+                "contains": list(e.contains),
                 "enters": "MjModel fields (physics)" if e.kind == "physics" else "recorded signals (sensor)",
                 "params": [{"name": p.name, "unit": p.unit, "nominal": list(p.nominal), "bounds": [p.lower, p.upper],
                             "size": p.size} for p in e.params]})
@@ -62,6 +63,8 @@ def effects_list(task: Optional[str] = typer.Option(None, help="only effects for
             nom = p["nominal"][0] if len(set(p["nominal"])) == 1 else p["nominal"]
             per = f" x{p['size']}" if p["size"] > 1 else ""
             typer.echo(f"{'':26s}{p['name']}{per} [{p['unit']}] nominal {nom}, bounds {p['bounds']}")
+        if r["contains"]:
+            typer.echo(f"{'':26s}contains {', '.join(r['contains'])}: reproduces them exactly (no data tell them apart)")
 
 
 @app.command("tasks")

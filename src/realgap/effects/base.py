@@ -65,6 +65,9 @@ class Effect:
     apply: ModelFn | None = None
     transform: SignalFn | None = None
     notes: str = ""
+    # catalogued effects this one can reproduce exactly (a hand payload is a change of the last link's
+    # inertial parameters): with it in a spec, no data can show them apart
+    contains: tuple[str, ...] = ()
     kind: str = field(init=False)
 
     def __post_init__(self):

@@ -146,7 +146,7 @@ def encoder_backlash(name: str, physics: str, position: str, velocity: str, labe
 
 # ---- inertial parameters of links -------------------------------------------------------------
 def link_inertia(name: str, physics: str, bodies: tuple[str, ...], pi_nominal, spread: dict[str, float],
-                 notes: str = "") -> Effect:
+                 notes: str = "", contains: tuple[str, ...] = ()) -> Effect:
     """Every inertial parameter of each body in `bodies` (mass, COM, inertia tensor) in log-Cholesky
     coordinates (`realgap.effects.inertia`): every sample is a physically valid body. `pi_nominal`
     is the (B, 10) standard parameters the scene ships; `spread` the prior std per coordinate."""
@@ -164,4 +164,4 @@ def link_inertia(name: str, physics: str, bodies: tuple[str, ...], pi_nominal, s
 
     params = tuple(Param(p, units.get(p, "m"), tuple(theta[:, k]), *bounds.get(p, (-0.5, 0.5)), n, bodies,
                          spread=spread[p]) for k, p in enumerate(inr.THETA))
-    return Effect(name, physics, params, apply=apply, notes=notes)
+    return Effect(name, physics, params, apply=apply, notes=notes, contains=contains)

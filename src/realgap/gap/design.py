@@ -339,7 +339,7 @@ def separation(spec: ModelSpec, mode, a: dict, b: dict, nthread: int | None = No
     models = []
     for e in (a, b):
         aug = add_effect(spec, e["effect"])
-        x = np.array([e["fitted"].get(el.name, el.mean) for el in aug.free])
+        x = np.array([e.get("refit", e["fitted"]).get(el.name, el.mean) for el in aug.free])
         models.append((aug, x))
 
     def apart(m):

@@ -29,9 +29,11 @@ from realgap.gap.compare import compared_groups, group_errors
 from realgap.gap.describe import words
 from realgap.gap.drift import drifted, reference
 from realgap.gap.screen import Fit, Screen, jacobian_columns, jacobians_at, simulate
+from realgap.gap.linear import linear_fit, linear_mode
 from realgap.gap.noise import noise_floor_of
 from realgap.spec import ModelSpec, add_effect
 from realgap.sim.modes import comparison_mode
+from realgap.sim.scene import fields_written
 
 NOISE_OK = 1.1  # RMSE within this factor of the noise floor: nothing left to add
 EXPLAINED_OK = 1.3  # after adding the leading effect, RMSE within this factor: explained
@@ -59,6 +61,22 @@ def candidates(spec: ModelSpec) -> list[str]:
     return [n for n, e in spec.catalogue.items() if n not in spec.effects and any(p.spread > 0 for p in e.params)]
 
 
+def nested(spec: ModelSpec) -> list[dict]:
+    """Catalogued effects the spec lacks but one of its effects reproduces exactly (`Effect.contains`):
+    present or not, no measurement can tell, so no diagnosis will add them."""
+    cat = spec.catalogue
+    return [{"effect": a, "in": b, "text": f"{a} is contained in {b} (in the spec): these data cannot show whether "
+                                           f"{a} is present, its signals are {b}'s"}
+            for b in spec.effects for a in cat[b].contains if a not in spec.effects]
+
+
+def _clash_free(spec: ModelSpec, names: list[str]) -> tuple[list[str], list[str]]:
+    """`names` split into those writing no model entry the spec's own effects write, and the rest."""
+    own = set().union(*(fields_written(spec.task, n) for n in spec.effects))
+    free = [n for n in names if not fields_written(spec.task, n) & own]
+    return free, [n for n in names if n not in free]
+
+
 def _augmented(spec: ModelSpec, names: list[str]) -> ModelSpec:
     for n in names:
         spec = add_effect(spec, n)
@@ -82,7 +100,7 @@ class _Group:
     """One augmented spec (the spec + some candidates) with its simulator and prior in element space."""
 
     def __init__(self, spec: ModelSpec, names: list[str], mode, y, floor, nthread):
-        self.aug = aug = _augmented(spec, names)
+        self.spec, self.aug = spec, (aug := _augmented(spec, names))
         self.elems = aug.free
         self.effect_of = np.array([e.effect for e in self.elems])
         self.own = np.isin(self.effect_of, list(spec.effects))
@@ -192,6 +210,36 @@ class _Group:
             if r.cost < f.cost:
                 f.x, f.sim, f.cost, f.cov, f.start = r.x, r.sim, r.cost, r.cov, "refined"
                 f.history += r.history
+
+    def exact(self, fits: list[Fit], mode, y: np.ndarray, floor: float, nthread) -> None:
+        """Where the torque is linear in the parameters (inverse dynamics), each fit finishes with
+        identification's own solve (`gap.linear_fit`) of the spec with its candidate added, linearised
+        where the screen ended, kept if it fits better: with the 70 inertial parameters free and a sensor
+        gain multiplying them, a few LM iterations stop short of what `identify` then reaches."""
+        names = [e.name for e in self.elems]
+        for f in fits:
+            sub = self.spec if f.name == "current_parameters" else add_effect(self.spec, f.name)
+            pos = np.array([names.index(e.name) for e in sub.free], int)
+            if not pos.size:
+                continue
+            sim = mode.simulator(sub, nthread=nthread)
+            try:
+                lin = linear_fit(sim, y, floor, self.fit, at=f.x[pos])
+            except np.linalg.LinAlgError:  # linearised where a prior direction is degenerate: from the prior's centre
+                lin = linear_fit(sim, y, floor, self.fit)
+            finally:
+                sim.close()
+            if lin is None:
+                continue
+            x = f.x.copy()
+            x[pos] = lin.x
+            s = simulate(self.rep, x[None], self.fit)[0]
+            c = self.scr.cost(s, x, f.mask)
+            if c < f.cost:
+                f.x, f.sim, f.cost, f.start = x, s, c, "linear"
+                if set(pos) == set(np.flatnonzero(f.mask)):
+                    order = np.argsort(pos)  # sub's free elements in the augmented spec's order
+                    f.cov = lin.cov[np.ix_(order, order)]
 
     def _held(self, fits: list[Fit]) -> dict[str, tuple[float, np.ndarray]]:
         """Each profiled fit's profile: the own parameters refitted with the candidate held away from
@@ -307,6 +355,9 @@ def _diagnose(spec: ModelSpec, measurements, nthread: int | None, refine: bool =
                 out = sub
         groups[g] = e
     out["groups"] = groups
+    out["nested"] = nested(spec)
+    if out["nested"]:
+        out["explanation"] += "; " + "; ".join(x["text"] for x in out["nested"])
     from realgap.gap.design import annotate_diagnosis  # blind spots; the motions that expose them or split ties
 
     annotate_diagnosis(out, spec, mode, nthread)
@@ -329,9 +380,13 @@ def _diagnose_group(spec: ModelSpec, mode, nthread: int | None = None, refine: b
     mse = err(base_sig[mode.fit].reshape(-1))
     rmse = float(np.sqrt(mse))
     ceiling = max(0.0, 1.0 - floor**2 / mse)  # a linear fit also fits noise: no prediction below the floor
-    todo, groups, fits, lin, cur, invisible = candidates(spec), [], [], {}, None, []
+    # a candidate writing a model entry an own effect writes would overwrite it (it comes later in the
+    # augmented spec) and leave re-identification without that parameter: such candidates wait for a
+    # later group, which re-identification (the first group's) does not use
+    todo, later = _clash_free(spec, candidates(spec))
+    groups, fits, lin, cur, invisible = [], [], {}, None, []
     try:
-        while todo:
+        while todo or cur is None:
             g = _Group(spec, todo, mode, y, floor, nthread)
             groups.append(g)
             first = cur is None
@@ -344,13 +399,19 @@ def _diagnose_group(spec: ModelSpec, mode, nthread: int | None = None, refine: b
             new, shadowed = g.screen(todo, cur if first else None, x_own, gone, mse, ceiling, lin, back_start)
             fits += new
             # shadowed effects get an augmented spec of their own, until none is left or none is visible
-            todo, invisible = (shadowed, []) if len(shadowed) < len(todo) else ([], shadowed)
+            if later:
+                todo, later = shadowed + later, []
+            else:
+                todo, invisible = (shadowed, []) if len(shadowed) < len(todo) else ([], shadowed)
         # no refit near the floor: scalar candidates get a continuation from held values, and they and the
         # leaders resume with fresh Jacobians (`_Group.refine`)
         if refine and min(err(f.sim) for f in [cur] + fits) > (EXPLAINED_OK * floor) ** 2:
             leaders = sorted(fits, key=lambda f: f.cost)[:REFINE]
             for g in groups:
                 g.refine([f for f in fits if f.group is g], leaders)
+        if linear_mode(mode):
+            for g in groups:
+                g.exact([f for f in [cur] + fits if f.group is g], mode, y, floor, nthread)
         pinned = _pinned_refits(groups, cur, fits, err, SAME * floor)
     finally:
         for g in groups:
@@ -369,6 +430,9 @@ def _diagnose_group(spec: ModelSpec, mode, nthread: int | None = None, refine: b
         ranking.insert(0, cur_e)
     sims = {f.name: f.sim - cur.sim for f in fits}
     _mark_ties(ranking, sims, floor)
+    _prefer_contained(ranking, spec.catalogue)
+    if linear_mode(mode):
+        _contained_together(spec, mode, ranking, y, floor, err, nthread)
     _prefer_no_drift(ranking, floor)
     linear_order = sorted(lin, key=lambda n: -lin[n])
     out = {"ranking": ranking, "rmse": rmse, "noise_floor": floor, "noise": nf.as_dict(), "mode": mode.name, "unit": mode.unit,
@@ -427,6 +491,8 @@ def _entry(f: Fit, err, mse, lin) -> dict:
          "method": "refit", "linear_reduction": lin.get(f.name),
          "fitted": {elems[idx[k]].name: float(f.x[idx[k]]) for k in mine},
          "uncertainty": {elems[idx[k]].name: float(sd[k]) for k in mine},
+         # every element of the refit, the spec's own too: where an identification with the effect added can start
+         "refit": {elems[i].name: float(f.x[i]) for i in idx},
          "drift": drifted(spec, [elems[i] for i in idx], f.x[idx]), "start": f.start, "_sim": f.sim}
     return e
 
@@ -460,6 +526,42 @@ def _mark_ties(ranking: list[dict], sims: dict[str, np.ndarray], floor: float) -
             a["tell_apart"] = [HINTS.get(frozenset({a["effect"], t}),
                                          "excite the joints where the two effects' torque signatures differ")
                                for t in a["ties"]]
+
+
+def _prefer_contained(ranking: list[dict], catalogue) -> None:
+    """A leader tied with an effect it contains (link_inertia with a payload) yields to it: the smaller
+    effect fits as well, and the larger would fit anything the smaller does."""
+    lead = ranking[0]
+    if lead["effect"] not in catalogue:
+        return
+    inner = [e for e in ranking if e["effect"] in lead.get("ties", []) and e["effect"] in catalogue[lead["effect"]].contains]
+    if inner:
+        ranking.remove(inner[0])
+        ranking.insert(0, inner[0])
+
+
+def _contained_together(spec: ModelSpec, mode, ranking: list[dict], y, floor: float, err, nthread) -> None:
+    """A leader whose contained effects (two or more) together fit as well (identification's linear solve,
+    within SAME of the floor) yields to the best of them, its entry noting the rest: fewer, physically
+    specific parameters (link masses and a payload rather than every inertial parameter)."""
+    lead, cat = ranking[0], spec.catalogue
+    inner = [n for n in cat[lead["effect"]].contains if n not in spec.effects] if lead["effect"] in cat else []
+    entries = [e for e in ranking if e["effect"] in inner]
+    if len(inner) < 2 or not entries:
+        return
+    sub = _augmented(spec, inner)
+    sim = mode.simulator(sub, nthread=nthread)
+    try:
+        lin = linear_fit(sim, y, floor, mode.fit)
+        s = sim.simulate(lin.x[None])[mode.fit][0].reshape(-1) if lin is not None else None
+    finally:
+        sim.close()
+    together = float(np.sqrt(err(s))) if s is not None else np.inf
+    if together <= lead["rmse_after"] + SAME * floor:
+        best = min(entries, key=lambda e: e["rmse_after"])
+        best["together"] = {"effects": inner, "rmse_after": together, "instead_of": lead["effect"]}
+        ranking.remove(best)
+        ranking.insert(0, best)
 
 
 def _prefer_no_drift(ranking: list[dict], floor: float) -> None:
@@ -520,13 +622,18 @@ def _verdict(rmse, floor, ranking, out, u) -> tuple[str, str]:
         f = fixers[0]
         return "explained", (f"adding {f['effect']} fits as well as re-identification ({f['rmse_pinned']:.4f} {u}, "
                              f"noise floor {floor:.4f}) with the drifted values held at the catalogue's: {_drift_words(drift)}")
+    if best.get("together"):
+        t = best["together"]
+        after = min(after, t["rmse_after"])
+        warn += (f"; {' and '.join(t['effects'])} together leave {t['rmse_after']:.4f} {u}, as {t['instead_of']} "
+                 f"(which contains them) does: added one at a time, {best['effect']} first")
     if best is not cur and after <= EXPLAINED_OK * floor:
         tie = f" (indistinguishable here from {', '.join(best['ties'])})" if best.get("ties") else ""
-        return "explained", (f"adding {best['effect']}{tie} and refitting brings RMSE from {rmse:.4f} to {after:.4f} "
+        return "explained", (f"adding {best['effect']}{tie} and refitting brings RMSE from {rmse:.4f} to {best['rmse_after']:.4f} "
                              f"{u} (noise floor {floor:.4f})" + warn)
     if best is cur and after <= EXPLAINED_OK * floor:
         return "explained", ("re-identifying the current parameters explains the error "
                              f"({after:.4f} {u}, noise floor {floor:.4f}); no effect is missing" + warn)
     return "unexplained", (f"no catalogued effect brings the error near the noise floor {floor:.4f} {u}: the best, "
-                           f"{best['effect']}, leaves {after:.4f} {u} ({after / floor:.1f}x the floor) after refitting; "
+                           f"{best['effect']}, leaves {best['rmse_after']:.4f} {u} ({best['rmse_after'] / floor:.1f}x the floor) after refitting; "
                            f"the cause may lie outside the catalogue. {out['residual_text']}" + warn)

@@ -135,6 +135,11 @@ def base_parameters(A: np.ndarray, norm: np.ndarray, scale: np.ndarray, names: l
             "only_in_combination": [names[k] for k in cols if not alone[k]], "combinations": combos}
 
 
+def linear_mode(mode) -> bool:
+    """Does the comparison mode's simulator have the regressor `linear_fit` solves with (inverse dynamics)?"""
+    return mode.name == "inverse_dynamics"
+
+
 def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", at: np.ndarray | None = None,
                passes: int = 3) -> LinearFit | None:
     """MAP estimate of the spec's linear elements from measurements y (N, T, C); None when the

@@ -56,3 +56,30 @@ def sensor_slices(model: mujoco.MjModel) -> dict[str, slice]:
 from realgap.tasks.panda import JOINTS as ARM_JOINTS  # noqa: E402
 
 N_ARM = len(ARM_JOINTS)
+
+
+@lru_cache(maxsize=None)
+def fields_written(task: str, effect: str) -> frozenset[tuple[str, int]]:
+    """The MjModel entries (field, flat index) a physics effect of the task writes: found by applying
+    it off its nominal to the scene. Two effects that share one overwrite each other, the later in a
+    spec's order winning (`ModelSpec.apply`)."""
+    t = get_task(task)
+    eff = t.effect(effect)
+    if eff.kind != "physics":
+        return frozenset()
+    base = load_model(t)
+    model = copy.copy(base)
+    vals = {}
+    for p in eff.params:
+        nom = np.array(p.nominal)
+        step = np.maximum(np.maximum(p.spread, 0.1 * np.abs(nom)), 1e-3)
+        v = nom + step
+        vals[p.name] = np.where(v <= p.upper, v, nom - step).clip(p.lower, p.upper)
+    eff.apply(model, vals)
+    out = set()
+    for name in dir(base):
+        a = getattr(base, name, None)
+        if isinstance(a, np.ndarray) and a.dtype.kind == "f" and not name.startswith("_"):
+            b = getattr(model, name)
+            out.update((name, int(i)) for i in np.flatnonzero(a.reshape(-1) != b.reshape(-1)))
+    return frozenset(out)

@@ -68,7 +68,9 @@ def arm_effects(damping: tuple[float, ...], armature: tuple[float, ...], forward
         out.append(lib.link_inertia(
             "link_inertia", "mass, centre of mass and inertia tensor of each arm link (log-Cholesky: always a valid body)",
             LINKS, [pi_from_inertial(m, c, i) for m, (c, i) in zip(LINK_MASSES, LINK_INERTIALS)], INERTIA_SPREAD,
-            notes="inverse dynamics identifies it linearly; only base-parameter combinations are identifiable"))
+            notes="inverse dynamics identifies it linearly; only base-parameter combinations are identifiable",
+            # the links' masses scaled with their inertias, and a point mass on the hand rigidly fixed to link7
+            contains=("link_mass", "payload")))
     out += [
         lib.sensor_offset("sensor_bias", "constant offset of each joint torque sensor", "tau", "N·m", JOINTS,
                           20.0, spread=0.2),
