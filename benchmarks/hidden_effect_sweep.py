@@ -45,9 +45,8 @@ import numpy as np
 from _common import environment, write_json
 
 from realgap.gap.diagnose import EXPLAINED_OK, candidates, diagnose
-from realgap.gap.leastsq import map_fit
+from realgap.gap.loop import close_gap, refit
 from realgap.gap.reality import Reality, reality_spec
-from realgap.gap.sensitivity import noise_floor
 from realgap.sim.modes import comparison_mode
 from realgap.spec import add_effect, plain_spec, with_values
 
@@ -121,35 +120,6 @@ def size_values(task: str, effect: str, m_probe, sizes=SIZES) -> list[tuple[list
         sim.close()
 
 
-def identified(spec, m, start: dict | None = None):
-    """`spec` fitted to m with narrow sigmas, as `identify --out` writes it: in replay a short MAP least
-    squares (identify's warm start; its CMA-ES takes minutes), in inverse dynamics identify itself.
-    `start` (element name -> value: the previous fit's values and diagnose's refit of the effect just
-    added) is a second start of the least squares, the cheaper end kept: from the prior a stick-slip
-    effect's columns are zero while the grasp sticks, and the least squares never moves it (CMA-ES's
-    samples would)."""
-    if not spec.free:
-        return spec
-    mode = comparison_mode(m)
-    if mode.name != "replay":  # inverse dynamics: identify's linear solve is exact and takes a second
-        from realgap.gap.identify import IdentifyConfig, identify
-
-        res = identify(spec, m, IdentifyConfig(seed=0), progress=False)
-        return spec.with_distribution(res.mu, np.diag((0.05 * spec.std()) ** 2))
-    rep = mode.simulator(spec)
-    y, floor = mode.observed.y.mean(axis=0), noise_floor(mode.observed.y)
-    try:
-        x, _, hist = map_fit(rep, y, floor, iters=6, group=mode.fit)
-        if start:
-            x0 = np.array([start.get(n, v) for n, v in zip(spec.free_names, spec.mean())])
-            x2, _, hist2 = map_fit(rep, y, floor, iters=6, group=mode.fit, x0=x0)
-            if hist2[-1] < hist[-1]:
-                x = x2
-    finally:
-        rep.close()
-    return spec.with_distribution(x, np.diag((0.05 * spec.std()) ** 2))
-
-
 class Sweep:
     def __init__(self, profile: str, name: str):
         self.p, self.name = PROFILES[profile], name
@@ -167,7 +137,7 @@ class Sweep:
                 for seed in self.p["seeds"]:
                     m = Reality(with_values(reality_spec(VARIANT[task]), hidden), seed=100 + seed).measure(
                         cmd, n_trials=self.p["trials"])
-                    routes = {"plain": plain} | ({"identified": identified(plain, m)} if plain.free else {})
+                    routes = {"plain": plain} | ({"identified": refit(plain, m)} if plain.free else {})
                     for route, spec in routes.items():
                         if route not in self.p.get("routes", routes):
                             continue
@@ -204,29 +174,15 @@ class Sweep:
                 m = Reality(with_values(reality_spec(VARIANT[task]), hidden), seed=200 + 10 * k + seed).measure(
                     cmd, n_trials=self.p["trials"])
                 t0 = time.perf_counter()
-                base = plain_spec(task)
-                spec, steps = identified(base, m), []
-                for _ in range(MIX_STEPS):
-                    d = diagnose(spec, m)
-                    top = d["ranking"][0]
-                    steps.append({"leader": top["effect"], "ties": top["ties"], "verdict": d["verdict"],
-                                  "rmse": d["rmse"], "rmse_after": top["rmse_after"], "noise_floor": d["noise_floor"],
-                                  "drift": [x["text"] for x in d["drift"]] + [x["text"] for x in top["drift"]],
-                                  "explanation": d["explanation"],
-                                  "ranking": [{"effect": e["effect"], "rmse_after": e["rmse_after"], "ties": e["ties"]}
-                                              for e in d["ranking"][:6]]})
-                    if d["verdict"] == "noise" or top["effect"] == "current_parameters" or top["effect"] in spec.effects:
-                        break
-                    # at the prior, identified anew, and also from where diagnose's refit left every element
-                    start = dict(zip(spec.free_names, spec.mean())) | top["refit"]
-                    base = add_effect(base, top["effect"])
-                    spec = identified(base, m, start)
-                added = [s["leader"] for s in steps if s["leader"] != "current_parameters"]
+                res = close_gap(plain_spec(task), m, steps=MIX_STEPS)
+                steps, added = [x.as_dict() for x in res.steps], res.added
                 found = [e for e in effects if e in added or any(e in s["ties"] for s in steps if s["leader"] in added)]
                 # hidden effects an added one reproduces exactly (a payload inside link_inertia): no data can add them
-                within = [e for e in effects if e not in found and any(e in base.catalogue[a].contains for a in added)]
-                twins = [s["leader"] for s in steps if s["leader"] in added and s["leader"] not in effects]
-                warned = all(any(s["drift"]) for s in steps if s["leader"] in twins)
+                cat = plain_spec(task).catalogue
+                within = [e for e in effects if e not in found and any(e in cat[a].contains for a in added)]
+                twins = [a for a in added if a not in effects]
+                warned = all(any(s["drift"] for s in steps if s["leader"] == t and s["action"] in ("add", "swap"))
+                             for t in twins)
                 row = {"task": task, "hidden_effects": effects, "hidden": hidden, "seed": seed, "added": added,
                        "found": found, "all_added": len(found) == 3, "nested": within,
                        "all_covered": len(found) + len(within) == 3, "twins": twins, "twins_warned": warned,
@@ -245,7 +201,7 @@ class Sweep:
                 with change() as after:
                     m = Reality(reality_spec(VARIANT[task]), seed=300 + seed).measure(cmd, n_trials=self.p["trials"])
                 after(m)
-                routes = {"plain": plain} | ({"identified": identified(plain, m)} if plain.free else {})
+                routes = {"plain": plain} | ({"identified": refit(plain, m)} if plain.free else {})
                 for route, spec in routes.items():
                     if route not in self.p.get("routes", routes):
                         continue
@@ -358,7 +314,7 @@ def reidentify(rec: dict) -> None:
         m = Reality(with_values(reality_spec(VARIANT[task]), r["hidden"]), seed=100 + r["seed"]).measure(
             _command(task, r.get("short", task == "door")), n_trials=r.get("trials", 5))
         spec = add_effect(plain_spec(task), r["effect"])
-        fit = identified(spec, m)
+        fit = refit(spec, m)
         mode = comparison_mode(m)
         rep = mode.simulator(fit)
         try:

@@ -12,7 +12,7 @@ from realgap.gap.compare import compare
 from realgap.gap.diagnose import diagnose
 from realgap.gap.identify import IdentifyConfig, identify
 from realgap.gap.reality import Noise, Reality, reality_spec
-from realgap.spec import add_effect, plain_spec, with_values
+from realgap.spec import ModelSpec, add_effect, plain_spec, with_values
 from realgap.measurements import MeasurementError, Measurements, read_measurements, validate, write_measurements
 from realgap.sim.excitation import make_excitation
 from realgap.sim.modes import comparison_mode
@@ -255,3 +255,16 @@ def test_link_masses_and_a_payload_together_are_preferred_to_every_inertial_para
     assert lead["effect"] == "link_mass" and lead["together"]["effects"] == ["link_mass", "payload"], d["explanation"]
     assert lead["together"]["rmse_after"] <= 1.1 * d["noise_floor"]
     assert "link_mass and payload together" in d["explanation"]
+
+
+def test_cli_loop_adds_two_hidden_effects_and_writes_the_final_spec(tmp_path):
+    data, spec, out = tmp_path / "arm.parquet", tmp_path / "M.yaml", tmp_path / "M2.yaml"
+    assert runner.invoke(app, ["measure", "--task", "arm", "--out", str(data), "--trials", "3", "--effect",
+                               "payload=0.4", "--effect", "sensor_bias=0.3"]).exit_code == 0
+    assert runner.invoke(app, ["spec", "--task", "arm", "--out", str(spec)]).exit_code == 0
+    r = runner.invoke(app, ["loop", "--data", str(data), "--model", str(spec), "--out", str(out), "--json"])
+    assert r.exit_code == 0, r.output
+    s = json.loads(r.output)
+    assert sorted(s["added"]) == ["payload", "sensor_bias"], s["steps"]
+    assert s["rmse_after"] <= 1.1 * s["noise_floor"] < s["rmse_before"]
+    assert sorted(ModelSpec.load(out).effects) == ["payload", "sensor_bias"]

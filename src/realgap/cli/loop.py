@@ -288,6 +288,45 @@ def diagnose(data: list[Path] = typer.Option(..., help=DATA_HELP),
     _emit(d, as_json, "\n".join(lines))
 
 
+@app.command("loop")
+def gap_loop(data: list[Path] = typer.Option(..., help=DATA_HELP),
+             model: str = typer.Option(DEFAULT_MODEL, help="model spec to start from: FILE or FILE:dotted.key"),
+             out: Optional[Path] = typer.Option(None, help="write the final spec here (only once the loop has ended)"),
+             steps: int = typer.Option(4, min=1, help="add at most this many effects"),
+             swap: bool = typer.Option(True, "--swap/--no-swap", help="at the end, where values still drift, try each "
+                                       "added effect's exchange for the one diagnosed without it"),
+             as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
+    """The gap loop by itself: diagnose, add the leading effect, re-identify (least squares), until nothing
+    is left to add; then the swap pass. Each step is printed as it ends; --out gets the final spec."""
+    from realgap.gap.loop import close_gap
+
+    data = _data(data)
+    spec, m = _spec_and_data(model, data)
+
+    def show(s):
+        if not as_json:
+            typer.echo(f"{s.action:5s} {s.leader:20s} {s.verdict:11s} RMSE {s.rmse:.4f} ({s.rmse / s.noise_floor:.2f}x "
+                       f"the floor){'; ' + s.note if s.note else ''}")
+
+    try:
+        res = close_gap(spec, m, steps=steps, swap=swap, log=show)
+    except ValueError as exc:
+        _fail(f"{data}: {exc}")
+    from realgap.gap.compare import compare as run_compare
+
+    after = run_compare(res.spec, m)
+    _log_revision(res.spec, data, m, "loop", rmse=after["rmse"])
+    if out:
+        res.spec.save(out)
+    last = res.steps[-1] if res.steps else None
+    summary = {**res.as_dict(), "rmse_before": run_compare(spec, m)["rmse"], "rmse_after": after["rmse"],
+               "noise_floor": after.get("noise_floor"), "out": str(out) if out else None}
+    text = (f"added {', '.join(res.added) or 'nothing'}: RMSE {summary['rmse_before']:.4f} -> {after['rmse']:.4f}"
+            + (f"; last diagnosis: {last.verdict}: {last.explanation}" if last else "")
+            + (f"\nwrote {out}" if out else ""))
+    _emit(summary, as_json, text)
+
+
 @app.command()
 def report(data: list[Path] = typer.Option(..., help=DATA_HELP),
            model: str = typer.Option(DEFAULT_MODEL, help="model spec: FILE or FILE:dotted.key"),

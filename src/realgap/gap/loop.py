@@ -1,0 +1,165 @@
+"""The gap loop, run by itself: diagnose, add the leader, re-identify, until nothing is left to add;
+then a swap pass where the model's values still drift.
+
+Forward steps (at most `steps`): `diagnose`; stop at `noise`, when re-identification explains the
+error, or when the leader is already in the spec; else add the leader and re-identify (`refit`),
+from the prior and from where diagnose's refit left every element.
+
+Swap pass: a missing effect bends the values the model has (`gap.drift`); an effect added early,
+while something else was missing too, may stand in for another (heavier links for a hand payload).
+So when the final model still drifts, each added effect is taken out in turn and the model without
+it diagnosed; if that diagnosis leads with another effect, and the model with it instead fits as
+well (within SAME of the floor) with fewer drifted values, or as many and fewer parameters, it
+replaces the first. An added effect that contains others (link_inertia: link masses, a payload) is
+tried even when nothing drifts. This is stepwise selection's exchange move, judged by fit, then
+drift, then size, not by a threshold chosen on any case.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from realgap.gap.diagnose import SAME, diagnose
+from realgap.gap.drift import drifted
+from realgap.gap.leastsq import map_fit
+from realgap.gap.sensitivity import noise_floor
+from realgap.sim.modes import comparison_mode
+from realgap.spec import ModelSpec, add_effect, remove_effect
+
+STEPS = 4  # forward steps: three hidden effects and one to spare
+
+
+def refit(spec: ModelSpec, m, start: dict | None = None) -> ModelSpec:
+    """`spec` fitted to m, narrow sigmas (the loop's identification). In replay a short MAP least
+    squares (identify's warm start; its CMA-ES takes minutes per step); in inverse dynamics `identify`
+    itself (its linear solve is exact and takes a second). `start` (element name -> value: diagnose's
+    refit with the effect added) is a second start, the cheaper end kept: from the prior a stick-slip
+    effect's columns are zero while the grasp sticks, and least squares never moves it there."""
+    if not spec.free:
+        return spec
+    mode = comparison_mode(m)
+    if mode.name != "replay":
+        from realgap.gap.identify import IdentifyConfig, identify
+
+        res = identify(spec, m, IdentifyConfig(seed=0), progress=False)
+        return spec.with_distribution(res.mu, np.diag((0.05 * spec.std()) ** 2))
+    rep = mode.simulator(spec)
+    y, floor = mode.observed.y.mean(axis=0), noise_floor(mode.observed.y)
+    try:
+        x, _, hist = map_fit(rep, y, floor, iters=6, group=mode.fit)
+        if start:
+            x0 = np.array([start.get(n, v) for n, v in zip(spec.free_names, spec.mean())])
+            x2, _, hist2 = map_fit(rep, y, floor, iters=6, group=mode.fit, x0=x0)
+            if hist2[-1] < hist[-1]:
+                x = x2
+    finally:
+        rep.close()
+    return spec.with_distribution(x, np.diag((0.05 * spec.std()) ** 2))
+
+
+@dataclass
+class Step:
+    action: str  # "add", "stop", "swap", "keep"
+    leader: str
+    verdict: str
+    rmse: float
+    noise_floor: float
+    ties: list
+    drift: list
+    explanation: str
+    ranking: list
+    effects: list  # the spec's effects after this step
+    note: str = ""
+
+    def as_dict(self) -> dict:
+        return dict(self.__dict__)
+
+
+@dataclass
+class LoopResult:
+    spec: ModelSpec
+    added: list[str]
+    steps: list[Step] = field(default_factory=list)
+
+    def as_dict(self) -> dict:
+        return {"added": self.added, "effects": list(self.spec.effects), "steps": [s.as_dict() for s in self.steps]}
+
+
+def _step(action, d, spec, note="") -> Step:
+    top = d["ranking"][0]
+    return Step(action, top["effect"], d["verdict"], d["rmse"], d["noise_floor"], top.get("ties", []),
+                [x["text"] for x in d["drift"]] + [x["text"] for x in top.get("drift", [])], d["explanation"],
+                [{"effect": e["effect"], "rmse_after": e["rmse_after"], "ties": e.get("ties", [])}
+                 for e in d["ranking"][:6]], list(spec.effects), note)
+
+
+def _drift(spec: ModelSpec) -> list[dict]:
+    return drifted(spec, spec.free, spec.mean())
+
+
+def _rmse(spec: ModelSpec, m) -> float:
+    from realgap.gap.compare import compare
+
+    return compare(spec, m)["rmse"]
+
+
+def _start(spec: ModelSpec, entry: dict) -> dict:
+    return dict(zip(spec.free_names, spec.mean())) | entry.get("refit", {})
+
+
+def close_gap(base: ModelSpec, m, steps: int = STEPS, swap: bool = True, log=None) -> LoopResult:
+    """Run the loop from `base` (its own effects kept); `log(step)` is called after every step."""
+    log = log or (lambda s: None)
+    spec, added, out = refit(base, m), [], []
+    for _ in range(steps):
+        d = diagnose(spec, m)
+        top = d["ranking"][0]
+        done = d["verdict"] == "noise" or top["effect"] == "current_parameters" or top["effect"] in spec.effects
+        if not done:
+            base = add_effect(base, top["effect"])
+            spec = refit(base, m, _start(spec, top))
+            added.append(top["effect"])
+        out.append(_step("stop" if done else "add", d, spec))
+        log(out[-1])
+        if done:
+            break
+    res = LoopResult(spec, added, out)
+    return _swap_pass(res, base, m, log) if swap and added else res
+
+
+def _swap_pass(res: LoopResult, base: ModelSpec, m, log) -> LoopResult:
+    spec, floor = res.spec, noise_floor(comparison_mode(m).observed.y)
+    err, drift = _rmse(spec, m), _drift(spec)
+    # effects whose own values drift first, then the latest added first; while nothing drifts, only
+    # effects that contain others (a smaller effect may fit as well)
+    own = lambda e: sum(x["element"].startswith(e + ".") for x in drift)  # noqa: E731
+    cat = spec.catalogue
+    for e in sorted(reversed(res.added), key=lambda e: -own(e)):
+        if e not in res.added or not (drift or cat[e].contains):
+            continue
+        without = remove_effect(base, e)
+        kept = {n: v for n, v in zip(spec.free_names, spec.mean()) if not n.startswith(e + ".")}
+        spec_wo = refit(without, m, kept)
+        d = diagnose(spec_wo, m)
+        alt = d["ranking"][0]
+        if alt["effect"] in ("current_parameters", e) or alt["effect"] in spec_wo.effects:
+            res.steps.append(_step("keep", d, spec, f"without {e}, the diagnosis leads with {alt['effect']}: kept"))
+            log(res.steps[-1])
+            continue
+        base2 = add_effect(without, alt["effect"])
+        spec2 = refit(base2, m, _start(spec_wo, alt))
+        err2, drift2 = _rmse(spec2, m), _drift(spec2)
+        # as good a fit, and fewer drifted values, or as many and fewer parameters
+        better = err2 <= err + SAME * floor and (len(drift2), len(spec2.free)) < (len(drift), len(spec.free))
+        note = (f"without {e}, {alt['effect']} leads; with it instead RMSE {err2:.4f} (was {err:.4f}), "
+                f"{len(drift2)} drifted values (were {len(drift)}), {len(spec2.free)} parameters (were "
+                f"{len(spec.free)}): {'swapped' if better else 'kept'}")
+        if better:
+            base, spec, err, drift = base2, spec2, err2, drift2
+            res.added = [alt["effect"] if a == e else a for a in res.added]
+        res.steps.append(_step("swap" if better else "keep", d, spec, note))
+        log(res.steps[-1])
+    res.spec = spec
+    return res
