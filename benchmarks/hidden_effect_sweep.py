@@ -44,6 +44,7 @@ import time
 import numpy as np
 from _common import environment, write_json
 
+from realgap.gap.compare import compare
 from realgap.gap.diagnose import EXPLAINED_OK, candidates, diagnose
 from realgap.gap.loop import close_gap, refit
 from realgap.gap.reality import Reality, reality_spec
@@ -186,8 +187,11 @@ class Sweep:
                 row = {"task": task, "hidden_effects": effects, "hidden": hidden, "seed": seed, "added": added,
                        "found": found, "all_added": len(found) == 3, "nested": within,
                        "all_covered": len(found) + len(within) == 3, "twins": twins, "twins_warned": warned,
-                       "final_verdict": steps[-1]["verdict"], "final_rmse_ratio": steps[-1]["rmse"] / steps[-1]["noise_floor"],
+                       # the final model against every measured group's own floor (a swap trial's step is another model's)
+                       "final_verdict": next(s["verdict"] for s in reversed(steps) if s["action"] in ("add", "stop")),
+                       "final_groups": {g: v["ratio"] for g, v in compare(res.spec, m)["groups"].items()},
                        "steps": steps, "seconds": time.perf_counter() - t0}
+                row["final_rmse_ratio"] = row["final_groups"][comparison_mode(m).fit]
                 self.mixtures.append(row)
                 self.save()
                 print(f"{task:4s} mixture {'+'.join(effects)} seed {seed}: added {added}, found {len(found)}/3, "

@@ -318,11 +318,11 @@ def gap_loop(data: list[Path] = typer.Option(..., help=DATA_HELP),
     _log_revision(res.spec, data, m, "loop", rmse=after["rmse"])
     if out:
         res.spec.save(out)
-    last = res.steps[-1] if res.steps else None
+    last = next((s for s in reversed(res.steps) if s.action in ("add", "stop")), None)  # not a swap trial's
     summary = {**res.as_dict(), "rmse_before": run_compare(spec, m)["rmse"], "rmse_after": after["rmse"],
                "noise_floor": after.get("noise_floor"), "out": str(out) if out else None}
     text = (f"added {', '.join(res.added) or 'nothing'}: RMSE {summary['rmse_before']:.4f} -> {after['rmse']:.4f}"
-            + (f"; last diagnosis: {last.verdict}: {last.explanation}" if last else "")
+            + (f"; last diagnosis of the forward steps: {last.verdict}: {last.explanation}" if last else "")
             + (f"\nwrote {out}" if out else ""))
     _emit(summary, as_json, text)
 

@@ -11,8 +11,10 @@ So when the final model still drifts, each added effect is taken out in turn and
 it diagnosed; if that diagnosis leads with another effect, and the model with it instead fits as
 well (within SAME of the floor) with fewer drifted values, or as many and fewer parameters, it
 replaces the first. An added effect that contains others (link_inertia: link masses, a payload) is
-tried even when nothing drifts. This is stepwise selection's exchange move, judged by fit, then
-drift, then size, not by a threshold chosen on any case.
+tried even when nothing drifts. If nothing is missing without it (re-identification leads, or the
+verdict is `noise`) and the model without it fits as well and drifts no more, it is dropped: a twin
+added while another effect was still missing. These are stepwise selection's exchange and
+elimination moves, judged by fit, then drift, then size, not by a threshold chosen on any case.
 """
 
 from __future__ import annotations
@@ -61,7 +63,7 @@ def refit(spec: ModelSpec, m, start: dict | None = None) -> ModelSpec:
 
 @dataclass
 class Step:
-    action: str  # "add", "stop", "swap", "keep"
+    action: str  # "add", "stop" (forward steps); "swap", "drop", "keep" (the swap pass)
     leader: str
     verdict: str
     rmse: float
@@ -144,7 +146,19 @@ def _swap_pass(res: LoopResult, base: ModelSpec, m, log) -> LoopResult:
         spec_wo = refit(without, m, kept)
         d = diagnose(spec_wo, m)
         alt = d["ranking"][0]
-        if alt["effect"] in ("current_parameters", e) or alt["effect"] in spec_wo.effects:
+        if alt["effect"] == "current_parameters" or d["verdict"] == "noise":
+            # nothing is missing without it: dropped if the model then fits as well and drifts no more
+            err_wo, drift_wo = _rmse(spec_wo, m), _drift(spec_wo)
+            drop = err_wo <= err + SAME * floor and len(drift_wo) <= len(drift)
+            if drop:
+                base, spec, err, drift = without, spec_wo, err_wo, drift_wo
+                res.added = [a for a in res.added if a != e]
+            res.steps.append(_step("drop" if drop else "keep", d, spec,
+                                   f"without {e}, RMSE {err_wo:.4f} and {len(drift_wo)} drifted values: "
+                                   f"{'dropped, not needed' if drop else 'kept'}"))
+            log(res.steps[-1])
+            continue
+        if alt["effect"] == e or alt["effect"] in spec_wo.effects:
             res.steps.append(_step("keep", d, spec, f"without {e}, the diagnosis leads with {alt['effect']}: kept"))
             log(res.steps[-1])
             continue
