@@ -164,7 +164,8 @@ class Sweep:
                               f"{d['verdict']:11s} {dt:.0f} s", flush=True)
 
     def mixture(self, task, cmd, probe):
-        rng = np.random.default_rng(MIX_SEED)
+        mix_seed = self.p.get("mix_seed", MIX_SEED)
+        rng = np.random.default_rng(mix_seed)
         pool = candidates(plain_spec(task))
         for k in range(self.p["mixtures"]):
             effects = sorted(rng.choice(pool, 3, replace=False).tolist())
@@ -172,7 +173,7 @@ class Sweep:
                 continue  # drawn all the same: mixture k is the same three effects in every share
             hidden = sum((size_values(task, e, probe, (MIX_SIZE,))[0][0] for e in effects), [])
             for seed in self.p["seeds"]:
-                m = Reality(with_values(reality_spec(VARIANT[task]), hidden), seed=200 + 10 * k + seed).measure(
+                m = Reality(with_values(reality_spec(VARIANT[task]), hidden), seed=200 + 10 * k + seed + 1000 * mix_seed).measure(
                     cmd, n_trials=self.p["trials"])
                 t0 = time.perf_counter()
                 res = close_gap(plain_spec(task), m, steps=MIX_STEPS)
@@ -184,7 +185,8 @@ class Sweep:
                 twins = [a for a in added if a not in effects]
                 warned = all(any(s["drift"] for s in steps if s["leader"] == t and s["action"] in ("add", "swap"))
                              for t in twins)
-                row = {"task": task, "hidden_effects": effects, "hidden": hidden, "seed": seed, "added": added,
+                row = {"task": task, "hidden_effects": effects, "hidden": hidden, "seed": seed, "mix_seed": mix_seed,
+                       "added": added,
                        "found": found, "all_added": len(found) == 3, "nested": within,
                        "all_covered": len(found) + len(within) == 3, "twins": twins, "twins_warned": warned,
                        # the final model against every measured group's own floor (a swap trial's step is another model's)
@@ -294,14 +296,14 @@ def merge(names: list[str]) -> dict:
     from _common import RESULTS
 
     parts = [json.loads((RESULTS / f"{n}.json").read_text()) for n in names]
-    keys = {"rows": ("task", "effect", "size", "seed", "route"), "mixtures": ("task", "hidden_effects", "seed"),
+    keys = {"rows": ("task", "effect", "size", "seed", "route"), "mixtures": ("task", "hidden_effects", "seed", "mix_seed"),
             "outside": ("task", "case", "seed", "route")}
     out = {}
     for k, key in keys.items():  # a later share's case replaces an earlier one's (a re-run after a fix)
         cases = {}
         for p in parts:
             for x in p.get(k, []):
-                cases[tuple(str(x[f]) for f in key)] = x
+                cases[tuple(str(x.get(f, MIX_SEED) if f == "mix_seed" else x[f]) for f in key)] = x
         out[k] = list(cases.values())
     return {**out, "summary": summary(out["rows"], out["mixtures"], out["outside"]), "merged_from": names,
             "environment": environment()}
@@ -374,6 +376,8 @@ def main():
     ap.add_argument("--sizes", nargs="*", type=float, default=None, help="only these sizes (a share of the sweep)")
     ap.add_argument("--routes", nargs="*", default=None, help="only these routes (plain, identified) of the single effects")
     ap.add_argument("--mixes", nargs="*", type=int, default=None, help="only these mixtures (0-based; a share)")
+    ap.add_argument("--mix-seed", type=int, default=MIX_SEED, help="numpy seed of the mixtures' draw (default 0; "
+                    "another draws a fresh set: cases no fix was developed on)")
     ap.add_argument("--tag", default="", help="suffix of the results file (shares run side by side)")
     ap.add_argument("--reidentify", action="store_true", help="with --merge: identify the rows the screen's refit "
                     "left above 1.3x (see `reidentify`)")
@@ -396,6 +400,7 @@ def main():
         sw.p = {**sw.p, "routes": tuple(args.routes)}
     if args.mixes is not None:
         sw.p = {**sw.p, "mixes": tuple(args.mixes)}
+    sw.p = {**sw.p, "mix_seed": args.mix_seed}
     if args.effects:
         sw.p = {**sw.p, "effects": {t: [e for e in candidates(plain_spec(t)) if e in args.effects] for t in args.tasks}}
     for task in args.tasks:
