@@ -70,6 +70,17 @@ def nested(spec: ModelSpec) -> list[dict]:
             for b in spec.effects for a in cat[b].contains if a not in spec.effects]
 
 
+def _linear_or_none(sim, y, floor, group, at):
+    """`linear_fit` linearised at `at`, else at the prior's centre, else None (the screen's fit stands):
+    where the prior's map to the inertial parameters is degenerate its normal equations are singular."""
+    for where in (at, None):
+        try:
+            return linear_fit(sim, y, floor, group, at=where)
+        except np.linalg.LinAlgError:
+            continue
+    return None
+
+
 def _clash_free(spec: ModelSpec, names: list[str]) -> tuple[list[str], list[str]]:
     """`names` split into those writing no model entry the spec's own effects write, and the rest."""
     own = set().union(*(fields_written(spec.task, n) for n in spec.effects))
@@ -224,9 +235,7 @@ class _Group:
                 continue
             sim = mode.simulator(sub, nthread=nthread)
             try:
-                lin = linear_fit(sim, y, floor, self.fit, at=f.x[pos])
-            except np.linalg.LinAlgError:  # linearised where a prior direction is degenerate: from the prior's centre
-                lin = linear_fit(sim, y, floor, self.fit)
+                lin = _linear_or_none(sim, y, floor, self.fit, f.x[pos])
             finally:
                 sim.close()
             if lin is None:

@@ -237,7 +237,10 @@ def linear_fit(sim, y: np.ndarray, sigma: float, group: str = "tau", at: np.ndar
     if abs(after - predicted) > 1e-3 * after and passes > 1:
         # the model is not exactly linear in some element that passed the checks (a sensor gain
         # times the friction, say): linearise again at the estimate, the prior still centred on the spec
-        again = linear_fit(sim, y, sigma, group, at=x, passes=passes - 1)
+        try:
+            again = linear_fit(sim, y, sigma, group, at=x, passes=passes - 1)
+        except np.linalg.LinAlgError:  # the estimate is where the prior's map to pi is degenerate: it stands
+            again = None
         if again is not None and again.rmse_after <= after:
             again.rmse_before, again.wall_time = float(np.sqrt(((yv - s0) ** 2).mean())), time.perf_counter() - t0
             return again
