@@ -561,7 +561,7 @@ def _contained_together(spec: ModelSpec, mode, ranking: list[dict], y, floor: fl
     sub = _augmented(spec, inner)
     sim = mode.simulator(sub, nthread=nthread)
     try:
-        lin = linear_fit(sim, y, floor, mode.fit)
+        lin = _linear_or_none(sim, y, floor, mode.fit, None)
         s = sim.simulate(lin.x[None])[mode.fit][0].reshape(-1) if lin is not None else None
     finally:
         sim.close()
