@@ -131,6 +131,28 @@ def test_backlash_seen_only_in_joint_positions_is_diagnosed_from_them(demo_a):
     assert len(plays) == 7 and 0.015 <= float(np.median(plays)) <= 0.025, plays
 
 
+@pytest.mark.slow
+def test_a_slipping_pad_beside_a_spring_is_found_by_holding_the_pads_apart():
+    """One finger pad grips (0.95) while the other slips (0.05) and a 2 N·m/rad spring closes the door.
+    With the spring identified, the door's masses sink to their bounds; finger friction held with its
+    pads together refits to nominal and ranks behind a joint-armature twin. Holding each pad up, level
+    or down finds the slip: finger friction first, closed to the floor."""
+    from realgap.gap.diagnose import diagnose
+    from realgap.gap.loop import refit
+    from realgap.sim.demo import DemoConfig, make_demo
+
+    demo = make_demo(DemoConfig(approach=0.6, pull=1.8))
+    pads = ["finger_friction.sliding=0.95,0.05", "finger_friction.torsional=0.95,0.05"]
+    m = _measure(demo, pads + ["hinge_spring.stiffness=2.0"], trials=3, seed=3)
+    spec = refit(add_effect(plain_spec("door"), "hinge_spring"), m)
+    d = diagnose(spec, m)
+    top = d["ranking"][0]
+    assert top["effect"] == "finger_friction", [(e["effect"], e["rmse_after"]) for e in d["ranking"][:3]]
+    assert top["rmse_after"] <= 1.3 * d["noise_floor"]
+    sliding = sorted(v for k, v in top["fitted"].items() if "sliding" in k)
+    assert sliding[0] < 0.2 and sliding[1] > 0.7, top["fitted"]  # one pad slips, the other grips
+
+
 class _Valley:
     """A toy simulator: a curved, flat valley (a Rosenbrock residual) as the 'torques' of two elements."""
 

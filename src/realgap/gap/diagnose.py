@@ -22,6 +22,7 @@ from __future__ import annotations
 import contextlib
 import copy
 import dataclasses
+import itertools
 
 import numpy as np
 
@@ -46,8 +47,13 @@ LAMBDAS = (0.3, 3.0)  # LM damping trials per fit and iteration, relative to its
 REFRESH_MAX = 2  # candidates with at most this many elements get their columns re-differenced
 PROFILE = (3.0, 10.0, 30.0, 100.0)  # catalogue spreads from nominal: held values of a scalar candidate's profile
 # a stick-slip candidate's elements held together at 1 and 2 catalogue spreads (the prior's own range): while
-# the grasp sticks, its columns are zero and a refit from nominal never moves (3x finger friction, dev seed 7)
+# the grasp sticks, its columns are zero and a refit from nominal never moves (3x finger friction, dev seed 7).
+# Where the candidate has several contacts (a pad per finger), every contact is held up, level or down
+# (a full factorial at each spread): one pad may slip while the other grips, which no common value
+# reaches (dev seed 7, pads 0.95 / 0.05 beside a 2 N·m/rad spring: held together the refit ends at 2.32x
+# the floor, behind a joint-armature twin)
 ROUGH = (1.0, 2.0)
+FACTORIAL_MAX = 3  # contacts held in a full factorial (3^n - 1 points per spread); beyond, together and alone
 # openings of the record the refinement fits first, growing: half, then three quarters (the remainder
 # halved), then all of it. One opening (0.5) missed a 6 N·m/rad door spring: the door moves only in
 # the record's second half and the grasp slips in its last quarter (development seed 7: 4.23x -> 1.08x)
@@ -188,10 +194,10 @@ class _Group:
         (a stiff spring or a large hinge friction: with the hinge damping at its prior, the true value
         fits worse than none, so a refit from nominal stops there), and for stick-slip candidates (finger
         friction: while the grasp sticks a small change does nothing, so the columns at nominal are zero).
-        The candidate is held at PROFILE spreads from its nominal, a stick-slip one's elements together at
-        ROUGH spreads (both sides unless one-sided), while the own parameters are re-identified,
-        each from a fresh Jacobian; the candidate's full refit then resumes from the better of its best
-        held point and its own end, with a fresh Jacobian every iteration (a flat, curved valley such as
+        The candidate is held at PROFILE spreads from its nominal, a stick-slip one's elements together and
+        each contact up, level or down, at ROUGH spreads (both sides unless one-sided), while the own
+        parameters are re-identified, each from a fresh Jacobian; the candidate's full refit then resumes
+        from its best held point and, apart, from its own end, with a fresh Jacobian every iteration (a flat, curved valley such as
         payload against the masses is not followed by Broyden updates). A refit that ends lower
         replaces the first one. The refit is a growing horizon (`Screen.grow`): the openings HORIZONS of
         the record, where the misfit is smooth in the parameters, then all of it (a hinge's friction of
@@ -204,9 +210,11 @@ class _Group:
                                       and self.smooth[f.mask & ~self.own].all())
                     or not self.smooth[f.mask & ~self.own].any()]
         best = self._held(profiled)
-        # each refit resumes from the better of its own end and its best held point, with fresh Jacobians
-        again = [(f, best[f.name][1] if f.name in best and best[f.name][0] < f.cost else f.x)
-                 for f in fits if any(f is g for g in profiled + leaders)]
+        # each refit resumes from its own end and, apart, from its best held point, with fresh Jacobians: a
+        # held point that costs more than the end may still lie in the better basin (with the candidate held,
+        # the own parameters refit from where they drifted return only partly; dev seed 7, a slipping pad)
+        again = [(f, x) for f in fits if any(f is g for g in profiled + leaders)
+                 for x in [f.x] + ([best[f.name][1]] if f.name in best else [])]
         if not again:
             return
         # a growing horizon: first the record's opening, then all of it from there and from the start
@@ -252,8 +260,8 @@ class _Group:
 
     def _held(self, fits: list[Fit]) -> dict[str, tuple[float, np.ndarray]]:
         """Each profiled fit's profile: the own parameters refitted with the candidate held away from
-        nominal, a scalar at PROFILE spreads, a stick-slip candidate's elements together at ROUGH
-        spreads; name -> (cost with the held values' prior, the best held point)."""
+        nominal, a scalar at PROFILE spreads, a stick-slip candidate's contacts each up, level
+        or down at ROUGH spreads; name -> (cost with the held values' prior, the best held point)."""
         own = np.flatnonzero(self.own)
         held = []
         for f in fits:
@@ -261,7 +269,14 @@ class _Group:
             spread, nom, lo, hi = self.sd[js], self.nom[js], self.lo[js], self.hi[js]
             sides = (1.0,) if np.all(nom - lo < spread) else (1.0, -1.0)
             grid = PROFILE if self.smooth[js].all() else ROUGH
-            values = {tuple(np.clip(nom + s * k * spread, lo, hi)) for k in grid for s in sides} - {tuple(nom)}
+            # the held directions: all elements together; a stick-slip candidate's contacts (its elements'
+            # index: a pad) each up, level or down
+            index = np.array([self.elems[j].index for j in js])
+            contacts = np.unique(index) if not self.smooth[js].any() else np.zeros(1, int)
+            index = index if contacts.size > 1 else np.zeros(js.size, int)
+            signs = _contact_signs(contacts.size, sides)
+            values = {tuple(np.clip(nom + np.array(sg)[np.searchsorted(contacts, index)] * k * spread, lo, hi))
+                      for sg in signs for k in grid} - {tuple(nom)}
             for v in sorted(values):
                 x = self.base.copy()
                 x[js] = v
@@ -282,6 +297,14 @@ class _Group:
             if c < best.get(f.name, (np.inf,))[0]:
                 best[f.name] = (c, h.x)
         return best
+
+
+def _contact_signs(n: int, sides: tuple[float, ...]) -> list[tuple[float, ...]]:
+    """Per held point, each contact's direction: every contact up, level or down (3^n - 1 points),
+    or, beyond FACTORIAL_MAX contacts, all together and each alone."""
+    if n <= FACTORIAL_MAX:
+        return [sg for sg in itertools.product(sides + (0.0,), repeat=n) if any(sg)]
+    return [(s,) * n for s in sides] + [tuple(s * (i == k) for i in range(n)) for k in range(n) for s in sides]
 
 
 def _signals(mode, spec: ModelSpec, x: np.ndarray, nthread) -> dict[str, np.ndarray]:
