@@ -268,3 +268,20 @@ def test_cli_loop_adds_two_hidden_effects_and_writes_the_final_spec(tmp_path):
     assert sorted(s["added"]) == ["payload", "sensor_bias"], s["steps"]
     assert s["rmse_after"] <= 1.1 * s["noise_floor"] < s["rmse_before"]
     assert sorted(ModelSpec.load(out).effects) == ["payload", "sensor_bias"]
+
+
+def test_loop_swaps_link_inertia_for_the_link_masses_and_payload_it_contains(excitation):
+    """Heavier links, a payload and more joint damping: link_inertia leads first (it holds both); the
+    swap pass exchanges it for link_mass and payload together, which fit as well with 63 fewer
+    parameters. One of them alone does not fit as well, so a one-for-one swap keeps link_inertia."""
+    from realgap.gap.loop import close_gap
+
+    m = _measure(excitation, ["link_mass.mass=5.2,0.7,3.4,3.4,1.3,1.6,0.78", "payload=0.3",
+                              "joint_damping.damping=1.0"], trials=3, seed=11)
+    res = close_gap(plain_spec("arm"), m)
+    assert sorted(res.added) == ["joint_damping", "link_mass", "payload"], [(s.action, s.leader, s.note)
+                                                                              for s in res.steps]
+    assert res.steps[0].leader == "link_inertia"
+    swap = [s for s in res.steps if s.action == "swap"]
+    assert len(swap) == 1 and swap[0].note.startswith("without link_inertia") and "link_mass instead" in swap[0].note
+    assert res.spec.mean()[res.spec.free_names.index("payload.mass")] == pytest.approx(0.3, abs=0.03)

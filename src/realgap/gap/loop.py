@@ -10,7 +10,8 @@ while something else was missing too, may stand in for another (heavier links fo
 So when the final model still drifts, each added effect is taken out in turn and the model without
 it diagnosed; if that diagnosis leads with another effect, and the model with it instead fits as
 well (within SAME of the floor) with fewer drifted values, or as many and fewer parameters, it
-replaces the first. An added effect that contains others (link_inertia: link masses, a payload) is
+replaces the first; where that leader is one of the effects the first contains, so are all of those
+together (link masses and a payload for link_inertia). An added effect that contains others (link_inertia: link masses, a payload) is
 tried even when nothing drifts. If nothing is missing without it (re-identification leads, or the
 verdict is `noise`) and the model without it fits as well and drifts no more, it is dropped: a twin
 added while another effect was still missing. These are stepwise selection's exchange and
@@ -23,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from realgap.gap.diagnose import SAME, diagnose
+from realgap.gap.diagnose import SAME, candidates, diagnose
 from realgap.gap.drift import drifted
 from realgap.gap.leastsq import map_fit
 from realgap.gap.sensitivity import noise_floor
@@ -162,18 +163,30 @@ def _swap_pass(res: LoopResult, base: ModelSpec, m, log) -> LoopResult:
             res.steps.append(_step("keep", d, spec, f"without {e}, the diagnosis leads with {alt['effect']}: kept"))
             log(res.steps[-1])
             continue
-        base2 = add_effect(without, alt["effect"])
-        spec2 = refit(base2, m, _start(spec_wo, alt))
-        err2, drift2 = _rmse(spec2, m), _drift(spec2)
-        # as good a fit, and fewer drifted values, or as many and fewer parameters
-        better = err2 <= err + SAME * floor and (len(drift2), len(spec2.free)) < (len(drift), len(spec.free))
-        note = (f"without {e}, {alt['effect']} leads; with it instead RMSE {err2:.4f} (was {err:.4f}), "
-                f"{len(drift2)} drifted values (were {len(drift)}), {len(spec2.free)} parameters (were "
-                f"{len(spec.free)}): {'swapped' if better else 'kept'}")
-        if better:
-            base, spec, err, drift = base2, spec2, err2, drift2
-            res.added = [alt["effect"] if a == e else a for a in res.added]
-        res.steps.append(_step("swap" if better else "keep", d, spec, note))
+        # the leader instead; where the leader is one of the effects e contains, also all of those together
+        # (link_inertia holds link masses and a payload: one alone may not fit as well as both)
+        inside = [c for c in cat[e].contains if c in candidates(without)]
+        options = [[alt["effect"]]] + ([[alt["effect"]] + [c for c in inside if c != alt["effect"]]]
+                                       if alt["effect"] in inside and len(inside) > 1 else [])
+        notes = []
+        for new in options:
+            base2 = without
+            for c in new:
+                base2 = add_effect(base2, c)
+            spec2 = refit(base2, m, _start(spec_wo, alt))
+            err2, drift2 = _rmse(spec2, m), _drift(spec2)
+            # as good a fit, and fewer drifted values, or as many and fewer parameters
+            better = err2 <= err + SAME * floor and (len(drift2), len(spec2.free)) < (len(drift), len(spec.free))
+            notes.append(f"with {' + '.join(new)} instead RMSE {err2:.4f} (was {err:.4f}), {len(drift2)} drifted "
+                         f"values (were {len(drift)}), {len(spec2.free)} parameters (were {len(spec.free)}): "
+                         f"{'swapped' if better else 'kept'}")
+            if better:
+                base, spec, err, drift = base2, spec2, err2, drift2
+                i = res.added.index(e)
+                res.added = res.added[:i] + new + res.added[i + 1:]
+                break
+        res.steps.append(_step("swap" if better else "keep", d, spec,
+                               f"without {e}, {alt['effect']} leads; " + "; ".join(notes)))
         log(res.steps[-1])
     res.spec = spec
     return res
