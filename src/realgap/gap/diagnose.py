@@ -197,8 +197,8 @@ class _Group:
         The candidate is held at PROFILE spreads from its nominal, a stick-slip one's elements together and
         each contact up, level or down, at ROUGH spreads (both sides unless one-sided), while the own
         parameters are re-identified, each from a fresh Jacobian; the candidate's full refit then resumes
-        from its best held point and, apart, from its own end, with a fresh Jacobian every iteration (a flat, curved valley such as
-        payload against the masses is not followed by Broyden updates). A refit that ends lower
+        from its best held point and, apart, from its own end, with a fresh Jacobian every iteration (a
+        flat, curved valley such as payload against the masses is not followed by Broyden updates). A refit that ends lower
         replaces the first one. The refit is a growing horizon (`Screen.grow`): the openings HORIZONS of
         the record, where the misfit is smooth in the parameters, then all of it (a hinge's friction of
         2.2 N·m: on the whole record the cost has a well ±2 % wide around the truth, on the pull alone it

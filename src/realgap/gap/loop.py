@@ -11,7 +11,7 @@ So when the final model still drifts, each added effect is taken out in turn and
 it diagnosed; if that diagnosis leads with another effect, and the model with it instead fits as
 well (within SAME of the floor) with fewer drifted values, or as many and fewer parameters, it
 replaces the first; where that leader is one of the effects the first contains, so are all of those
-together (link masses and a payload for link_inertia). An added effect that contains others (link_inertia: link masses, a payload) is
+together (link masses and a payload for link_inertia). An added effect that contains others is
 tried even when nothing drifts. If nothing is missing without it (re-identification leads, or the
 verdict is `noise`) and the model without it fits as well and drifts no more, it is dropped: a twin
 added while another effect was still missing. These are stepwise selection's exchange and
