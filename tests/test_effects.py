@@ -33,6 +33,23 @@ def test_effect_changes_the_simulated_signals(name, demo_a):
     assert moved > 1e-4, f"{name} left every signal unchanged"
 
 
+def test_joint_stribeck_at_its_nominal_time_constant_is_joint_friction(demo_a):
+    """The declared containment holds: the smooth friction at MuJoCo's default time constant gives
+    every signal of plain Coulomb friction, bit for bit, and a spec holding it names the other nested."""
+    from realgap.gap.diagnose import nested
+
+    signals = []
+    for effect in ("joint_friction", "joint_stribeck"):
+        spec = with_values(add_effect(plain_spec("door"), effect), [f"{effect}.frictionloss=0.5,0.3,0.5,0.3,0.2,0.1,0.1"])
+        signals.append(Replayer(spec, demo_a).simulate(spec.mean()[None]))
+    moved = float(np.abs(signals[0]["tau"] - Replayer(plain_spec("door"), demo_a).simulate(
+        plain_spec("door").mean()[None])["tau"]).max())
+    assert moved > 0.1  # the friction acts
+    for g in ("tau", "q", "door_angle"):
+        np.testing.assert_array_equal(signals[0][g], signals[1][g])
+    assert [x["effect"] for x in nested(add_effect(plain_spec("door"), "joint_stribeck"))] == ["joint_friction"]
+
+
 def test_add_and_remove_round_trip():
     s = add_effect(plain_spec("door"), "hinge_spring")
     assert "hinge_spring.stiffness" in s.free_names

@@ -132,6 +132,51 @@ def test_backlash_seen_only_in_joint_positions_is_diagnosed_from_them(demo_a):
 
 
 @pytest.mark.slow
+def test_the_loops_refit_fits_backlash_to_the_joint_positions_that_see_it(demo_a):
+    """Backlash added to the spec: the torques do not see its play, so their MAP fit leaves it at the
+    prior's 0 (the joint positions then stay far above their floor); `refit` fits it to the joint
+    positions, the rest held, from the prior alone."""
+    from realgap.gap.compare import compare
+    from realgap.gap.loop import refit
+
+    m = _measure(demo_a, ["backlash=0.02"], trials=5, seed=6)
+    spec = refit(add_effect(plain_spec("door"), "backlash"), m)
+    c = compare(spec, m)
+    assert c["groups"]["q"]["ratio"] <= 1.3 and c["groups"]["tau"]["ratio"] <= 1.3, c["groups"]
+    plays = [v for n, v in zip(spec.free_names, spec.mean()) if n.startswith("backlash.play")]
+    assert len(plays) == 7 and all(0.015 <= p <= 0.025 for p in plays), plays
+
+
+def test_the_swap_pass_keeps_a_contained_effect_that_fits_as_well_whatever_the_drift(monkeypatch):
+    """joint_stribeck was added; without it the diagnosis leads with joint_friction, which it contains,
+    and which fits as well but with more drifted values: the smaller model replaces it. An
+    alternative it does not contain (joint_armature), in the same numbers, does not."""
+    from types import SimpleNamespace
+
+    import realgap.gap.loop as loop
+
+    def run(alternative):
+        monkeypatch.setattr(loop, "comparison_mode", lambda m: SimpleNamespace(observed=SimpleNamespace(y=None)))
+        monkeypatch.setattr(loop, "noise_floor", lambda y: 0.05)
+        monkeypatch.setattr(loop, "refit", lambda spec, m, start=None: spec)
+        monkeypatch.setattr(loop, "_rmse", lambda spec, m: 0.0502)
+        # the larger model bends fewer values: its extra freedom absorbs what the smaller shows
+        monkeypatch.setattr(loop, "_drift", lambda spec: [{"element": "door_mass.mass"}] * (
+            1 if "joint_stribeck" in spec.effects else 2))
+        monkeypatch.setattr(loop, "diagnose", lambda spec, m: {
+            "ranking": [{"effect": alternative, "rmse_after": 0.0502, "ties": []}], "verdict": "explained",
+            "rmse": 0.06, "noise_floor": 0.05, "drift": [], "explanation": ""})
+        base = add_effect(plain_spec("door"), "joint_stribeck")
+        return loop._swap_pass(loop.LoopResult(base, ["joint_stribeck"]), base, None, lambda s: None)
+
+    res = run("joint_friction")
+    assert res.added == ["joint_friction"] and "joint_stribeck" not in res.spec.effects, res.steps[-1].note
+    assert "contained in joint_stribeck" in res.steps[-1].note
+    res = run("joint_armature")
+    assert res.added == ["joint_stribeck"] and "joint_armature" not in res.spec.effects, res.steps[-1].note
+
+
+@pytest.mark.slow
 def test_a_slipping_pad_beside_a_spring_is_found_by_holding_the_pads_apart():
     """One finger pad grips (0.95) while the other slips (0.05) and a 2 N·m/rad spring closes the door.
     With the spring identified, the door's masses sink to their bounds; finger friction held with its

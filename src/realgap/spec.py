@@ -269,10 +269,13 @@ class ModelSpec:
         spec.covariance = np.asarray(cov, dtype=float)
         return spec
 
-    def with_fixed(self, x: np.ndarray) -> "ModelSpec":
-        """Same effects, every free element fixed at `x` (a point model, e.g. mu_opt)."""
+    def with_fixed(self, x: np.ndarray, keep=()) -> "ModelSpec":
+        """Same effects, every free element fixed at `x` (a point model, e.g. mu_opt), except those
+        whose indices are in `keep`: they stay free with their distribution."""
         new = copy.deepcopy(self.effects)
         for k, e in enumerate(self.free):
+            if k in keep:
+                continue
             entry = new[e.effect][e.param]
             size = self.catalogue[e.effect].param(e.param).size
             cur = _as_vector(entry.get("mean", entry.get("value")), size).astype(float)

@@ -60,9 +60,10 @@ def joint_spring(name: str, physics: str, joint: str, stiffness: float, spread: 
                                   Param("rest_angle", "rad", (0.0,), *rest_bounds, spread=0.0)), apply=apply)
 
 
-def stribeck(name: str, joints: tuple[str, ...], notes: str = "") -> Effect:
+def stribeck(name: str, joints: tuple[str, ...], notes: str = "", contains: tuple[str, ...] = ()) -> Effect:
     """Smooth friction: MuJoCo's friction loss is a soft constraint, and its solref time constant
-    sets the velocity over which friction rises to its Coulomb level (a sigmoid-like curve)."""
+    sets the velocity over which friction rises to its Coulomb level (a sigmoid-like curve). At its
+    nominal time constant (MuJoCo's default, 0.02 s) it is plain Coulomb friction (`contains`)."""
     n = len(joints)
 
     def apply(model, v):
@@ -74,7 +75,7 @@ def stribeck(name: str, joints: tuple[str, ...], notes: str = "") -> Effect:
     return Effect(name, "smooth friction rising over a velocity scale to its Coulomb level",
                   (Param("frictionloss", "N·m", (0.0,) * n, 0.0, 20.0, n, joints, spread=0.5),
                    Param("timeconst", "s", (0.02,) * n, 0.002, 1.0, n, joints, spread=0.01)),
-                  apply=apply, notes=notes)
+                  apply=apply, notes=notes, contains=contains)
 
 
 def geom_friction(name: str, physics: str, geoms: tuple[str, ...], labels: tuple[str, ...], nominal: float,

@@ -7,6 +7,9 @@ the worst segments in words, and how the residual correlates with state.
 
 from __future__ import annotations
 
+import copy
+import dataclasses
+
 import numpy as np
 
 from realgap.spec import ModelSpec
@@ -103,6 +106,15 @@ def compared_groups(mode) -> list[str]:
     others = [g.name for g in mode.task.groups_of("measured")
               if g.name != mode.fit and g.name not in skip and mode.observed.get(g.name) is not None]
     return [mode.fit] + others
+
+
+def group_view(mode, group: str):
+    """The comparison mode with `group` as the fitted group (its channels, unit and observations)."""
+    v = copy.copy(mode)
+    grp = mode.task.group(group)
+    v.fit, v.channels, v.unit = group, list(grp.channels), grp.unit
+    v.observed = dataclasses.replace(mode.observed, fit=group)
+    return v
 
 
 def group_errors(mode, signals: dict[str, np.ndarray]) -> dict[str, dict]:

@@ -361,12 +361,12 @@ def separation(spec: ModelSpec, mode, a: dict, b: dict, nthread: int | None = No
 def annotate_diagnosis(d: dict, spec: ModelSpec, mode, nthread: int | None = None) -> None:
     """Add to a diagnosis its blind spots (with the motions that expose them) and, for tied
     candidates, the candidate motion that best tells them apart."""
-    from realgap.gap.diagnose import _view  # the mode with another fitted group (a diagnosis answered from it)
+    from realgap.gap.compare import group_view  # the mode with another fitted group (a diagnosis answered from it)
 
     if not hasattr(mode, "command"):
         return
     group = d.get("group", mode.fit)
-    view = mode if group == mode.fit else _view(mode, group)
+    view = mode if group == mode.fit else group_view(mode, group)
     segs = segments(mode.task, mode.command)  # IK of every candidate: built once for the whole diagnosis
     risk: dict[str, dict] = {}
 

@@ -20,13 +20,11 @@
 from __future__ import annotations
 
 import contextlib
-import copy
-import dataclasses
 import itertools
 
 import numpy as np
 
-from realgap.gap.compare import compared_groups, group_errors
+from realgap.gap.compare import compared_groups, group_errors, group_view
 from realgap.gap.describe import words
 from realgap.gap.drift import drifted, reference
 from realgap.gap.screen import Fit, Screen, jacobian_columns, jacobians_at, simulate
@@ -316,15 +314,6 @@ def _signals(mode, spec: ModelSpec, x: np.ndarray, nthread) -> dict[str, np.ndar
         rep.close()
 
 
-def _view(mode, group: str):
-    """The comparison mode with `group` as the fitted group (its channels, unit and observations)."""
-    v = copy.copy(mode)
-    grp = mode.task.group(group)
-    v.fit, v.channels, v.unit = group, list(grp.channels), grp.unit
-    v.observed = dataclasses.replace(mode.observed, fit=group)
-    return v
-
-
 def _one_blas_thread():
     """BLAS on one thread: diagnose's solves are small (a few hundred columns at most), and a
     multi-threaded OpenBLAS on a loaded 2-core machine spins: a 98x98 least squares took 95 ms on
@@ -373,7 +362,7 @@ def _diagnose(spec: ModelSpec, measurements, nthread: int | None, refine: bool =
             continue
         e = {**before[g], "after_leader": after[g]["rmse"], "after_leader_ratio": after[g]["ratio"]}
         if after[g]["ratio"] > GROUP_SHOWS:
-            sub = _diagnose_group(held, _view(mode, g), nthread, refine)[0]
+            sub = _diagnose_group(held, group_view(mode, g), nthread, refine)[0]
             sub["group"] = g
             e.update(verdict=sub["verdict"], leader=sub["ranking"][0]["effect"], explanation=sub["explanation"],
                      ranking=sub["ranking"][:5])

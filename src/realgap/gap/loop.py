@@ -11,7 +11,8 @@ So when the final model still drifts, each added effect is taken out in turn and
 it diagnosed; if that diagnosis leads with another effect, and the model with it instead fits as
 well (within SAME of the floor) with fewer drifted values, or as many and fewer parameters, it
 replaces the first; where that leader is one of the effects the first contains, so are all of those
-together (link masses and a payload for link_inertia). An added effect that contains others is
+together (link masses and a payload for link_inertia), and these need only fit as well (the first
+reproduces anything they do: nested models, the smaller kept). An added effect that contains others is
 tried even when nothing drifts. If nothing is missing without it (re-identification leads, or the
 verdict is `noise`) and the model without it fits as well and drifts no more, it is dropped: a twin
 added while another effect was still missing. These are stepwise selection's exchange and
@@ -24,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from realgap.gap.compare import compared_groups, group_view
 from realgap.gap.diagnose import SAME, candidates, diagnose
 from realgap.gap.drift import drifted
 from realgap.gap.leastsq import map_fit
@@ -39,7 +41,9 @@ def refit(spec: ModelSpec, m, start: dict | None = None) -> ModelSpec:
     squares (identify's warm start; its CMA-ES takes minutes per step); in inverse dynamics `identify`
     itself (its linear solve is exact and takes a second). `start` (element name -> value: diagnose's
     refit with the effect added) is a second start, the cheaper end kept: from the prior a stick-slip
-    effect's columns are zero while the grasp sticks, and least squares never moves it there."""
+    effect's columns are zero while the grasp sticks, and least squares never moves it there.
+    Elements the fitted group does not see at all but another measured group does (encoder backlash
+    moves only the joint positions) are then fitted to that group, the rest held (`_unseen`)."""
     if not spec.free:
         return spec
     mode = comparison_mode(m)
@@ -48,18 +52,60 @@ def refit(spec: ModelSpec, m, start: dict | None = None) -> ModelSpec:
 
         res = identify(spec, m, IdentifyConfig(seed=0), progress=False)
         return spec.with_distribution(res.mu, np.diag((0.05 * spec.std()) ** 2))
+    x0 = np.array([start.get(n, v) for n, v in zip(spec.free_names, spec.mean())]) if start else None
+    x = _map_best(spec, mode, x0)
+    for g, keep in _unseen(spec, mode, x).items():
+        # seen by another group only (encoder backlash: the joint positions): the torques' prior would
+        # pull it back to its mean, so it is fitted to that group, everything else held at x
+        sub = spec.with_fixed(x, keep=keep)
+        x[keep] = _map_best(sub, group_view(mode, g), None if x0 is None else x0[keep])
+    return spec.with_distribution(x, np.diag((0.05 * spec.std()) ** 2))
+
+
+def _map_best(spec: ModelSpec, mode, x0: np.ndarray | None) -> np.ndarray:
+    """A short MAP least squares of the mode's fitted group from the prior and, given, from x0: the
+    cheaper end."""
     rep = mode.simulator(spec)
     y, floor = mode.observed.y.mean(axis=0), noise_floor(mode.observed.y)
     try:
         x, _, hist = map_fit(rep, y, floor, iters=6, group=mode.fit)
-        if start:
-            x0 = np.array([start.get(n, v) for n, v in zip(spec.free_names, spec.mean())])
+        if x0 is not None:
             x2, _, hist2 = map_fit(rep, y, floor, iters=6, group=mode.fit, x0=x0)
             if hist2[-1] < hist[-1]:
                 x = x2
     finally:
         rep.close()
-    return spec.with_distribution(x, np.diag((0.05 * spec.std()) ** 2))
+    return x
+
+
+def _unseen(spec: ModelSpec, mode, x: np.ndarray) -> dict[str, list[int]]:
+    """Free elements that leave the fitted group exactly as it is but move another compared group,
+    by the group each moves most against that group's noise floor (one batched rollout, every
+    element half a prior width from x)."""
+    groups = compared_groups(mode)[1:]
+    if not groups:
+        return {}
+    lo, hi = spec.bounds()
+    step = 0.5 * spec.std()
+    step = np.where(x + step <= hi, step, -step)
+    rep = mode.simulator(spec)
+    try:
+        sig = rep.simulate(np.vstack([x, x + np.diag(step)]))
+    finally:
+        rep.close()
+
+    def moved(g):  # RMS change of group g per element
+        d = (sig[g][1:] - sig[g][:1]).reshape(len(x), -1)
+        return np.sqrt((d**2).mean(axis=1))
+
+    fit = moved(mode.fit)
+    seen = {g: moved(g) / noise_floor(mode.observed.get(g)) for g in groups if g in sig}
+    out: dict[str, list[int]] = {}
+    for k in np.flatnonzero(fit <= 1e-12 * np.abs(sig[mode.fit][0]).max()):
+        g, by = max(seen.items(), key=lambda kv: kv[1][k], default=(None, None))
+        if g is not None and by[k] > 0:
+            out.setdefault(g, []).append(int(k))
+    return out
 
 
 @dataclass
@@ -175,11 +221,15 @@ def _swap_pass(res: LoopResult, base: ModelSpec, m, log) -> LoopResult:
                 base2 = add_effect(base2, c)
             spec2 = refit(base2, m, _start(spec_wo, alt))
             err2, drift2 = _rmse(spec2, m), _drift(spec2)
-            # as good a fit, and fewer drifted values, or as many and fewer parameters
-            better = err2 <= err + SAME * floor and (len(drift2), len(spec2.free)) < (len(drift), len(spec.free))
+            # as good a fit, and fewer drifted values, or as many and fewer parameters; effects e contains
+            # need only fit as well: e reproduces anything they do, so its extra freedom fitting no better
+            # is no evidence for it (whatever it does to the drift, as diagnose's `_prefer_contained`)
+            inner = all(c in cat[e].contains for c in new)
+            better = err2 <= err + SAME * floor and (
+                inner or (len(drift2), len(spec2.free)) < (len(drift), len(spec.free)))
             notes.append(f"with {' + '.join(new)} instead RMSE {err2:.4f} (was {err:.4f}), {len(drift2)} drifted "
                          f"values (were {len(drift)}), {len(spec2.free)} parameters (were {len(spec.free)}): "
-                         f"{'swapped' if better else 'kept'}")
+                         f"{'swapped' if better else 'kept'}{f' (contained in {e})' if inner else ''}")
             if better:
                 base, spec, err, drift = base2, spec2, err2, drift2
                 i = res.added.index(e)

@@ -53,7 +53,9 @@ def arm_effects(damping: tuple[float, ...], armature: tuple[float, ...], forward
                       "dof_frictionloss", "frictionloss", "N·m", JOINTS, (0.0,) * 7, 0.0, 20.0, spread=0.5),
     ]
     if forward_only:
-        out.append(lib.stribeck("joint_stribeck", JOINTS, notes=NOT_INVERSE["joint_stribeck"]))
+        # at the scene's friction time constant (MuJoCo's default solreffriction) it is joint_friction
+        out.append(lib.stribeck("joint_stribeck", JOINTS, notes=NOT_INVERSE["joint_stribeck"],
+                                contains=("joint_friction",)))
     out += [
         lib.dof_field("joint_armature", "rotor inertia reflected through the gearbox at each joint", "dof_armature",
                       "armature", "kg·m²", JOINTS, armature, 0.0, 5.0, spread=0.05),
