@@ -147,6 +147,22 @@ def test_the_loops_refit_fits_backlash_to_the_joint_positions_that_see_it(demo_a
     assert len(plays) == 7 and all(0.015 <= p <= 0.025 for p in plays), plays
 
 
+@pytest.mark.slow
+def test_the_loops_refit_works_on_one_long_trial(demo_a):
+    """A real robot's log is one trial: no spread between repeats to take a noise floor from. The
+    loop's refit judges it as compare does (the signal's own high-pass part) and fits a spring and
+    the play of backlash (before: a NaN floor, and the spec refused its NaN means)."""
+    from realgap.gap.compare import compare
+    from realgap.gap.loop import refit
+
+    m = _measure(demo_a, ["hinge_spring.stiffness=1.0", "backlash=0.02"], trials=1, seed=5)
+    spec = refit(add_effect(add_effect(plain_spec("door"), "hinge_spring"), "backlash"), m)
+    c = compare(spec, m)
+    assert c["groups"]["q"]["ratio"] <= 1.3 and c["groups"]["tau"]["ratio"] <= 1.3, c["groups"]
+    fitted = dict(zip(spec.free_names, spec.mean()))
+    assert 0.8 <= fitted["hinge_spring.stiffness"] <= 1.2, fitted
+
+
 def test_the_swap_pass_keeps_a_contained_effect_that_fits_as_well_whatever_the_drift(monkeypatch):
     """joint_stribeck was added; without it the diagnosis leads with joint_friction, which it contains,
     and which fits as well but with more drifted values: the smaller model replaces it. An
@@ -156,8 +172,8 @@ def test_the_swap_pass_keeps_a_contained_effect_that_fits_as_well_whatever_the_d
     import realgap.gap.loop as loop
 
     def run(alternative):
-        monkeypatch.setattr(loop, "comparison_mode", lambda m: SimpleNamespace(observed=SimpleNamespace(y=None)))
-        monkeypatch.setattr(loop, "noise_floor", lambda y: 0.05)
+        monkeypatch.setattr(loop, "comparison_mode", lambda m: SimpleNamespace(fit="tau"))
+        monkeypatch.setattr(loop, "_floor", lambda mode, group: 0.05)
         monkeypatch.setattr(loop, "refit", lambda spec, m, start=None: spec)
         monkeypatch.setattr(loop, "_rmse", lambda spec, m: 0.0502)
         # the larger model bends fewer values: its extra freedom absorbs what the smaller shows

@@ -29,7 +29,7 @@ from realgap.gap.compare import compared_groups, group_view
 from realgap.gap.diagnose import SAME, candidates, diagnose
 from realgap.gap.drift import drifted
 from realgap.gap.leastsq import map_fit
-from realgap.gap.sensitivity import noise_floor
+from realgap.gap.noise import noise_floor_of
 from realgap.sim.modes import comparison_mode
 from realgap.spec import ModelSpec, add_effect, remove_effect
 
@@ -66,7 +66,7 @@ def _map_best(spec: ModelSpec, mode, x0: np.ndarray | None) -> np.ndarray:
     """A short MAP least squares of the mode's fitted group from the prior and, given, from x0: the
     cheaper end."""
     rep = mode.simulator(spec)
-    y, floor = mode.observed.y.mean(axis=0), noise_floor(mode.observed.y)
+    y, floor = mode.observed.y.mean(axis=0), _floor(mode, mode.fit)
     try:
         x, _, hist = map_fit(rep, y, floor, iters=6, group=mode.fit)
         if x0 is not None:
@@ -76,6 +76,12 @@ def _map_best(spec: ModelSpec, mode, x0: np.ndarray | None) -> np.ndarray:
     finally:
         rep.close()
     return x
+
+
+def _floor(mode, group: str) -> float:
+    """The group's noise floor as compare and diagnose judge it: repeated trials' spread, or one
+    trial's (a real robot's log) own high-pass part."""
+    return noise_floor_of(mode.observed.get(group), mode.observed.t).sigma
 
 
 def _unseen(spec: ModelSpec, mode, x: np.ndarray) -> dict[str, list[int]]:
@@ -99,7 +105,8 @@ def _unseen(spec: ModelSpec, mode, x: np.ndarray) -> dict[str, list[int]]:
         return np.sqrt((d**2).mean(axis=1))
 
     fit = moved(mode.fit)
-    seen = {g: moved(g) / noise_floor(mode.observed.get(g)) for g in groups if g in sig}
+    floors = {g: _floor(mode, g) for g in groups if g in sig}
+    seen = {g: moved(g) / f for g, f in floors.items() if f > 0}
     out: dict[str, list[int]] = {}
     for k in np.flatnonzero(fit <= 1e-12 * np.abs(sig[mode.fit][0]).max()):
         g, by = max(seen.items(), key=lambda kv: kv[1][k], default=(None, None))
@@ -179,7 +186,8 @@ def close_gap(base: ModelSpec, m, steps: int = STEPS, swap: bool = True, log=Non
 
 
 def _swap_pass(res: LoopResult, base: ModelSpec, m, log) -> LoopResult:
-    spec, floor = res.spec, noise_floor(comparison_mode(m).observed.y)
+    mode = comparison_mode(m)
+    spec, floor = res.spec, _floor(mode, mode.fit)
     err, drift = _rmse(spec, m), _drift(spec)
     # effects whose own values drift first, then the latest added first; while nothing drifts, only
     # effects that contain others (a smaller effect may fit as well)
