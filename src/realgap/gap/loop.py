@@ -91,7 +91,7 @@ def _unseen(spec: ModelSpec, mode, x: np.ndarray) -> dict[str, list[int]]:
     groups = compared_groups(mode)[1:]
     if not groups:
         return {}
-    lo, hi = spec.bounds()
+    hi = spec.bounds()[1]
     step = 0.5 * spec.std()
     step = np.where(x + step <= hi, step, -step)
     rep = mode.simulator(spec)
