@@ -157,7 +157,9 @@ def test_cli_gap_loop_on_an_arm_log(tmp_path):
     r = runner.invoke(app, ["identify", "--model", str(spec), "--data", str(data), "--max-iter", "3",
                             "--out", str(out), "--json"])
     assert r.exit_code == 0, r.output
-    assert json.loads(r.output)["cost_final"] < 0.2 * cmp["rmse"]
+    fitted = json.loads(r.output)
+    assert fitted["cost_final"] < 0.2 * cmp["rmse"]
+    assert "tau" not in fitted["groups_above_floor"]  # the payload was what was missing: nothing left to flag
     r = runner.invoke(app, ["compare", "--model", str(out), "--data", str(data), "--json"])
     assert json.loads(r.output)["rmse"] < 0.2 * cmp["rmse"]
 

@@ -41,6 +41,10 @@ def test_identify_json_small_spec(data, tmp_path):
     assert {"cost_init", "cost_final", "mu", "sigma", "parameters"} <= set(s)
     assert s["cost_final"] < s["cost_init"]
     assert out.exists()
+    # the spec lacks the stand-in's finger frictions: the fit stops far above the floor, and says so
+    assert s["groups_above_floor"]["tau"] > 3
+    r = runner.invoke(app, ["identify", "--data", str(data), "--model", str(spec), "--max-iter", "3"])
+    assert r.exit_code == 0 and "still above the noise floor after identification: tau" in r.output
 
 
 def test_identify_nothing_free_writes_spec_unchanged(data, tmp_path):

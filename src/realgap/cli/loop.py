@@ -177,6 +177,8 @@ def identify(data: list[Path] = typer.Option(..., help=DATA_HELP),
     # every channel before and after: a fit of the total error may trade error between channels
     after = run_compare(res.spec, m)
     s["per_channel_change"], s["worse_channels"] = channel_changes(run_compare(spec, m), after)
+    # "converged" means the search stopped, not that the model fits: say when it still does not
+    s["groups_above_floor"] = {g: after["groups"][g]["ratio"] for g in after["groups_above_floor"]}
     _log_revision(res.spec, data, m, "identify", {"cost_init": s["cost_init"], "cost_final": s["cost_final"],
                                                   **{f"rmse_{c}": v for c, v in after["rmse_per_channel"].items()}},
                   rmse=after["rmse"])
@@ -198,6 +200,11 @@ def identify(data: list[Path] = typer.Option(..., help=DATA_HELP),
         lines += [f"    base parameter: {c['text']}" for c in lin["combinations"][:5]]
     lines += [f"WORSE: {w['channel']} {w['before']:.4f} -> {w['after']:.4f} ({w['rise']:+.0%}): {w['reason']}"
               for w in s["worse_channels"]]
+    if s["groups_above_floor"]:
+        lines.append("still above the noise floor after identification: "
+                     + ", ".join(f"{g} {r:.1f}x" for g, r in s["groups_above_floor"].items())
+                     + f"; the spec may lack an effect: `realgap diagnose --data ... --model {out or model}` "
+                       "ranks the catalogued ones")
     if out:
         lines.append(f"wrote {out}")
     _emit(s, as_json, "\n".join(lines))
