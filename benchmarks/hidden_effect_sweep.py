@@ -375,6 +375,8 @@ def main():
     ap.add_argument("--effects", nargs="*", default=None, help="only these single effects (a share of the sweep)")
     ap.add_argument("--sizes", nargs="*", type=float, default=None, help="only these sizes (a share of the sweep)")
     ap.add_argument("--routes", nargs="*", default=None, help="only these routes (plain, identified) of the single effects")
+    ap.add_argument("--seeds", nargs="*", type=int, default=None, help="these seeds instead of the profile's "
+                    "(reality seeds 100 + s for single effects; fit profile: 0)")
     ap.add_argument("--mixes", nargs="*", type=int, default=None, help="only these mixtures (0-based; a share)")
     ap.add_argument("--mix-seed", type=int, default=MIX_SEED, help="numpy seed of the mixtures' draw (default 0; "
                     "another draws a fresh set: cases no fix was developed on)")
@@ -398,6 +400,8 @@ def main():
         sw.p = {**sw.p, "sizes": tuple(args.sizes)}
     if args.routes:
         sw.p = {**sw.p, "routes": tuple(args.routes)}
+    if args.seeds is not None:
+        sw.p = {**sw.p, "seeds": tuple(args.seeds)}
     if args.mixes is not None:
         sw.p = {**sw.p, "mixes": tuple(args.mixes)}
     sw.p = {**sw.p, "mix_seed": args.mix_seed}
