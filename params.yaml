@@ -77,9 +77,9 @@ droid:
     model: {}                 # laid over droid.model; a free rest angle was tried on door_1spring and not kept (README)
     identify: {}              # overrides of droid.identify
     policy:
-      seeds: 3
-      eval_runs: 30           # per cell, run k by training seed k mod seeds
-      total_timesteps: 200000
+      seeds: 6                # 6 x 100 k: the PPO steps of 3 x 200 k, twice the policies (README "Intervals")
+      eval_runs: 60           # per cell, run k by training seed k mod seeds
+      total_timesteps: 100000
       # training check in simulation only (realgap.droid.policy.Gate): a policy opening its own
       # training distribution in < 80 % of 10 episodes is retrained with seed + 100 k, k <= 2
       gate: {runs: 10, success: 0.8, retries: 2}

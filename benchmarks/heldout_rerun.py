@@ -3,8 +3,9 @@
     python benchmarks/heldout_rerun.py RUN_A/reports/droid_heldout.json RUN_B/reports/droid_heldout.json [--tag T]
 
 Per reality, method and world (sim, reality): both rates and whether each lies inside the other run's
-95 % Wilson interval (and, stricter, the seeds-and-runs bootstrap interval); per reality whether both
-runs reach the same verdict on "DROID w/ DR >= 80 % in reality, lower end >= 70 %". Writes
+95 % Wilson interval, the seeds-and-runs bootstrap interval and the seeds interval (their hull with the
+Wilson interval over seeds, the table's); per reality and interval whether both runs reach the same
+verdict on "DROID w/ DR >= 80 % in reality, lower end >= 70 %". Writes
 results/heldout_rerun[_T].json. A comparison, not a timing: it reads two finished runs.
 """
 
@@ -26,15 +27,20 @@ def main():
     ap.add_argument("--tag", default="")
     args = ap.parse_args()
     a, b = (json.loads(f.read_text()) for f in (args.a, args.b))
-    res = {k: agreement(a, b, k) for k in ("binomial95", "seeds_runs95")}
-    print("| reality | method | world | run A | run B | inside each other's Wilson | ... bootstrap |\n|---|---|---|---|---|---|---|")
-    for c, s in zip(res["binomial95"]["cells"], res["seeds_runs95"]["cells"]):
+    keys = [k for k in ("binomial95", "seeds_runs95", "seeds95") if all(k in next(iter(x["realities"].values()))["DR"]["real"]
+                                                                     for x in (a, b))]
+    res = {k: agreement(a, b, k) for k in keys}
+    print("| reality | method | world | run A | run B | " + " | ".join(f"inside each other's {k}" for k in keys)
+          + " |\n|---|---|---|---|---|" + "---|" * len(keys))
+    for cs in zip(*(res[k]["cells"] for k in keys)):
+        c = cs[0]
         print(f"| {c['reality']} | {c['method']} | {c['where']} | {100 * c['rates'][0]:.0f} % | {100 * c['rates'][1]:.0f} % | "
-              f"{'yes' if c['agree'] else 'NO'} | {'yes' if s['agree'] else 'NO'} |")
-    for r, v in res["binomial95"]["verdicts"].items():
-        print(f"{r}: DROID w/ DR target met {v['droid_dr_target_met']} -> {'same' if v['agree'] else 'DIFFERENT'} verdict")
-    print(f"all rates agree (Wilson): {res['binomial95']['all_rates_agree']}; "
-          f"(bootstrap): {res['seeds_runs95']['all_rates_agree']}; conclusions agree: {res['binomial95']['conclusions_agree']}")
+              + " | ".join("yes" if x["agree"] else "NO" for x in cs) + " |")
+    for k in keys:
+        for r, v in res[k]["verdicts"].items():
+            print(f"{k} {r}: DROID w/ DR target met {v['droid_dr_target_met']} -> {'same' if v['agree'] else 'DIFFERENT'} verdict")
+        print(f"{k}: {sum(not c['agree'] for c in res[k]['cells'])} of {len(res[k]['cells'])} cells outside the other run's "
+              f"interval; conclusions agree: {res[k]['conclusions_agree']}")
     write_json("heldout_rerun" + (f"_{args.tag}" if args.tag else ""),
                {"a": str(args.a), "b": str(args.b), **res, "environment": environment()})
 

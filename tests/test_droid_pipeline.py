@@ -201,6 +201,28 @@ def test_intervals_count_the_seeds():
     assert spread["seeds_runs95"][1] - spread["seeds_runs95"][0] < s["seeds_runs95"][1] - s["seeds_runs95"][0]
 
 
+def test_seeds_interval_does_not_collapse_when_every_seed_succeeds():
+    """Six policies that each open 10 of 10: the bootstrap has nothing to resample and collapses to
+    100 %, the seeds interval keeps the Wilson interval over six draws; with one seed at 5 of 10 it
+    reaches 100 % (a rerun without that seed) and the first run's 100 % lies inside it."""
+    from realgap.droid import intervals
+
+    who = np.repeat(np.arange(6), 10)
+    allok = intervals.summarise(np.ones(60, bool), who, 2000, seed=0)
+    assert allok["seeds_runs95"] == (1.0, 1.0)
+    assert allok["seeds95"][0] == pytest.approx(intervals.wilson(6, 6)[0]) and allok["seeds95"][0] < 0.7
+    one = np.ones(60, bool)
+    one[5:10] = False
+    onebad = intervals.summarise(one, who, 2000, seed=0)
+    assert onebad["seeds95"][1] == 1.0 and onebad["seeds95"][0] <= allok["seeds95"][0] + 0.25
+    assert allok["seeds95"][0] <= onebad["rate"] and onebad["per_seed"][0] == 0.5
+    # unequal runs per seed (7/10 and 2/2): replicates stay inside [0, 1] and centre between the pooled
+    # rate (0.75) and the mean of the seeds' rates (0.85), as resampling seeds then their runs does
+    ok = np.r_[np.ones(7), np.zeros(3), np.ones(2)].astype(bool)
+    reps = intervals.bootstrap_replicates(ok, np.r_[np.zeros(10), np.ones(2)], 4000, np.random.default_rng(1))
+    assert 0 <= reps.min() and reps.max() <= 1 and 0.75 < reps.mean() < 0.85
+
+
 def test_two_heldout_tables_agree_when_rates_fall_inside_each_others_intervals():
     """issue 12's rerun check: close rates agree; a run whose DROID w/ DR fails half the time does not,
     and its verdict on the 80 % target differs; a reality in one table only is listed, not compared."""

@@ -227,17 +227,27 @@ _LABELS = {"DR": "DR (Phi_init)", "DROID_noDR": "DROID w/o DR (mu_opt)",
 
 
 def _pct(c: dict) -> str:
-    b, s = c["binomial95"], c["seeds_runs95"]
+    b, s = c["binomial95"], c["seeds95"]
     return (f"{100 * c['rate']:.0f} % [{100 * b[0]:.0f}, {100 * b[1]:.0f}] "
             f"[{100 * s[0]:.0f}, {100 * s[1]:.0f}]")
 
 
 def mean_over_realities(cells: list[dict], n_boot: int, seed: int) -> dict:
-    """Mean success over realities; its interval averages each reality's bootstrap replicates."""
+    """Mean success over realities; its bootstrap interval averages each reality's replicates, and its
+    seeds interval is their hull with the Wilson interval over training seeds of the per-seed means."""
     rng = np.random.default_rng(seed)
     reps = np.mean([intervals.bootstrap_replicates(c["success_per_run"], c["policy_per_run"], n_boot, rng)
                     for c in cells], axis=0)
-    return {"rate": float(np.mean([c["rate"] for c in cells])), "seeds_runs95": intervals.percentile(reps)}
+    boot = intervals.percentile(reps)
+    per_seed = np.mean([c["per_seed"] for c in cells], axis=0)
+    return {"rate": float(np.mean([c["rate"] for c in cells])), "seeds_runs95": boot,
+            "seeds95": intervals.hull(boot, intervals.seeds_wilson(per_seed))}
+
+
+def _cell(c: dict, n_boot: int, seed: int) -> dict:
+    """A transfer cell's intervals recomputed from its runs, so the table follows `intervals` without
+    re-running any transfer."""
+    return {**c, **intervals.summarise(c["success_per_run"], c["policy_per_run"], n_boot, seed)}
 
 
 def stage_table(p, reports_dir: Path, realities: list[str], md_path: Path, json_path: Path) -> dict:
@@ -245,6 +255,9 @@ def stage_table(p, reports_dir: Path, realities: list[str], md_path: Path, json_
     (written beside reports_dir, not into it: the per-reality reports there are this stage's inputs)."""
     hp, reports_dir = p["heldout"], Path(reports_dir)
     runs = {r: json.loads((reports_dir / r / "transfer.json").read_text()) for r in realities}
+    for r in realities:
+        runs[r]["methods"] = {m: {w: _cell(c, int(hp["bootstrap"]), int(p["seed"])) for w, c in cell.items()
+                                  if w in ("sim", "real")} for m, cell in runs[r]["methods"].items()}
     ident = {r: json.loads((reports_dir / r / "identify.json").read_text()) for r in realities}
     head = "| reality | role | Eq. 5.1 at μ_init → μ* [N·m] (floor; mean over Φ* samples) | " + " | ".join(
         f"{_LABELS[m]} {w}" for m in METHODS for w in ("sim", "real")) + " |"
@@ -262,17 +275,19 @@ def stage_table(p, reports_dir: Path, realities: list[str], md_path: Path, json_
         summary[group] = {m: {w: mean_over_realities([runs[r]["methods"][m][w] for r in chosen], int(hp["bootstrap"]),
                                                      int(p["seed"])) for w in ("sim", "real")} for m in METHODS}
         lines.append(f"| mean, {group} realities ({len(chosen)}) | | | " + " | ".join(
-            f"{100 * c['rate']:.0f} % [{100 * c['seeds_runs95'][0]:.0f}, {100 * c['seeds_runs95'][1]:.0f}]"
+            f"{100 * c['rate']:.0f} % [{100 * c['seeds95'][0]:.0f}, {100 * c['seeds95'][1]:.0f}]"
             for m in METHODS for c in (summary[group][m]["sim"], summary[group][m]["real"])) + " |")
     pol = hp["policy"]
     md = ["# Tab. 5.2 on held-out realities", "", *lines, "",
           f"Each cell: success rate (door past 30°) over {pol['eval_runs']} runs spread over {pol['seeds']} training "
-          f"seeds ({pol['total_timesteps']} PPO steps each), then its 95 % Wilson interval over runs, then a 95 % "
-          "bootstrap interval over training seeds and runs (the one a rerun with other policies should fall in). "
-          "'sim' is the spec the method trained on; 'real' the held-out reality. Means: each reality weighs the same; "
-          "their interval averages the realities' bootstrap replicates."]
+          f"seeds ({pol['total_timesteps']} PPO steps each), then its 95 % Wilson interval over runs, then the 95 % "
+          "seeds interval (the one a rerun with other policies should fall in): the hull of a bootstrap over "
+          "training seeds and runs and the Wilson interval over seeds (one draw per policy), so a cell whose "
+          "seeds all agree does not collapse to a point. 'sim' is the spec the method trained on; 'real' the "
+          "held-out reality. Means: each reality weighs the same; their interval is the hull of the averaged "
+          "bootstrap replicates and the Wilson interval over seeds of the per-seed means."]
     atomic_write_text(Path(md_path), "\n".join(md) + "\n")
-    out = {"realities": {r: {m: {w: {k: runs[r]["methods"][m][w][k] for k in ("rate", "binomial95", "seeds_runs95")}
+    out = {"realities": {r: {m: {w: {k: runs[r]["methods"][m][w][k] for k in ("rate", "binomial95", "seeds_runs95", "seeds95", "per_seed")}
                                  for w in ("sim", "real")} for m in METHODS} for r in realities},
            "mean": summary}
     atomic_write_json(Path(json_path), out)
@@ -283,9 +298,10 @@ def stage_table(p, reports_dir: Path, realities: list[str], md_path: Path, json_
 
 def agreement(a: dict, b: dict, interval: str = "binomial95") -> dict:
     """Two `droid_heldout.json` tables of the same realities (issue 12's rerun check): per reality, method
-    and world, whether each run's rate lies inside the other's `interval` ('binomial95' or
-    'seeds_runs95'), and whether the conclusion "DROID w/ DR succeeds >= 80 % in reality, lower end
-    >= 70 %" is the same in both. Realities in only one table are listed, not compared."""
+    and world, whether each run's rate lies inside the other's `interval` ('binomial95',
+    'seeds_runs95' or 'seeds95'), and whether the conclusion "DROID w/ DR succeeds >= 80 % in reality,
+    lower end of that interval >= 70 %" is the same in both. Realities in only one table are listed,
+    not compared."""
     ra, rb = a["realities"], b["realities"]
     cells, verdicts = [], {}
 
@@ -298,7 +314,7 @@ def agreement(a: dict, b: dict, interval: str = "binomial95") -> dict:
                 ca, cb = ra[r][m][w], rb[r][m][w]
                 cells.append({"reality": r, "method": m, "where": w, "rates": [ca["rate"], cb["rate"]],
                               "agree": bool(inside(ca, cb) and inside(cb, ca))})
-        meets = [x[r]["DROID_DR"]["real"]["rate"] >= 0.8 and x[r]["DROID_DR"]["real"]["binomial95"][0] >= 0.7
+        meets = [x[r]["DROID_DR"]["real"]["rate"] >= 0.8 and x[r]["DROID_DR"]["real"][interval][0] >= 0.7
                  for x in (ra, rb)]
         verdicts[r] = {"droid_dr_target_met": meets, "agree": meets[0] == meets[1]}
     return {"interval": interval, "cells": cells, "verdicts": verdicts,
