@@ -10,7 +10,9 @@ Per reality (the default `door` and sampled held-out realities `Task.sample_real
    the factor it fell by, the design's predicted sigma, and whether the hidden value lies
    within mu +- 2 sigma; and Eq. 5.1 on the second data set at the hidden values and at the estimate;
 5. a diagnostic beyond identify: POLISH Levenberg-Marquardt iterations from its estimate (every
-   element's Jacobian trusted) and the calibrated sigma there.
+   element's Jacobian trusted) and the calibrated sigma there;
+6. Eq. 5.1 along each finger friction alone from the estimate (`profile`): flat across the hidden
+   value means the record does not tell the two apart, whatever the local sigma says.
 Target (issue 12): the finger frictions' sigma falls by >= 3x and the hidden values lie within 2 sigma.
 
 Run:  python benchmarks/design.py [--seeds 1 2] [--variants door_2spring] [--set sigma0=30 max_iter=100]
@@ -91,6 +93,7 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
                     "elements": {n: {"mu": float(x[k]), "sigma": u["sigma"][n],
                                      "off_sigmas": (float(x[k]) - _hidden(truth, n)) / u["sigma"][n]}
                                  for k, n in enumerate(spec.free_names)}}
+        profile = cost_profile(obj, spec, r1.mu, truth, [r["element"] for r in focus])
     finally:
         obj.close()
     return {"reality": name, "reidentify_overrides": reid or {}, "unidentified": d["unidentified"],
@@ -98,10 +101,31 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
             "recorded": best["segment"], "elements": rows,
             "focus_min_fall": min(r["fall"] for r in focus),
             "focus_all_inside_2sigma": all(r["inside_2sigma_after"] for r in focus),
-            "polished": polished,
+            "polished": polished, "profile": profile,
             "cost": {"before": r0.cost_final, "after": r1.cost_final, "after_at_hidden_values": float(at[0]),
                      "after_at_estimate": float(at[1])},
             "wall_s": {"identify_demo": t_id0, "design": t_design, "identify_with_segment": t_id1}}
+
+
+def cost_profile(obj: DroidObjective, spec, mu: np.ndarray, truth: dict, elements: list[str], n: int = 25) -> dict:
+    """Eq. 5.1 along each element alone, the others held at the estimate (one batched rollout per element):
+    from mu_init - 3 sigma_init to the larger of mu_init + 3 sigma_init and 1.3x the estimate or the
+    hidden value, within the bounds, and at the estimate and the hidden value. A cost flat across the
+    hidden value says these data do not tell it from the estimate, whatever identify's local sigma."""
+    lo, hi = spec.bounds()
+    m0, s0 = spec.mean(), spec.std()
+    out = {}
+    for name in elements:
+        k = spec.free_names.index(name)
+        h = _hidden(truth, name)
+        top = min(hi[k], max(m0[k] + 3 * s0[k], 1.3 * max(mu[k], h)))
+        grid = np.unique(np.r_[np.linspace(max(lo[k], m0[k] - 3 * s0[k]), top, n), mu[k], h])
+        X = np.repeat(mu[None], len(grid), axis=0)
+        X[:, k] = grid
+        J = obj(X)[0]
+        out[name] = {"values": grid.tolist(), "cost": J.tolist(), "at_estimate": float(J[grid == mu[k]][0]),
+                     "at_hidden": float(J[grid == h][0]), "min": float(J.min()), "argmin": float(grid[np.argmin(J)])}
+    return out
 
 
 def _hidden(truth: dict, element: str):
@@ -162,6 +186,9 @@ def main():
                       f"{e['mu_after']:.3f} ± {e['sigma_after']:.3g} (fell {e['fall']:.1f}x, predicted "
                       f"± {e['predicted_sigma_after']:.3g}; inside 2σ: {e['inside_2sigma_before']} -> "
                       f"{e['inside_2sigma_after']})")
+        for n, c in r["profile"].items():
+            print(f"  profile {n:26s} Eq. 5.1 at the estimate {c['at_estimate']:.4f}, with this element at its hidden "
+                  f"value {c['at_hidden']:.4f}; lowest {c['min']:.4f} at {c['argmin']:.3f}")
         write_json(a.out, {"spec": source, "cases": out, "environment": environment()})
 
 

@@ -4,8 +4,9 @@ Per reality (a door variant such as `door_2spring`, or `sample<K>`: `Task.sample
 measure the demonstration there, identify Phi* from Phi_init, build the methods' specs, train
 DROID w/o DR and DROID w/ DR, and test every method in its simulation and in that reality. DR trains
 on Phi_init alone, so its policies are the same for every reality: trained once. One table then
-gives each method's success per reality with a 95 % binomial interval (over runs) and a 95 %
-bootstrap interval over training seeds and runs, and the mean over realities.
+gives each method's success per reality with a 95 % binomial interval (over runs) and the 95 %
+seeds interval (`intervals`: a bootstrap over training seeds and runs, widened to the Wilson interval
+over seeds where that bootstrap collapses), and the mean over realities.
 
 `droid.heldout` of params.yaml: development seeds (settings may be chosen on them) and, apart,
 evaluation-only seeds; `realities` is empty by default, so `make run` builds none of this.
