@@ -15,7 +15,8 @@ Per reality (the default `door` and sampled held-out realities `Task.sample_real
    value means the record does not tell the two apart, whatever the local sigma says.
 Target (issue 12): the finger frictions' sigma falls by >= 3x and the hidden values lie within 2 sigma.
 
-Run:  python benchmarks/design.py [--seeds 1 2] [--variants door_2spring] [--set sigma0=30 max_iter=100]
+With `--rounds R` steps 2-3 repeat: each round designs at the last Phi* and appends its proposal.
+Run:  python benchmarks/design.py [--seeds 1 2] [--variants door_2spring] [--set sigma0=30 max_iter=100] [--rounds 2]
       [--threads 2] [--out NAME]   (results/NAME.json; --set changes the re-identification only,
       step 3: step 1 keeps droid.identify's settings, as the pipeline's Phi*)
 """
@@ -44,7 +45,8 @@ FOCUS = "finger_friction"  # the effect the demonstration's torques do not ident
 POLISH = 8  # Levenberg-Marquardt iterations of the diagnostic polish (fixed before it was run)
 
 
-def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid: dict | None = None) -> dict:
+def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid: dict | None = None,
+                rounds: int = 1) -> dict:
     mp = p["measure"]
     cfg = IdentifyConfig.from_params(p, nthread=threads)
     cfg1 = dataclasses.replace(cfg, **(reid or {}))
@@ -63,12 +65,20 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
         return {"reality": name, "reidentify_overrides": reid or {}, "unidentified": d["unidentified"],
                 "ranking": [], "refused": d.get("refused"), "recorded": None, "elements": [],
                 "cost": {"before": r0.cost_final}, "wall_s": {"identify_demo": t_id0, "design": t_design}}
-    best = d["proposals"][0]
-    m1 = Reality(hidden, Noise(**mp["noise"]), mp["trial_jitter"], seed=seed + 1).measure(
-        command_with(m0, best["segment"]), n_trials=mp["n_trials"], nthread=threads)
-    t0 = time.perf_counter()
-    r1 = identify(spec, m1, cfg1, progress=False)
-    t_id1 = time.perf_counter() - t0
+    # round k records the command so far + the design's first proposal at the current Phi*, re-identifies
+    m1, r1, recorded, t_id1 = m0, r0, [], 0.0
+    for k in range(rounds):
+        if k:
+            d = design(r1.spec, m1, nthread=threads)
+            if not d["proposals"]:
+                break
+        best = d["proposals"][0]
+        m1 = Reality(hidden, Noise(**mp["noise"]), mp["trial_jitter"], seed=seed + 1 + k).measure(
+            command_with(m1, best["segment"]), n_trials=mp["n_trials"], nthread=threads)
+        recorded.append(best["segment"])
+        t0 = time.perf_counter()
+        r1 = identify(spec, m1, cfg1, progress=False)
+        t_id1 += time.perf_counter() - t0
     rows = []
     for k, n in enumerate(spec.free_names):
         h = _hidden(truth, n)
@@ -98,7 +108,7 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
         obj.close()
     return {"reality": name, "reidentify_overrides": reid or {}, "unidentified": d["unidentified"],
             "ranking": [{k: r[k] for k in ("segment", "information_gain")} for r in d["proposals"]],
-            "recorded": best["segment"], "elements": rows,
+            "recorded": " + ".join(recorded), "elements": rows,
             "focus_min_fall": min(r["fall"] for r in focus),
             "focus_all_inside_2sigma": all(r["inside_2sigma_after"] for r in focus),
             "polished": polished, "profile": profile,
@@ -153,6 +163,7 @@ def main():
     ap.add_argument("--model-set", nargs="*", default=[],
                     help="EFFECT.PARAM=YAML laid over droid.model for both identifications, "
                          "e.g. hinge_spring.rest_angle='{mean: 0.0, std: 0.05}'")
+    ap.add_argument("--rounds", type=int, default=1, help="design, record and re-identify this many times in turn")
     ap.add_argument("--out", default="design", help="results/NAME.json")
     a = ap.parse_args()
     p = droid_params()
@@ -171,7 +182,7 @@ def main():
         [(f"sample/{s}", sampled_reality_spec("door", s)) for s in a.seeds]
     out = []
     for name, hidden in cases:
-        r = one_reality(name, hidden, p, spec, a.threads, seed=p["seed"] + 500 + 2 * hash_seed(name), reid=reid)
+        r = one_reality(name, hidden, p, spec, a.threads, seed=p["seed"] + 500 + 2 * hash_seed(name), reid=reid, rounds=a.rounds)
         out.append(r)
         if r["recorded"] is None:
             print(f"{name}: every candidate refused ({r['refused']}); identify {r['wall_s']['identify_demo']:.0f} s")
