@@ -77,7 +77,7 @@ droid:
     model: {}                 # laid over droid.model; a free rest angle was tried on door_1spring and not kept (README)
     identify: {}              # overrides of droid.identify
     policy:
-      seeds: 6                # 6 x 100 k: the PPO steps of 3 x 200 k, twice the policies (README "Intervals")
+      seeds: 6                # 6 x 100 k: the PPO steps of 3 x 200 k, twice the policies (README "Six seeds of 100 k steps")
       eval_runs: 60           # per cell, run k by training seed k mod seeds
       total_timesteps: 100000
       # training check in simulation only (realgap.droid.policy.Gate): a policy opening its own
