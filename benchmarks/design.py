@@ -66,6 +66,7 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
                 "ranking": [], "refused": d.get("refused"), "recorded": None, "elements": [],
                 "cost": {"before": r0.cost_final}, "wall_s": {"identify_demo": t_id0, "design": t_design}}
     # round k records the command so far + the design's first proposal at the current Phi*, re-identifies
+    # (the result's `ranking` is the last round's)
     m1, r1, recorded, t_id1 = m0, r0, [], 0.0
     for k in range(rounds):
         if k:

@@ -242,7 +242,7 @@ def mean_over_realities(cells: list[dict], n_boot: int, seed: int) -> dict:
     boot = intervals.percentile(reps)
     per_seed = np.mean([c["per_seed"] for c in cells], axis=0)
     return {"rate": float(np.mean([c["rate"] for c in cells])), "seeds_runs95": boot,
-            "seeds95": intervals.hull(boot, intervals.seeds_wilson(per_seed))}
+            "seeds95": intervals.seeds_interval(boot, per_seed)}
 
 
 def _cell(c: dict, n_boot: int, seed: int) -> dict:

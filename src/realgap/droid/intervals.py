@@ -68,6 +68,11 @@ def hull(a, b) -> tuple[float, float]:
     return float(min(a[0], b[0])), float(max(a[1], b[1]))
 
 
+def seeds_interval(bootstrap95, per_seed_rates) -> tuple[float, float]:
+    """The seeds interval: the bootstrap's, widened to the Wilson interval over seeds where it is narrower."""
+    return hull(bootstrap95, seeds_wilson(per_seed_rates))
+
+
 def summarise(success, policy, n_boot: int, seed: int) -> dict:
     """Rate, its binomial interval over runs, its bootstrap interval over seeds and runs, and the
     seeds interval (hull of that bootstrap and the Wilson interval over seeds)."""
@@ -77,5 +82,5 @@ def summarise(success, policy, n_boot: int, seed: int) -> dict:
     per_seed = [float(r.mean()) for r in _by_seed(success, policy)]
     boot = percentile(reps)
     return {"rate": k / n if n else float("nan"), "successes": k, "runs": n, "binomial95": wilson(k, n),
-            "seeds_runs95": boot, "seeds95": hull(boot, seeds_wilson(per_seed)), "per_seed": per_seed,
+            "seeds_runs95": boot, "seeds95": seeds_interval(boot, per_seed), "per_seed": per_seed,
             "policies": len(per_seed)}
