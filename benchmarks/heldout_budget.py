@@ -18,12 +18,10 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
 from _common import ROOT, droid_params, environment, write_json
 
-from realgap.droid import heldout, intervals
-from realgap.droid.env import DoorOpenEnv, make_env
-from realgap.droid.policy import evaluate
+from realgap.droid import heldout
+from realgap.droid.env import DoorOpenEnv
 from realgap.droid.training import env_config
 from realgap.spec import ModelSpec
 
@@ -55,13 +53,9 @@ def main():
             t1 = time.perf_counter()
             trained = heldout.stage_train(q, work / r / "models", work / r / f"policies_{steps}", ("DROID_DR",))
             pols = heldout.policy_files(q, work / r / f"policies_{steps}", "DROID_DR")
-            n = int(q["heldout"]["policy"]["eval_runs"])
-            who = np.arange(n) % len(pols)
             cell = {"train_wall_s": time.perf_counter() - t1,
-                    "gate": {k: [x["gate_success"] for x in v["gate"]["attempts"]] for k, v in trained.items()}}
-            for where, env, s0 in (("sim", make_env(spec, env_config(q)), q["seed"] + 1000), ("real", real, q["seed"] + 2000)):
-                res = evaluate(pols, env, n, seed=s0)
-                cell[where] = intervals.summarise(res.success, who, int(q["heldout"]["bootstrap"]), int(q["seed"]))
+                    "gate": {k: [x["gate_success"] for x in v["gate"]["attempts"]] for k, v in trained.items()},
+                    **heldout.transfer_cell(q, pols, spec, real)}
             row["budgets"][str(steps)] = cell
             c = cell["real"]
             print(f"{r} {steps} steps: real {100 * c['rate']:.0f} % Wilson [{100 * c['binomial95'][0]:.0f}, "

@@ -202,23 +202,30 @@ def stage_transfer(p, name: str, methods_dir: Path, dr_dir: Path, policy_dir: Pa
     """Every method `heldout.policy.eval_runs` times in its simulation and in reality `name` (run k uses
     training seed k mod seeds), with per-run outcomes for the intervals."""
     hp = p["heldout"]
-    n, seed, boot = int(hp["policy"]["eval_runs"]), int(p["seed"]), int(hp["bootstrap"])
     real = DoorOpenEnv(hidden_spec(name), env_config(p))
     res = {"reality": name, "role": role(hp, name), "methods": {}}
     with tracking.stage_run(PIPELINE, "droid-heldout-transfer", {"reality": name}, run_name=f"transfer-{name}") as run:
         for m in METHODS:
             pols = policy_files(p, dr_dir if m == "DR" else policy_dir, m)
-            spec = ModelSpec.load(Path(methods_dir) / f"{m}.yaml")
-            who = np.arange(n) % len(pols)
-            cell = {}
-            for where, env, s0 in (("sim", make_env(spec, env_config(p)), seed + 1000), ("real", real, seed + 2000)):
-                r = evaluate(pols, env, n, seed=s0)
-                cell[where] = {**intervals.summarise(r.success, who, boot, seed), "angle_mean": float(r.max_angle.mean()),
-                               "success_per_run": r.success.astype(int).tolist(), "policy_per_run": who.tolist()}
+            cell = transfer_cell(p, pols, ModelSpec.load(Path(methods_dir) / f"{m}.yaml"), real)
             res["methods"][m] = cell
             run.log_metrics({f"{m}.sim_success": cell["sim"]["rate"], f"{m}.real_success": cell["real"]["rate"]})
     atomic_write_json(Path(out), res)
     return res
+
+
+def transfer_cell(p, pols: list[Path], spec: ModelSpec, real: DoorOpenEnv) -> dict:
+    """One method's `heldout.policy.eval_runs` runs in its simulation `spec` and in `real` (run k by
+    policy k mod len(pols)), with their intervals and the per-run outcomes they came from."""
+    hp = p["heldout"]
+    n, seed, boot = int(hp["policy"]["eval_runs"]), int(p["seed"]), int(hp["bootstrap"])
+    who = np.arange(n) % len(pols)
+    cell = {}
+    for where, env, s0 in (("sim", make_env(spec, env_config(p)), seed + 1000), ("real", real, seed + 2000)):
+        r = evaluate(pols, env, n, seed=s0)
+        cell[where] = {**intervals.summarise(r.success, who, boot, seed), "angle_mean": float(r.max_angle.mean()),
+                       "success_per_run": r.success.astype(int).tolist(), "policy_per_run": who.tolist()}
+    return cell
 
 
 # ---------------------------------------------------------------- the table
