@@ -4,6 +4,7 @@ from __future__ import annotations
 
 
 from realgap.effects import library as lib
+from realgap.sim.rest import rest_level
 from realgap.tasks import panda
 from realgap.tasks.base import SignalGroup, Task
 
@@ -50,9 +51,9 @@ def _start_qpos(command, measured) -> dict[str, float]:
     g0 = float(command.gripper_cmd[0])
     out = {"finger_left": g0, "finger_right": g0}
     if measured is not None and "door_angle" in measured:
-        # the door rests until the gripper reaches it: average 0.1 s of tracking (camera noise),
-        # and never start it beyond its closed stop
-        out["door_hinge"] = max(0.0, float(measured["door_angle"][:, :100, 0].mean()))
+        # the door rests until the gripper reaches it: average the whole rest (camera noise; a
+        # start-angle error persists through a grasped pull), never beyond its closed stop
+        out["door_hinge"] = max(0.0, rest_level(measured["door_angle"][:, :, 0])[0])
     else:
         out["door_hinge"] = 0.0
     return out
