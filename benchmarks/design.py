@@ -14,8 +14,11 @@ Per reality (the default `door` and sampled held-out realities `Task.sample_real
 6. Eq. 5.1 along each finger friction alone from the estimate (`profile`): flat across the hidden
    value means the record does not tell the two apart, whatever the local sigma says.
 Target (issue 12): the finger frictions' sigma falls by >= 3x and the hidden values lie within 2 sigma.
+A friction the data bound from one side only (`gap.uncertainty.stick_slip_ranges`: a pad that never
+slipped) is also checked against that bound (`inside_range_after`).
 
 With `--rounds R` steps 2-3 repeat: each round designs at the last Phi* and appends its proposal.
+With `--record A B` the candidates A, then B are recorded instead (one identification at the end).
 Run:  python benchmarks/design.py [--seeds 1 2] [--variants door_2spring] [--set sigma0=30 max_iter=100] [--rounds 2]
       [--threads 2] [--out NAME]   (results/NAME.json; --set changes the re-identification only,
       step 3: step 1 keeps droid.identify's settings, as the pipeline's Phi*)
@@ -46,7 +49,7 @@ POLISH = 8  # Levenberg-Marquardt iterations of the diagnostic polish (fixed bef
 
 
 def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid: dict | None = None,
-                rounds: int = 1) -> dict:
+                rounds: int = 1, record: list[str] | None = None) -> dict:
     mp = p["measure"]
     cfg = IdentifyConfig.from_params(p, nthread=threads)
     cfg1 = dataclasses.replace(cfg, **(reid or {}))
@@ -68,15 +71,20 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
     # round k records the command so far + the design's first proposal at the current Phi*, re-identifies
     # (the result's `ranking` is the last round's)
     m1, r1, recorded, t_id1 = m0, r0, [], 0.0
-    for k in range(rounds):
-        if k:
+    for k in range(len(record) if record else rounds):
+        if k and not record:
             d = design(r1.spec, m1, nthread=threads)
             if not d["proposals"]:
                 break
-        best = d["proposals"][0]
+        best = d["proposals"][0] if not record else next((x for x in d["proposals"] if x["segment"] == record[k]), None)
+        if best is None:
+            raise SystemExit(f"--record {record[k]}: not among the design's safe candidates "
+                             f"({', '.join(x['segment'] for x in d['proposals'])})")
         m1 = Reality(hidden, Noise(**mp["noise"]), mp["trial_jitter"], seed=seed + 1 + k).measure(
             command_with(m1, best["segment"]), n_trials=mp["n_trials"], nthread=threads)
         recorded.append(best["segment"])
+        if record and k < len(record) - 1:
+            continue  # --record: one identification, on everything recorded
         t0 = time.perf_counter()
         r1 = identify(spec, m1, cfg1, progress=False)
         t_id1 += time.perf_counter() - t0
@@ -90,6 +98,9 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
                      "inside_2sigma_before": abs(r0.mu[k] - h) <= 2 * s0 if h is not None else None,
                      "inside_2sigma_after": abs(r1.mu[k] - h) <= 2 * s1 if h is not None else None,
                      "not_identified_after": r1.uncertainty["not_identified"].get(n)})
+        rng = r1.uncertainty.get("stick_slip_ranges", {}).get(n)
+        if rng is not None and rng["open"] is not None:  # a one-sided bound: no sigma describes it
+            rows[-1].update(range_after=rng, inside_range_after=rng["lower"] <= h <= rng["upper"] if h is not None else None)
     focus = [r for r in rows if r["element"].startswith(FOCUS)]
     # is a miss the optimiser's or the data's? Eq. 5.1 on demonstration + segment at the hidden values
     # and at the estimate (one batched rollout)
@@ -112,6 +123,7 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
             "recorded": " + ".join(recorded), "elements": rows,
             "focus_min_fall": min(r["fall"] for r in focus),
             "focus_all_inside_2sigma": all(r["inside_2sigma_after"] for r in focus),
+            "focus_all_inside_2sigma_or_bound": all(r.get("inside_range_after", r["inside_2sigma_after"]) for r in focus),
             "polished": polished, "profile": profile,
             "cost": {"before": r0.cost_final, "after": r1.cost_final, "after_at_hidden_values": float(at[0]),
                      "after_at_estimate": float(at[1])},
@@ -165,6 +177,9 @@ def main():
                     help="EFFECT.PARAM=YAML laid over droid.model for both identifications, "
                          "e.g. hinge_spring.rest_angle='{mean: 0.0, std: 0.05}'")
     ap.add_argument("--rounds", type=int, default=1, help="design, record and re-identify this many times in turn")
+    ap.add_argument("--record", nargs="*", default=None,
+                    help="record these candidate segments in turn instead of the design's first (a diagnostic: "
+                         "their predicted sigma is the first design's)")
     ap.add_argument("--out", default="design", help="results/NAME.json")
     a = ap.parse_args()
     p = droid_params()
@@ -183,7 +198,8 @@ def main():
         [(f"sample/{s}", sampled_reality_spec("door", s)) for s in a.seeds]
     out = []
     for name, hidden in cases:
-        r = one_reality(name, hidden, p, spec, a.threads, seed=p["seed"] + 500 + 2 * hash_seed(name), reid=reid, rounds=a.rounds)
+        r = one_reality(name, hidden, p, spec, a.threads, seed=p["seed"] + 500 + 2 * hash_seed(name), reid=reid, rounds=a.rounds,
+                        record=a.record)
         out.append(r)
         if r["recorded"] is None:
             print(f"{name}: every candidate refused ({r['refused']}); identify {r['wall_s']['identify_demo']:.0f} s")
@@ -198,6 +214,8 @@ def main():
                       f"{e['mu_after']:.3f} ± {e['sigma_after']:.3g} (fell {e['fall']:.1f}x, predicted "
                       f"± {e['predicted_sigma_after']:.3g}; inside 2σ: {e['inside_2sigma_before']} -> "
                       f"{e['inside_2sigma_after']})")
+                if "range_after" in e:
+                    print(f"    {e['range_after']['text']}; hidden value inside: {e['inside_range_after']}")
         for n, c in r["profile"].items():
             print(f"  profile {n:26s} Eq. 5.1 at the estimate {c['at_estimate']:.4f}, with this element at its hidden "
                   f"value {c['at_hidden']:.4f}; lowest {c['min']:.4f} at {c['argmin']:.3f}")

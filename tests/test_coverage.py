@@ -139,3 +139,69 @@ def test_a_misfit_confined_to_a_stretch_of_the_record_enters_sigma_as_a_systemat
         assert np.all(np.abs(x + shift - truth) <= 2 * sd), (x + shift, truth, sd)
         assert np.abs(x + shift - truth)[0] < 0.5 * np.abs(x - truth)[0]  # the shift removes the bias
         assert np.all(np.diag(cov2) >= np.diag(cov)) and np.all(np.abs(x - truth) <= 2 * np.sqrt(np.diag(cov2)))
+
+
+class _Block:
+    """A toy contact with a known answer: a block of 1 kg pushed by 6 N on a surface with friction mu
+    (g = 10). It sticks while mu >= 0.6; below, it slides and its position grows as (6 - 10 mu) t^2 / 2.
+    The signal is the position over 1 s (T samples, one channel)."""
+
+    def __init__(self, T=200):
+        from types import SimpleNamespace
+
+        from realgap.spec import Element
+
+        e = Element("contact.mu[pad]", "contact", "mu", 0, "1", 0.0, 3.0, 0.5, 0.2, True, smooth=False)
+        self.spec = SimpleNamespace(free=[e], free_names=[e.name], bounds=lambda: (np.array([0.0]), np.array([3.0])),
+                                    std=lambda: np.array([0.2]))
+        self.t = np.linspace(0.0, 1.0, T)
+
+    def simulate(self, X):
+        a = np.clip(6.0 - 10.0 * np.asarray(X)[:, 0], 0.0, None)  # m/s^2 while sliding
+        return {"tau": (0.5 * a[:, None] * self.t[None] ** 2)[:, :, None]}
+
+    def close(self):
+        pass
+
+
+def test_a_contact_that_never_slips_is_bounded_from_below_only():
+    """The toy block sticks at its hidden mu = 1.0; an identifier landing at 0.7 (still sticking)
+    gets the bound 'mu >= ~0.6', open above, with the hidden value inside, not a sigma around 0.7."""
+    from realgap.gap.uncertainty import stick_slip_ranges
+
+    toy, noise = _Block(), 0.002
+    rng = np.random.default_rng(0)
+    observed = toy.simulate(np.array([[1.0]]))["tau"][0] + rng.normal(0.0, noise, (200, 1))
+    x = np.array([0.7])
+    resid = observed - toy.simulate(x[None])["tau"][0]
+    r = stick_slip_ranges(toy, x, resid, np.array([noise**2]), np.array([1.0]))["contact.mu[pad]"]
+    assert r["open"] == "above" and r["upper"] == 3.0
+    assert 0.5 <= r["lower"] <= 0.6 <= 1.0 <= r["upper"]
+    assert "from below only" in r["text"]
+
+
+def test_a_contact_that_slips_gets_a_closed_range_around_the_truth():
+    """The same block with mu = 0.3 slides: both sides of the estimate change the signal, the range
+    is closed and holds the hidden value."""
+    from realgap.gap.uncertainty import stick_slip_ranges
+
+    toy, noise = _Block(), 0.002
+    rng = np.random.default_rng(1)
+    observed = toy.simulate(np.array([[0.3]]))["tau"][0] + rng.normal(0.0, noise, (200, 1))
+    x = np.array([0.3])
+    resid = observed - toy.simulate(x[None])["tau"][0]
+    r = stick_slip_ranges(toy, x, resid, np.array([noise**2]), np.array([1.0]))["contact.mu[pad]"]
+    assert r["open"] is None and r["lower"] < 0.3 < r["upper"] < 0.6
+
+
+def test_design_flags_a_record_in_which_the_contact_does_not_slip():
+    """design's bound_only: at mu 0.7 the toy block sticks, so raising mu changes nothing and the
+    record could bound it from below only; at mu 0.3 it slides and the record sees mu."""
+    from types import SimpleNamespace
+
+    from realgap.gap.design import bound_only
+
+    toy = _Block()
+    mode = SimpleNamespace(simulator=lambda spec, nthread=None: toy, fit="tau")
+    assert bound_only(mode, toy.spec, np.array([0.7]), 0.002**2) == ["contact.mu[pad]"]
+    assert bound_only(mode, toy.spec, np.array([0.3]), 0.002**2) == []

@@ -43,6 +43,9 @@ def design(data: Path = typer.Option(..., help="measurements file (the recorded 
                      f"+{p['information_gain']:.2f} nats on the unidentified")
         lines += [f"     {n:36s} sigma {d['sigma_now'][n]:.3g} -> {p['sigma_after'][n]:.3g} ({p['shrink'][n]:.1f}x)"
                   for n in (d["unidentified"] or list(p["shrink"]))]
+        if p.get("bound_only"):
+            lines.append(f"     the contact does not slip in this record at the spec's mean: it would bound "
+                         f"{', '.join(p['bound_only'])} from below only (their sigma above does not hold)")
     lines += [f"refused: {r['segment']} ({r['description']}): {r['reason']}" for r in d.get("refused", [])]
     if command_out is not None:
         name = segment or (d["proposals"][0]["segment"] if d["proposals"] else None)

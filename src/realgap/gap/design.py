@@ -16,7 +16,9 @@ of U (so nuisance parameters the segment also excites are paid for). U holds the
 whose posterior sigma from the current data is not below NOT_IDENTIFIED of their prior sigma,
 and those that act through stick and slip (as `gap.uncertainty` flags them). The prediction
 assumes white noise; `identify`'s sigma also counts the residual's autocorrelation, so the
-sigma measured after recording is somewhat larger.
+sigma measured after recording is somewhat larger. A contact that does not slip in a candidate's
+record (`bound_only`: raising its friction changes nothing there) can only be bounded from below
+by it, whatever its predicted sigma; the proposal lists those elements (the ranking is unchanged).
 
 Safety. In a task that grasps (Eq. 5.1's grasp-loss term), a candidate whose appended record
 moves the held object more than LOST_DISTANCE from the grip site while the fingers are closed
@@ -53,7 +55,7 @@ from realgap.gap.cost import LOST_DISTANCE, grasp_phase, lost_mask
 from realgap.gap.drift import reference
 from realgap.gap.noise import noise_floor_of
 from realgap.gap.sensitivity import jacobian
-from realgap.gap.uncertainty import NOT_IDENTIFIED, PRIOR_SCALE
+from realgap.gap.uncertainty import CHI2_2SIGMA, LADDER, NOT_IDENTIFIED, PRIOR_SCALE
 from realgap.sim.modes import comparison_mode
 from realgap.sim.segments import append
 from realgap.spec import ModelSpec, add_effect
@@ -165,6 +167,32 @@ def information(mode, spec: ModelSpec, x: np.ndarray, v: float, nthread: int | N
     return J.T @ J / v
 
 
+def bound_only(mode, spec: ModelSpec, x: np.ndarray, v: float, nthread: int | None = None) -> list[str]:
+    """The stick-slip elements this record can bound from one side only at x: scaling a contact's
+    parameters together up to LADDER's largest factor moves the fitted signal by less than the
+    2-sigma chi-square (noise variance v of the trial mean). A pad that never slips in the record
+    shows only that its friction was high enough; the Fisher information of a central difference
+    across the slip's onset would predict a sigma the data cannot deliver."""
+    groups: dict[tuple, list[int]] = {}
+    for k, e in enumerate(spec.free):
+        if not e.smooth:
+            groups.setdefault((e.effect, e.index), []).append(k)
+    if not groups:
+        return []
+    _, hi = spec.bounds()
+    X = np.repeat(x[None], len(groups) + 1, 0)
+    for r, ks in enumerate(groups.values(), start=1):
+        X[r, ks] = np.minimum(x[ks] * LADDER[-1], hi[ks])
+    sim = mode.simulator(spec, nthread=nthread)
+    try:
+        y = sim.simulate(X)[mode.fit]
+    finally:
+        sim.close()
+    chi = ((y[1:] - y[0][None]) ** 2).sum(axis=(1, 2)) / v
+    names = spec.free_names
+    return [names[k] for c, ks in zip(chi, groups.values()) if c < CHI2_2SIGMA for k in ks]
+
+
 def _logdet(S: np.ndarray) -> float:
     return float(np.linalg.slogdet(S)[1]) if S.size else 0.0
 
@@ -237,8 +265,10 @@ def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str
     after = {seg.name: information(extended(mode, seg), spec, x, v, nthread) for seg in segs}
     ranked = rank(info_now, after, sd0, names, U)
     desc = {seg.name: (seg.description, float(seg.command.t[-1])) for seg in segs}
+    by_name = {seg.name: seg for seg in segs}
     for r in ranked:
         r["description"], r["duration_s"] = desc[r["segment"]]
+        r["bound_only"] = bound_only(extended(mode, by_name[r["segment"]]), spec, x, v, nthread)
     out["proposals"] = ranked
     return out
 

@@ -40,6 +40,9 @@ LAG_SHARE = 0.2  # Newey-West window: a fifth of the record (see `posterior`)
 MISFIT = 1.2  # a channel's residual this many times the noise of the trial mean: the model misfits it
 MISFIT_SHARE = 0.5  # an element that takes more than this share of its information from misfit channels
 BLOCKS = 16  # contiguous time blocks of the block sandwich (see `posterior`); chosen on development seeds
+# stick-slip elements: the factors each contact's parameters are scaled by together (see `stick_slip_ranges`)
+LADDER = (0.6, 0.8, 0.9, 0.95, 0.98, 1.02, 1.05, 1.1, 1.25, 1.6)
+CHI2_2SIGMA = 4.0  # a misfit rise of chi-square 4: the 2-sigma limit of one direction
 
 
 def autocorr_time(r: np.ndarray) -> float:
@@ -228,6 +231,74 @@ def with_systematic(J: np.ndarray, resid: np.ndarray, observed: np.ndarray, cov:
     return cov_c / np.outer(sd_c, sd_c) * np.outer(sd, sd) + np.outer(shift, shift), shift, bad
 
 
+def stick_slip_ranges(replayer, x: np.ndarray, resid: np.ndarray, s2: np.ndarray, tau: np.ndarray,
+                      group: str = "tau", sim0: np.ndarray | None = None) -> dict:
+    """What the data say about elements that act through stick and slip, where no local sigma holds.
+
+    A contact that never slips is seen only as "its friction was high enough": raising its friction
+    changes nothing, lowering it below the load makes it slip. So per contact (the non-smooth
+    elements of one effect and one instance, e.g. a pad's sliding and torsional friction) its
+    parameters are scaled together by the factors of LADDER, the others held at the estimate (one
+    batched rollout), and the misfit's rise read as a chi-square (each channel's residual mean
+    square and autocorrelation time, as `posterior`'s short reading). Each side's 2-sigma limit is
+    the first factor whose rise passes CHI2_2SIGMA (the data exclude it; between it and the factor
+    before they were not asked, so the range errs wide: a slip's onset is a kink, no interpolation
+    holds across it); a side that never passes is open: the data bound the element from one side
+    only, and the element's bound is the other end. The closed side is a conditional limit (the others held), so it is narrower than a
+    profile would be; the open side holds whatever the others do.
+    Returns {element: {"lower", "upper", "open": "above"|"below"|"both"|None, "text"}}."""
+    spec = replayer.spec
+    free = spec.free
+    groups: dict[tuple, list[int]] = {}
+    for k, e in enumerate(free):
+        if not e.smooth:
+            groups.setdefault((e.effect, e.index), []).append(k)
+    if not groups:
+        return {}
+    lo, hi = spec.bounds()
+    f = np.asarray(LADDER, float)
+    rows = []
+    for ks in groups.values():
+        for a in f:
+            xr = x.copy()
+            xr[ks] = np.clip(x[ks] * a, lo[ks], hi[ks])
+            rows.append(xr)
+    sim = replayer.simulate(np.array(rows))[group]
+    if sim0 is None:
+        sim0 = replayer.simulate(x[None])[group][0]
+    w = 1.0 / np.maximum(s2 * tau, 1e-300)  # per channel
+    # chi-square change of the trial mean's misfit: |r - d|^2 - |r|^2 with d the signal's change
+    d = sim - sim0[None]
+    chi = (((resid[None] - d) ** 2 - resid[None] ** 2) * w).sum(axis=(1, 2)).reshape(len(groups), len(f))
+    out = {}
+    down, up = f < 1.0, f > 1.0
+    for (ks, c) in zip(groups.values(), chi):
+        def limit(side):
+            fs, cs = f[side], c[side]
+            order = np.argsort(np.abs(fs - 1.0))  # from the estimate outwards
+            fs, cs = fs[order], cs[order]
+            hit = np.flatnonzero(cs >= CHI2_2SIGMA)
+            return float(fs[hit[0]]) if hit.size else None
+        fl, fu = limit(down), limit(up)
+        opened = {(True, True): "both", (True, False): "below", (False, True): "above"}.get((fl is None, fu is None))
+        for k in ks:
+            e = free[k]
+            u = "" if e.unit in ("", "1") else f" {e.unit}"
+            lower = float(x[k] * fl) if fl is not None else float(lo[k])
+            upper = float(x[k] * fu) if fu is not None else float(hi[k])
+            if opened == "above":
+                text = (f"the data bound it from below only: >= {lower:.4g}{u} (raising it up to "
+                        f"{LADDER[-1]:g}x changes nothing: the contact never slipped)")
+            elif opened == "below":
+                text = f"the data bound it from above only: <= {upper:.4g}{u}"
+            elif opened == "both":
+                text = f"the data do not see it between {LADDER[0]:g}x and {LADDER[-1]:g}x the estimate"
+            else:
+                text = f"2-sigma range {lower:.4g}..{upper:.4g}{u} (others held at the estimate)"
+            out[e.name] = {"lower": lower, "upper": upper, "open": opened, "text": text}
+    return out
+
+
 def calibrated(replayer, observed: np.ndarray, x: np.ndarray, group: str = "tau") -> dict:
     """`report` for the estimate x of the replayer's spec against the observed trials (N, T, C).
 
@@ -249,8 +320,12 @@ def calibrated(replayer, observed: np.ndarray, x: np.ndarray, group: str = "tau"
     cov, shift, bad = with_systematic(J, resid, observed, cov, sd0)
     extra["misfit_share_of_record"] = float(bad.mean())
     extra["systematic_shift"] = dict(zip(spec.free_names, shift.tolist()))
+    ranges = stick_slip_ranges(replayer, x, resid, np.square(extra["residual_rms"]), np.asarray(extra["autocorr_time"]),
+                               group, sim0=sim)
     out = report(spec, x, cov, {**extra, "gauss_newton_step": dict(zip(spec.free_names, step.tolist())),
-                                "misfit_per_channel": ratio.tolist()}, step, noise_sd)
+                                "misfit_per_channel": ratio.tolist(), "stick_slip_ranges": ranges}, step, noise_sd)
+    for name, r in ranges.items():
+        out["not_identified"][name] += f"; {r['text']}"
     for k, e in enumerate(spec.free):
         if bad.mean() > 0.5 and share[k] > MISFIT_SHARE and e.name not in out["not_identified"]:
             bad_ch = ", ".join(f"{c + 1}" for c in np.flatnonzero(ratio > MISFIT))
