@@ -242,3 +242,16 @@ def test_diagnose_proposes_no_motion_that_loses_the_grasp(demo_a, droid_params):
     proposed = {e["segment"] for x in b["effects"] + b["parameters"] for e in x["expose"]}
     assert "twist" in b["refused_segments"] and "twist" not in proposed
     assert proposed  # something safe is still proposed
+
+
+def test_rank_credits_no_information_on_elements_a_candidate_can_only_bound():
+    """Two candidates add the same information on element 0; one of them leaves it bounded from one
+    side only (a contact that does not slip in it), so the other ranks first."""
+    from realgap.gap.design import rank
+
+    now = np.diag([1.0, 1.0])
+    after = {"sticks": np.diag([100.0, 1.0]), "slips": np.diag([50.0, 1.0])}
+    plain = rank(now, after, np.array([1.0, 1.0]), ["a", "b"], [0])
+    assert plain[0]["segment"] == "sticks"
+    aware = rank(now, after, np.array([1.0, 1.0]), ["a", "b"], [0], bound={"sticks": [0]})
+    assert aware[0]["segment"] == "slips" and aware[1]["information_gain"] < 1e-9

@@ -18,7 +18,9 @@ and those that act through stick and slip (as `gap.uncertainty` flags them). The
 assumes white noise; `identify`'s sigma also counts the residual's autocorrelation, so the
 sigma measured after recording is somewhat larger. A contact that does not slip in a candidate's
 record (`bound_only`: raising its friction changes nothing there) can only be bounded from below
-by it, whatever its predicted sigma; the proposal lists those elements (the ranking is unchanged).
+by it, whatever its predicted sigma; the proposal lists those elements and is credited with no
+information on them beyond the current data's (the Fisher information of a central difference
+across a slip's onset is a secant, not a measurement).
 
 Safety. In a task that grasps (Eq. 5.1's grasp-loss term), a candidate whose appended record
 moves the held object more than LOST_DISTANCE from the grip site while the fingers are closed
@@ -198,15 +200,22 @@ def _logdet(S: np.ndarray) -> float:
 
 
 def rank(info_now: np.ndarray, info_after: dict[str, np.ndarray], prior_sd: np.ndarray, names: list[str],
-         unidentified: list[int], prior_scale: float = PRIOR_SCALE) -> list[dict]:
+         unidentified: list[int], prior_scale: float = PRIOR_SCALE, bound: dict[str, list[int]] | None = None
+         ) -> list[dict]:
     """Candidates ordered by the information they add about the elements `unidentified` (nats, on
-    their marginal); each with the predicted sigma of every element and its shrink factor."""
+    their marginal); each with the predicted sigma of every element and its shrink factor.
+    `bound`: per candidate, elements its record can bound from one side only (`bound_only`): the
+    candidate is credited with no information on them beyond what the data have now."""
     P = np.diag(1.0 / (prior_scale * np.asarray(prior_sd, float)) ** 2)
     U = np.asarray(unidentified, int) if len(unidentified) else np.arange(len(names))
     S0 = np.linalg.inv(info_now + P)
     sd0 = np.sqrt(np.diag(S0))
     out = []
     for cand, info in info_after.items():
+        B = (bound or {}).get(cand, [])
+        if len(B):
+            info = info.copy()
+            info[B, :], info[:, B] = info_now[B, :], info_now[:, B]
         S1 = np.linalg.inv(info + P)
         sd1 = np.sqrt(np.diag(S1))
         gain = 0.5 * (_logdet(S0[np.ix_(U, U)]) - _logdet(S1[np.ix_(U, U)]))
@@ -263,12 +272,12 @@ def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str
                           f"{RISK_REFUSE:.0%} of the spec's draws")
         return out
     after = {seg.name: information(extended(mode, seg), spec, x, v, nthread) for seg in segs}
-    ranked = rank(info_now, after, sd0, names, U)
+    bounded = {seg.name: bound_only(extended(mode, seg), spec, x, v, nthread) for seg in segs}
+    ranked = rank(info_now, after, sd0, names, U, bound={c: [names.index(n) for n in b] for c, b in bounded.items()})
     desc = {seg.name: (seg.description, float(seg.command.t[-1])) for seg in segs}
-    by_name = {seg.name: seg for seg in segs}
     for r in ranked:
         r["description"], r["duration_s"] = desc[r["segment"]]
-        r["bound_only"] = bound_only(extended(mode, by_name[r["segment"]]), spec, x, v, nthread)
+        r["bound_only"] = bounded[r["segment"]]
     out["proposals"] = ranked
     return out
 
