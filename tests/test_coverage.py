@@ -164,17 +164,21 @@ class _Block:
         pass
 
 
+def _block_range(hidden: float, estimate: float, seed: int, noise: float = 0.002) -> dict:
+    """stick_slip_ranges of the toy block recorded at mu `hidden` (white noise), at `estimate`."""
+    from realgap.gap.uncertainty import stick_slip_ranges
+
+    toy = _Block()
+    observed = toy.simulate(np.array([[hidden]]))["tau"][0] + np.random.default_rng(seed).normal(0.0, noise, (200, 1))
+    x = np.array([estimate])
+    resid = observed - toy.simulate(x[None])["tau"][0]
+    return stick_slip_ranges(toy, x, resid, np.array([noise**2]), np.array([1.0]))["contact.mu[pad]"]
+
+
 def test_a_contact_that_never_slips_is_bounded_from_below_only():
     """The toy block sticks at its hidden mu = 1.0; an identifier landing at 0.7 (still sticking)
     gets the bound 'mu >= ~0.6', open above, with the hidden value inside, not a sigma around 0.7."""
-    from realgap.gap.uncertainty import stick_slip_ranges
-
-    toy, noise = _Block(), 0.002
-    rng = np.random.default_rng(0)
-    observed = toy.simulate(np.array([[1.0]]))["tau"][0] + rng.normal(0.0, noise, (200, 1))
-    x = np.array([0.7])
-    resid = observed - toy.simulate(x[None])["tau"][0]
-    r = stick_slip_ranges(toy, x, resid, np.array([noise**2]), np.array([1.0]))["contact.mu[pad]"]
+    r = _block_range(1.0, 0.7, seed=0)
     assert r["open"] == "above" and r["upper"] == 3.0
     assert 0.5 <= r["lower"] <= 0.6 <= 1.0 <= r["upper"]
     assert "from below only" in r["text"]
@@ -183,14 +187,7 @@ def test_a_contact_that_never_slips_is_bounded_from_below_only():
 def test_a_contact_that_slips_gets_a_closed_range_around_the_truth():
     """The same block with mu = 0.3 slides: both sides of the estimate change the signal, the range
     is closed and holds the hidden value."""
-    from realgap.gap.uncertainty import stick_slip_ranges
-
-    toy, noise = _Block(), 0.002
-    rng = np.random.default_rng(1)
-    observed = toy.simulate(np.array([[0.3]]))["tau"][0] + rng.normal(0.0, noise, (200, 1))
-    x = np.array([0.3])
-    resid = observed - toy.simulate(x[None])["tau"][0]
-    r = stick_slip_ranges(toy, x, resid, np.array([noise**2]), np.array([1.0]))["contact.mu[pad]"]
+    r = _block_range(0.3, 0.3, seed=1)
     assert r["open"] is None and r["lower"] < 0.3 < r["upper"] < 0.6
 
 
