@@ -1,5 +1,5 @@
 """Does the replay's start state bias the identification? The door's start angle from the whole rest
-(`realgap.sim.rest.rest_level`) against the first 0.1 s (the estimate it replaced).
+(`realgap.tasks.rest.rest_level`) against the first 0.1 s (the estimate it replaced).
 
 Per noise seed, on the default door's demonstration + the designed `close_twist` (droid.measure's
 noise and trials): the start angle's error under each estimate, Eq. 5.1 at the hidden values, and

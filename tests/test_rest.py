@@ -1,8 +1,8 @@
-"""The start state of a replay from a resting stretch of the log (`realgap.sim.rest`)."""
+"""The start state of a replay from a resting stretch of the log (`realgap.tasks.rest`)."""
 
 import numpy as np
 
-from realgap.sim.rest import FIRST, rest_level
+from realgap.tasks.rest import FIRST, rest_level
 
 
 def _door_like(rng, n, T=3000, start=1800, noise=0.005):

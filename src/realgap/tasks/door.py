@@ -4,7 +4,7 @@ from __future__ import annotations
 
 
 from realgap.effects import library as lib
-from realgap.sim.rest import rest_level
+from realgap.tasks.rest import rest_level
 from realgap.tasks import panda
 from realgap.tasks.base import SignalGroup, Task
 
