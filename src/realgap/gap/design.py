@@ -57,7 +57,7 @@ from realgap.gap.cost import LOST_DISTANCE, grasp_phase, lost_mask
 from realgap.gap.drift import reference
 from realgap.gap.noise import noise_floor_of
 from realgap.gap.sensitivity import jacobian
-from realgap.gap.uncertainty import CHI2_2SIGMA, LADDER, NOT_IDENTIFIED, PRIOR_SCALE
+from realgap.gap.uncertainty import CHI2_2SIGMA, LADDER, NOT_IDENTIFIED, PRIOR_SCALE, contacts
 from realgap.sim.modes import comparison_mode
 from realgap.sim.segments import append
 from realgap.spec import ModelSpec, add_effect
@@ -175,10 +175,7 @@ def bound_only(mode, spec: ModelSpec, x: np.ndarray, v: float, nthread: int | No
     2-sigma chi-square (noise variance v of the trial mean). A pad that never slips in the record
     shows only that its friction was high enough; the Fisher information of a central difference
     across the slip's onset would predict a sigma the data cannot deliver."""
-    groups: dict[tuple, list[int]] = {}
-    for k, e in enumerate(spec.free):
-        if not e.smooth:
-            groups.setdefault((e.effect, e.index), []).append(k)
+    groups = contacts(spec)
     if not groups:
         return []
     _, hi = spec.bounds()
@@ -271,8 +268,9 @@ def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str
         out["message"] = ("every candidate segment loses the grasp in more than "
                           f"{RISK_REFUSE:.0%} of the spec's draws")
         return out
-    after = {seg.name: information(extended(mode, seg), spec, x, v, nthread) for seg in segs}
-    bounded = {seg.name: bound_only(extended(mode, seg), spec, x, v, nthread) for seg in segs}
+    ext = {seg.name: extended(mode, seg) for seg in segs}
+    after = {c: information(m, spec, x, v, nthread) for c, m in ext.items()}
+    bounded = {c: bound_only(m, spec, x, v, nthread) for c, m in ext.items()}
     ranked = rank(info_now, after, sd0, names, U, bound={c: [names.index(n) for n in b] for c, b in bounded.items()})
     desc = {seg.name: (seg.description, float(seg.command.t[-1])) for seg in segs}
     for r in ranked:

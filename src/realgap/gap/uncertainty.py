@@ -231,28 +231,35 @@ def with_systematic(J: np.ndarray, resid: np.ndarray, observed: np.ndarray, cov:
     return cov_c / np.outer(sd_c, sd_c) * np.outer(sd, sd) + np.outer(shift, shift), shift, bad
 
 
+def contacts(spec) -> dict[tuple, list[int]]:
+    """The spec's stick-slip elements (indices among the free ones) per contact: one effect's
+    non-smooth elements of one instance, e.g. a pad's sliding and torsional friction."""
+    out: dict[tuple, list[int]] = {}
+    for k, e in enumerate(spec.free):
+        if not e.smooth:
+            out.setdefault((e.effect, e.index), []).append(k)
+    return out
+
+
 def stick_slip_ranges(replayer, x: np.ndarray, resid: np.ndarray, s2: np.ndarray, tau: np.ndarray,
                       group: str = "tau", sim0: np.ndarray | None = None) -> dict:
     """What the data say about elements that act through stick and slip, where no local sigma holds.
 
     A contact that never slips is seen only as "its friction was high enough": raising its friction
-    changes nothing, lowering it below the load makes it slip. So per contact (the non-smooth
-    elements of one effect and one instance, e.g. a pad's sliding and torsional friction) its
+    changes nothing, lowering it below the load makes it slip. So per contact (`contacts`) its
     parameters are scaled together by the factors of LADDER, the others held at the estimate (one
     batched rollout), and the misfit's rise read as a chi-square (each channel's residual mean
     square and autocorrelation time, as `posterior`'s short reading). Each side's 2-sigma limit is
     the first factor whose rise passes CHI2_2SIGMA (the data exclude it; between it and the factor
     before they were not asked, so the range errs wide: a slip's onset is a kink, no interpolation
     holds across it); a side that never passes is open: the data bound the element from one side
-    only, and the element's bound is the other end. The closed side is a conditional limit (the others held), so it is narrower than a
-    profile would be; the open side holds whatever the others do.
+    only, and the element's bound is the other end. The closed side is a conditional limit (the
+    others held), so it is narrower than a profile would be; the open side holds whatever the
+    others do.
     Returns {element: {"lower", "upper", "open": "above"|"below"|"both"|None, "text"}}."""
     spec = replayer.spec
     free = spec.free
-    groups: dict[tuple, list[int]] = {}
-    for k, e in enumerate(free):
-        if not e.smooth:
-            groups.setdefault((e.effect, e.index), []).append(k)
+    groups = contacts(spec)
     if not groups:
         return {}
     lo, hi = spec.bounds()

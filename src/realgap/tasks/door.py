@@ -4,9 +4,9 @@ from __future__ import annotations
 
 
 from realgap.effects import library as lib
-from realgap.tasks.rest import rest_level
 from realgap.tasks import panda
 from realgap.tasks.base import SignalGroup, Task
+from realgap.tasks.rest import rest_level
 
 # Hidden values of the stand-in: thesis Tab. 5.1, "door without spring", mu_opt.
 _NO_SPRING = {
