@@ -75,3 +75,16 @@ def _plain(o):
     if isinstance(o, np.generic):
         return o.item()
     return str(o)
+
+
+def polish(replayer, observed: np.ndarray, t: np.ndarray, x0: np.ndarray, iters: int) -> tuple[np.ndarray, dict]:
+    """A diagnostic beyond identify: `iters` Levenberg-Marquardt iterations from x0 with every element's
+    Jacobian trusted, on the trial mean of `observed` (N, T, C); the estimate and its calibrated
+    uncertainty (`gap.uncertainty.calibrated`)."""
+    from realgap.gap.leastsq import map_fit
+    from realgap.gap.noise import noise_floor_of
+    from realgap.gap.uncertainty import calibrated
+
+    x, _, _ = map_fit(replayer, observed.mean(axis=0), noise_floor_of(observed, t).sigma, iters, x0=x0,
+                      trusted=np.ones(len(x0), bool))
+    return x, calibrated(replayer, observed, x)

@@ -32,13 +32,10 @@ import time
 
 import numpy as np
 import yaml
-from _common import droid_params, environment, load_spec, write_json
+from _common import droid_params, environment, load_spec, polish, write_json
 
 from realgap.gap.design import command_with, design
 from realgap.gap.identify import DroidObjective, IdentifyConfig, identify
-from realgap.gap.leastsq import map_fit
-from realgap.gap.noise import noise_floor_of
-from realgap.gap.uncertainty import calibrated
 from realgap.gap.reality import Noise, Reality, reality_spec, sampled_reality_spec
 from realgap.sim.demo import DemoConfig, make_demo
 from realgap.spec import ModelSpec
@@ -108,9 +105,7 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
     obj = DroidObjective(spec, m1, cfg1)
     try:
         at = obj(np.array([[_hidden(truth, n) for n in spec.free_names], r1.mu]))[0]
-        x, _, _ = map_fit(obj.replayer, obj.tau_real.mean(axis=0), noise_floor_of(obj.tau_real, obj.t).sigma,
-                          POLISH, x0=r1.mu, trusted=np.ones(len(r1.mu), bool))
-        u = calibrated(obj.replayer, obj.tau_real, x)
+        x, u = polish(obj.replayer, obj.tau_real, obj.t, r1.mu, POLISH)
         polished = {"cost": float(obj(x[None])[0][0]), "iterations": POLISH,
                     "elements": {n: {"mu": float(x[k]), "sigma": u["sigma"][n],
                                      "off_sigmas": (float(x[k]) - _hidden(truth, n)) / u["sigma"][n]}

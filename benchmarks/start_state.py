@@ -15,14 +15,11 @@ import argparse
 import copy
 
 import numpy as np
-from _common import droid_params, environment, load_spec, write_json
+from _common import droid_params, environment, load_spec, polish, write_json
 
 from realgap.gap.cost import rmse_to_trials
 from realgap.gap.design import command_with
-from realgap.gap.leastsq import map_fit
-from realgap.gap.noise import noise_floor_of
 from realgap.gap.reality import Noise, Reality, reality_spec
-from realgap.gap.uncertainty import calibrated
 from realgap.sim.demo import DemoConfig, make_demo
 from realgap.sim.replay import Command, Replayer
 
@@ -50,9 +47,7 @@ def one_seed(seed: int, p: dict, spec, threads: int) -> dict:
         rep = Replayer(spec, cmd, nthread=threads)
         try:
             at_truth = float(rmse_to_trials(rep.simulate(xt[None])["tau"], tau).mean())
-            x, _, _ = map_fit(rep, tau.mean(axis=0), noise_floor_of(tau, m.time()).sigma, POLISH, x0=xt,
-                              trusted=np.ones(len(xt), bool))
-            u = calibrated(rep, tau, x)
+            x, u = polish(rep, tau, m.time(), xt, POLISH)
             at_opt = float(rmse_to_trials(rep.simulate(x[None])["tau"], tau).mean())
         finally:
             rep.close()
