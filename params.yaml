@@ -239,6 +239,7 @@ tactile:
       timestep: 0.002
       execution_noise: 0.05    # DART: executed action = plan + N(0, 0.05 half range); the plan's action recorded
       synergy: none            # finger sampling noise per joint; flexion: along one flexion per finger (README: not kept)
+      belief: "true"           # the object where it is; seen: at its vision estimate until first touch (README: not kept)
     mppi:
       samples: 16              # M action sequences per planning step (one batched rollout)
       horizon: 5               # N planning steps (0.2 s look-ahead at control 0.04 s)
@@ -259,7 +260,7 @@ tactile:
     history: 3                 # observation frames
     noise: {hand: 1.0e-3, fingers: 5.0e-3}   # m, rad: std of the proprioception the student sees
     taxel_scale: 0.05          # N: C_tactile's scaling, the expert's
-    action_frame: seen         # base x, y targets as offsets from the vision estimate (world: the expert's; README)
+    action_frame: relative     # base and finger targets as offsets from where they are (seen, hand, world: README)
     episode: {duration: 3.0, control: 0.04, vision_error: 0.02, workspace: 0.03, open: -0.35, lift: 0.05, hold: 1.0}
     td3:
       seed: 0

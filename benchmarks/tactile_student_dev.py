@@ -46,7 +46,8 @@ ap.add_argument("--beta", type=float, default=0.5)
 ap.add_argument("--beta-decay", type=float, default=0.5)
 ap.add_argument("--refit", type=int, default=30, help="BC epochs on the aggregate after each round")
 ap.add_argument("--history", type=int, default=3, help="observation frames")
-ap.add_argument("--frame", default="world", help="the base targets' frame: world or seen (student_env.FRAMES)")
+ap.add_argument("--frame", default="world", help="the action's frame: one of student_env.FRAMES")
+ap.add_argument("--seed", type=int, default=0, help="the student's training seed (its networks, imitation batches)")
 ap.add_argument("--json", help="write the settings and results here")
 a = ap.parse_args()
 t_start = time.perf_counter()
@@ -75,7 +76,7 @@ else:
     if a.dagger:
         t_p = yaml.safe_load((root / "params.yaml").read_text())["tactile"]
         expert = SS.dagger_expert(t_p, root / "models/tactile/omega.npz")
-    model, curve, rep = ST.train(a.method, cfg, demos, ST.StudentConfig(hyper, a.epochs, a.critic, 0, a.alpha),
+    model, curve, rep = ST.train(a.method, cfg, demos, ST.StudentConfig(hyper, a.epochs, a.critic, a.seed, a.alpha),
                                  dc, expert)
     rep["train_s"] = round(time.perf_counter() - t, 1)
     print(f"train {rep['train_s']:.0f} s, BC loss {rep['imitation_loss'][-1]:.4f}, {len(demos['obs'])} demos",

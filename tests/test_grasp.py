@@ -97,6 +97,33 @@ TINY = {"workers": 1, "expert": {"objects": ["sphere_mid"], "episodes": 2, "seed
                                              "open": -0.35, "lift": 0.05, "hold": 0.1}}}
 
 
+def test_a_seen_belief_plans_on_the_vision_estimate_until_a_fingertip_touches():
+    """Belief "seen": the planner's object sits at the vision estimate and Eq. 6.2 is about it until a
+    taxel of the full scene reads a touch; then both are the true ones (and stay so)."""
+    obj = GS.get_object("box_small")
+    st = G.setup(obj, G.Episode(vision_error=0.02), np.random.default_rng(4))
+    pm = GS.planning_model(obj, timestep=0.002)
+    q = pm.jnt_qposadr[mujoco.mj_name2id(pm, mujoco.mjtObj.mjOBJ_JOINT, "object")]
+    b = G.Belief("seen", st, pm, 0.05)
+    shift = st.object_seen[:2] - st.object_true[:2]
+    assert np.linalg.norm(shift) > 1e-3
+    before = b(st.data).qpos[q:q + 2].copy()
+    assert np.allclose(before, st.data.qpos[q:q + 2] + shift) and np.allclose(b.cost.object0, st.object_seen)
+    sens = st.data.sensordata.copy()
+    sens[st.layout.index_taxels] = 0.0
+    b.update(sens)  # nothing touched yet
+    assert not b.touched
+    sens[st.layout.index_taxels[:2]] = 0.05  # one fingertip's two taxels fully activated
+    b.update(sens)
+    sens[:] = 0.0
+    b.update(sens)  # latched
+    assert b.touched and np.allclose(b(st.data).qpos[q:q + 2], st.data.qpos[q:q + 2])
+    assert np.allclose(b.cost.object0, st.object_true)
+    assert G.Belief("true", st, pm, 0.05).touched
+    with pytest.raises(ValueError, match="belief"):
+        G.Planning(belief="vision")
+
+
 @pytest.mark.slow
 def test_expert_stage_end_to_end_tiny(tmp_path):
     rep = ST.stage_expert(TINY, None, tmp_path / "data", tmp_path / "reports")

@@ -123,25 +123,39 @@ def test_expert_transitions_become_exactly_the_environments_observations(files):
         ST.expert_observations({k: v for k, v in tr.items() if k != "object_seen"}, cfg, seed=0)
 
 
-def test_seen_frame_actions_drive_the_hand_as_the_experts_world_actions_do(files):
-    """The expert's world-frame action, converted to the "seen" frame as its transitions are, puts the
-    same controls on the hand; a world-frame policy and a seen-frame one act alike."""
-    world, seen = (SE.GraspEnv(None, _cfg(files, action_frame=f)) for f in ("world", "seen"))
-    for env in (world, seen):
+@pytest.mark.parametrize("frame", ["seen", "hand", "relative"])
+def test_frame_actions_drive_the_hand_as_the_experts_world_actions_do(files, frame):
+    """The expert's world-frame action, converted to the student's frame as its transitions are, puts
+    the same controls on the hand; a world-frame policy and one in another frame act alike."""
+    world, other = (SE.GraspEnv(None, _cfg(files, action_frame=f)) for f in ("world", frame))
+    for env in (world, other):
         env.reset(seed=3)
     a = _closing(world)
-    a[:2] += [0.01, -0.02]  # move the base off the vision estimate, not only close
-    rel = SE.to_frame(a, seen.setup_.object_seen, "seen")
-    assert np.allclose(rel[:2], a[:2] - seen.setup_.object_seen[:2]) and np.allclose(rel[2:], a[2:])
+    a[:3] += [0.01, -0.02, 0.01]  # move the base off the vision estimate and its start, not only close
+    convert = lambda: SE.to_frame(a, other.setup_.object_seen, frame,  # noqa: E731
+                                  G.observe(other.model, other.data, other.layout), other.setup_.hand0[2])
+    world.step(a)  # a step first, so the hand and fingers are not where they started
+    other.step(convert())
+    state = G.observe(other.model, other.data, other.layout)
+    rel = convert()
+    if frame == "seen":
+        assert np.allclose(rel[:2], a[:2] - other.setup_.object_seen[:2]) and np.allclose(rel[2:], a[2:])
+    else:  # offsets from where the base and (relative) the fingers are now
+        assert np.allclose(rel[:3], a[:3] - (state[:3] - [0, 0, other.setup_.hand0[2]]), atol=1e-6)
+        assert np.allclose(rel[3:11], a[3:11] - state[3:11] if frame == "relative" else a[3:11], atol=1e-6)
     world.step(a)
-    seen.step(rel)
-    assert np.allclose(world.data.ctrl, seen.data.ctrl) and np.allclose(world.data.qpos, seen.data.qpos)
-    tr = {"obs": np.zeros((1, len(G.STATE_NAMES))), "next_obs": np.zeros((1, len(G.STATE_NAMES))), "actions": a[None],
-          "rewards": np.zeros(1), "dones": np.ones(1), "episode": np.zeros(1, int),
-          "object_seen": seen.setup_.object_seen[None]}
-    assert np.allclose(ST.expert_observations(tr, _cfg(files, action_frame="seen"), 0)["actions"][0], rel)
+    other.step(rel)
+    assert np.allclose(world.data.ctrl, other.data.ctrl, atol=1e-6)
+    assert np.allclose(world.data.qpos, other.data.qpos, atol=1e-6)
+    first = np.r_[state[:2], other.setup_.hand0[2], state[3:]]  # the episode's start height heads its states
+    tr = {"obs": np.stack([first, state]), "next_obs": np.stack([state, state]), "actions": np.stack([a, a]),
+          "rewards": np.zeros(2), "dones": np.array([0, 1.0]), "episode": np.zeros(2, int),
+          "object_seen": np.tile(other.setup_.object_seen, (2, 1))}
+    assert np.allclose(ST.expert_observations(tr, _cfg(files, action_frame=frame), 0)["actions"][1], rel, atol=1e-6)
+    with pytest.raises(ValueError, match="needs the state"):
+        SE.to_frame(a, other.setup_.object_seen, "hand")
     with pytest.raises(ValueError, match="action_frame"):
-        _cfg(files, action_frame="hand")
+        _cfg(files, action_frame="tool")
 
 
 def test_imitation_brings_the_actor_to_the_demonstrated_actions_and_td3bc_keeps_it():

@@ -177,6 +177,52 @@ def synergy_basis(name: str) -> np.ndarray | None:
     return np.stack(cols, axis=1)
 
 
+# Where the expert believes the object is. "true": the privileged pose throughout. "seen": at its
+# vision estimate until a fingertip first reads a touch, then the true pose: before contact the
+# expert knows what the student knows, so its approach is a function of the student's observation,
+# and its corrections come after a touch the student feels too (README: the student's limit).
+BELIEFS = ("true", "seen")
+
+
+class Belief:
+    """The planner's view of the object in one episode: its state map onto the planning model with
+    the object moved to the vision estimate, and Eq. 6.2 about that estimate, until the full scene's
+    fingertips first read a touch (`update`); from then on the true ones."""
+
+    def __init__(self, mode: str, st: "Setup", pm: mujoco.MjModel, taxel_scale: float):
+        self.touched = mode == "true"
+        self._map, self._full = StateMap(st.model, pm), st.layout  # a copy even for the full scene: it is moved
+        L = Layout.of(pm)
+        self.true_cost = GraspCost(L, st.hand0, st.object_true, taxel_scale=taxel_scale)
+        self.seen_cost = GraspCost(L, st.hand0, st.object_seen, taxel_scale=taxel_scale)
+        self._shift = st.object_seen[:2] - st.object_true[:2]
+        self._q = pm.jnt_qposadr[mujoco.mj_name2id(pm, mujoco.mjtObj.mjOBJ_JOINT, "object")]
+        self._scale = taxel_scale
+
+    @property
+    def cost(self) -> GraspCost:
+        return self.true_cost if self.touched else self.seen_cost
+
+    def update(self, sens: np.ndarray) -> None:
+        """Latch "touched" once either fingertip of the full scene reads a touch (`sens`: its sensordata)."""
+        if not self.touched:
+            L = self._full
+            act = np.clip(sens[np.r_[L.index_taxels, L.thumb_taxels]] / self._scale, 0, 1).sum()
+            self.touched = bool(act >= self.true_cost.contact)
+
+    def __call__(self, d: mujoco.MjData) -> mujoco.MjData:
+        e = self._map(d)
+        if not self.touched:
+            e.qpos[self._q:self._q + 2] += self._shift
+        return e
+
+    def plan_state(self, mppi, d: mujoco.MjData) -> mujoco.MjData:
+        """The full scene's `d` as the planner `mppi` should see it now, its cost switched with the belief."""
+        self.update(d.sensordata)
+        mppi.cost = self.cost
+        return self(d)
+
+
 @dataclass(frozen=True)
 class Planning:
     """Where the expert plans: `full` (the scene it acts in) or `rigid` (rigid pads,
@@ -188,8 +234,11 @@ class Planning:
     timestep: float = GS.TIMESTEP
     execution_noise: float = 0.0
     synergy: str = "none"  # the fingers' sampling noise: every joint apart (none) or along `flexion`
+    belief: str = "true"  # where the planner puts the object: its true pose, or `seen` until first touch
 
     def __post_init__(self):
+        if self.belief not in BELIEFS:
+            raise ValueError(f"tactile.expert.planning.belief {self.belief!r}; expected one of {', '.join(BELIEFS)}")
         if self.model not in ("full", "rigid"):
             raise ValueError(f"tactile.expert.planning.model {self.model!r}; expected full or rigid")
         if self.synergy not in SYNERGIES:
@@ -209,19 +258,16 @@ def expert_episode(obj: GS.Object, ep: Episode, cfg: MPPIConfig, seed: int, taxe
     st = setup(obj, ep, rng, dyn)
     m, d, L = st.model, st.data, st.layout
     cost = GraspCost(L, st.hand0, st.object_true, taxel_scale=taxel_scale)
-    if planning.model == "rigid":
-        pm = GS.planning_model(obj, dyn, planning.timestep)
-        plan_cost, to_plan = GraspCost(Layout.of(pm), st.hand0, st.object_true, taxel_scale=taxel_scale), StateMap(m, pm)
-    else:
-        pm, plan_cost, to_plan = m, cost, (lambda x: x)
+    pm = GS.planning_model(obj, dyn, planning.timestep) if planning.model == "rigid" else m
+    belief = Belief(planning.belief, st, pm, taxel_scale)
     substeps = int(round(ep.control / pm.opt.timestep))
     cfg = MPPIConfig(**{**cfg.__dict__, "substeps": substeps, "seed": seed})
     half = (m.actuator_ctrlrange[:, 1] - m.actuator_ctrlrange[:, 0]) / 2
     noise = np.random.default_rng([seed, 1])
     obs, acts, costs, zs = [observe(m, d, L)], [], [], []
-    with MPPI(pm, plan_cost, cfg, nominal=d.ctrl.copy(), basis=synergy_basis(planning.synergy)) as mppi:
+    with MPPI(pm, belief.cost, cfg, nominal=d.ctrl.copy(), basis=synergy_basis(planning.synergy)) as mppi:
         for _ in range(ep.steps):  # one planning step each: a batched rollout, then the action applied
-            a = mppi.step(to_plan(d))
+            a = mppi.step(belief.plan_state(mppi, d))
             run = a + planning.execution_noise * half * noise.standard_normal(len(a)) if planning.execution_noise else a
             sens = advance(m, d, np.clip(run, m.actuator_ctrlrange[:, 0], m.actuator_ctrlrange[:, 1]), ep.substeps)
             zs.append(sens[:, L.obj][:, 2])

@@ -34,7 +34,7 @@ def planning_from_params(p) -> G.Planning:
     unknown = set(p or {}) - set(keys)
     if unknown:
         raise ValueError(f"tactile.expert.planning: unknown {sorted(unknown)}; expected some of {', '.join(keys)}")
-    return G.Planning(**{k: (str(v) if k in ("model", "synergy") else float(v)) for k, v in (p or {}).items()})
+    return G.Planning(**{k: (str(v) if k in ("model", "synergy", "belief") else float(v)) for k, v in (p or {}).items()})
 
 
 def training_objects(names) -> list[GS.Object]:

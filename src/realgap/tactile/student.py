@@ -87,7 +87,7 @@ def expert_observations(tr: dict, cfg: SE.GraspEnvConfig, seed: int) -> dict:
         full = np.concatenate([hist, np.tile(seen / SE.POS_SCALE, (len(hist), 1))], axis=1).astype(np.float32)
         out["obs"].append(full[:-1])
         out["next_obs"].append(full[1:])
-        out["actions"].append(SE.to_frame(tr["actions"][k], seen, cfg.action_frame))
+        out["actions"].append(SE.to_frame(tr["actions"][k], seen, cfg.action_frame, tr["obs"][k], tr["obs"][k[0], 2]))
         out["rewards"].append(tr["rewards"][k])
         out["dones"].append(tr["dones"][k])
     return {k: np.concatenate(v) for k, v in out.items()}

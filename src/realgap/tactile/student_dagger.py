@@ -28,7 +28,6 @@ from realgap.tactile import grasp as G
 from realgap.tactile import grasp_scene as GS
 from realgap.tactile import sensor as S
 from realgap.tactile import student_env as SE
-from realgap.tactile.grasp_cost import GraspCost, Layout
 
 FIELDS = ("obs", "actions", "rewards", "next_obs", "dones")
 
@@ -69,20 +68,21 @@ class Expert:
     def __post_init__(self):
         self._models: dict = {}
 
-    def planner(self, env, seed: int) -> tuple[MPPI, G.StateMap]:
-        """An MPPI planner for the episode `env` has just reset: Eq. 6.2 with this episode's start,
-        and the map from the env's full scene onto the planning model."""
-        st, name = env.setup_, env.object_name
+    def planner(self, env, seed: int):
+        """An MPPI planner for the episode `env` has just reset, Eq. 6.2 about this episode's start,
+        and `to_plan(data)`: the env's full scene as the planner sees it (the planning model, the
+        expert's belief of the object's place)."""
+        name = env.object_name
         if self.planning.model == "rigid":
             if name not in self._models:
                 self._models[name] = GS.planning_model(GS.get_object(name), self.dyn, self.planning.timestep)
             pm = self._models[name]
         else:
             pm = env.model
-        cost = GraspCost(Layout.of(pm), st.hand0, st.object_true, taxel_scale=self.taxel_scale)
+        belief = G.Belief(self.planning.belief, env.setup_, pm, self.taxel_scale)
         cfg = replace(self.mppi, substeps=int(round(env.ep.control / pm.opt.timestep)), seed=seed)
-        return MPPI(pm, cost, cfg, nominal=env.data.ctrl.copy(),
-                    basis=G.synergy_basis(self.planning.synergy)), G.StateMap(env.model, pm)
+        mppi = MPPI(pm, belief.cost, cfg, nominal=env.data.ctrl.copy(), basis=G.synergy_basis(self.planning.synergy))
+        return mppi, lambda d: belief.plan_state(mppi, d)
 
 
 def relabelled_episode(env, act, expert: Expert, obj: str, seed: int, beta: float) -> dict:
@@ -98,7 +98,8 @@ def relabelled_episode(env, act, expert: Expert, obj: str, seed: int, beta: floa
     with mppi:
         while not done:
             label = SE.to_frame(np.r_[mppi.step(to_plan(env.data)), 0.0],  # the expert never ungrasps
-                                env.setup_.object_seen, env.cfg.action_frame)
+                                env.setup_.object_seen, env.cfg.action_frame,
+                                G.observe(env.model, env.data, env.layout), env.setup_.hand0[2])
             use = coin.random() < beta
             run = label if use else np.asarray(act(obs), float)
             nxt, r, term, trunc, info = env.step(run)

@@ -40,7 +40,10 @@ from realgap.tactile.grasp_cost import GraspCost, reward
 
 ENV_ID = "realgap/TactileGrasp-v0"
 TACTILE = ("none", "raw", "latent")
-FRAMES = ("world", "seen")  # the base targets' frame: the world's, or about the object's vision estimate
+# The action's frame: the world's (the expert's); base x, y about the object's vision estimate ("seen");
+# base x, y, z about the base's current position ("hand"); and the finger targets about the joints'
+# current angles too ("relative": a held grasp is a steady squeeze, whichever joints close it).
+FRAMES = ("world", "seen", "hand", "relative")
 POS_SCALE = 0.05  # m: positions in the observation are divided by this
 NOISE = {"hand": 1e-3, "fingers": 5e-3}  # std [m], [rad] of the proprioception the policy sees
 IDX = {"hand": slice(0, 3), "fingers": slice(3, 11), "taxels": slice(18, 18 + 2 * S.N_TAXELS)}  # in G.observe's state
@@ -163,13 +166,31 @@ class Observer:
         return np.concatenate([*frames, seen / POS_SCALE]).astype(np.float32)
 
 
-def to_frame(actions: np.ndarray, seen: np.ndarray, frame: str) -> np.ndarray:
+def reference(state: np.ndarray, hand0_z: float, frame: str) -> np.ndarray:
+    """What the action's first 11 entries are offsets from in `frame`, from privileged states (..., S):
+    the base's position in its actuators' coordinates (the hand's, less its start height) and the
+    finger joints' angles; zeros where the frame is the world's."""
+    ref = np.zeros((*np.shape(state)[:-1], 3 + len(GS.JOINTS)))
+    if frame in ("hand", "relative"):
+        ref[..., :3] = state[..., IDX["hand"]] - np.r_[0.0, 0.0, hand0_z]
+    if frame == "relative":
+        ref[..., 3:] = state[..., IDX["fingers"]]
+    return ref
+
+
+def to_frame(actions: np.ndarray, seen: np.ndarray, frame: str, state: np.ndarray | None = None,
+             hand0_z: float = 0.0) -> np.ndarray:
     """World-frame actions (..., 12), e.g. the expert's, in the student's `frame`: with "seen" the base's
     x, y targets become offsets from the object's vision estimate `seen` (..., 3), so a policy need not
-    learn to copy its input's position into its output (the env adds it back)."""
+    learn to copy its input's position into its output (the env adds it back); "hand" and "relative"
+    need the privileged `state` (..., S) the action was taken in and the episode's start height."""
     a = np.array(actions, dtype=np.float32, copy=True)
     if frame == "seen":
         a[..., :2] -= np.asarray(seen)[..., :2]
+    elif frame != "world":
+        if state is None:
+            raise ValueError(f"to_frame: frame {frame!r} needs the state each action was taken in")
+        a[..., :11] -= reference(state, hand0_z, frame)
     return a
 
 
@@ -246,7 +267,10 @@ class GraspEnv(gym.Env):
         a = np.clip(np.asarray(action, float), self.action_space.low, self.action_space.high)
         ctrl = a[:-1].copy()
         if self.cfg.action_frame == "seen":
-            ctrl[:2] = np.clip(ctrl[:2] + self.setup_.object_seen[:2], *self.model.actuator_ctrlrange[:2].T)
+            ctrl[:2] += self.setup_.object_seen[:2]
+        elif self.cfg.action_frame != "world":
+            ctrl += reference(G.observe(self.model, self.data, self.layout), self.setup_.hand0[2], self.cfg.action_frame)
+        ctrl = np.clip(ctrl, *self.model.actuator_ctrlrange.T)
         if a[-1] > 0.5:
             ctrl[3:] = self.open_ctrl
         sens = advance(self.model, self.data, ctrl, self.ep.substeps)
