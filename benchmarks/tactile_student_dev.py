@@ -7,7 +7,8 @@ Never point it at a test object.
 
   .venv/bin/python benchmarks/tactile_student_dev.py --data data/tactile/expert/transitions.npz --root . \
       --duration 3.0 --runs 4 [--alpha 2.5 --steps 200 --critic 200] [--vision 0] [--own] [--real] [--save f.zip | --load f.zip]
-      [--dagger 2 --dagger-episodes 4 --beta 0.5 --beta-decay 0.5 --refit 30] [--json benchmarks/results/x.json]
+      [--dagger 2 --dagger-episodes 4 --beta 0.5 --beta-decay 0.5 --refit 30] [--handover 40] [--seed 1] [--smooth 9]
+      [--frame relative] [--json benchmarks/results/x.json]
 """
 
 import argparse
@@ -21,6 +22,8 @@ import yaml
 from realgap.tactile import student as ST
 from realgap.tactile import student_dagger as DG
 from realgap.tactile import student_stage as SS
+from realgap.tactile import grasp as G
+from realgap.tactile import student_env as SE
 from realgap.tactile.grasp_stage import read_transitions
 from realgap.tactile.student_env import GraspEnv
 
@@ -47,7 +50,10 @@ ap.add_argument("--beta-decay", type=float, default=0.5)
 ap.add_argument("--refit", type=int, default=30, help="BC epochs on the aggregate after each round")
 ap.add_argument("--history", type=int, default=3, help="observation frames")
 ap.add_argument("--frame", default="world", help="the action's frame: one of student_env.FRAMES")
+ap.add_argument("--smooth", type=int, default=1, help="the expert's targets averaged over this many control steps")
 ap.add_argument("--seed", type=int, default=0, help="the student's training seed (its networks, imitation batches)")
+ap.add_argument("--handover", type=int, default=None,
+                help="K > 0: the expert acts for the first K steps, then the student; K < 0: the student first, then the expert")
 ap.add_argument("--json", help="write the settings and results here")
 a = ap.parse_args()
 t_start = time.perf_counter()
@@ -67,15 +73,15 @@ rep = {}
 if a.load:
     model = ST.load(a.load)
 else:
-    demos = ST.expert_observations(tr, cfg, 0)
+    demos = ST.expert_observations(tr, cfg, 0, a.smooth)
     hyper = {"total_timesteps": a.steps, "learning_starts": 0, "batch_size": 128, "buffer_size": 50000,
              "learning_rate": 3e-4, "gamma": 0.98, "action_noise": 0.1, "net_arch": [256, 256]}
     t = time.perf_counter()
     dc = DG.DaggerConfig(a.dagger, a.dagger_episodes, a.beta, a.beta_decay, a.refit)
     expert = None
     if a.dagger:
-        t_p = yaml.safe_load((root / "params.yaml").read_text())["tactile"]
-        expert = SS.dagger_expert(t_p, root / "models/tactile/omega.npz")
+        expert = SS.dagger_expert(yaml.safe_load((root / "params.yaml").read_text())["tactile"],
+                                  root / "models/tactile/omega.npz")
     model, curve, rep = ST.train(a.method, cfg, demos, ST.StudentConfig(hyper, a.epochs, a.critic, a.seed, a.alpha),
                                  dc, expert)
     rep["train_s"] = round(time.perf_counter() - t, 1)
@@ -87,16 +93,38 @@ else:
         ST.save(model, a.save)
 env = GraspEnv(None, ST.env_config(a.method, {**base, "episode": {**ep, "duration": a.duration, "vision_error": a.vision},
                                              "objects": objs}, skins, enc, reality=a.real))
+handover = None
+if a.handover is not None:  # the expert of params.yaml (this repository's), on its MPPI seeds = the episode's
+    handover = SS.dagger_expert(yaml.safe_load(Path("params.yaml").read_text())["tactile"], root / "models/tactile/omega.npz")
+
+
+def run_episode(seed: int, obj: str):
+    obs, _ = env.reset(seed=seed, options={"object": obj})
+    done, t, info = False, 0, {}
+    if handover is None:
+        act = lambda o: model.predict(o, deterministic=True)[0]  # noqa: E731
+    else:
+        mppi, to_plan = handover.planner(env, seed)
+        state = lambda: G.observe(env.model, env.data, env.layout)  # noqa: E731
+
+        def act(o):
+            expert_turn = t < a.handover if a.handover >= 0 else t >= -a.handover
+            plan = mppi.step(to_plan(env.data)) if (expert_turn or a.handover < 0) else None  # keeps its warm start
+            if expert_turn:
+                return SE.to_frame(np.r_[plan, 0.0], env.setup_.object_seen, env.cfg.action_frame, state(),
+                                   env.setup_.hand0[2])
+            return model.predict(o, deterministic=True)[0]
+    while not done:
+        obs, r, term, trunc, info = env.step(act(obs))
+        done, t = term or trunc, t + 1
+    if handover is not None:
+        mppi.close()
+    return bool(info["success"]), round(float(info["max_lift"]), 3)
+
+
 res, t_eval = {}, time.perf_counter()
 for i, obj in enumerate(objs):
-    res[obj] = []
-    for k in range(a.runs):
-        obs, _ = env.reset(seed=100 * i + k if a.own else 50000 + k, options={"object": obj})
-        done = False
-        while not done:
-            obs, r, term, trunc, info = env.step(model.predict(obs, deterministic=True)[0])
-            done = term or trunc
-        res[obj].append((bool(info["success"]), round(float(info["max_lift"]), 3)))
+    res[obj] = [run_episode(100 * i + k if a.own else 50000 + k, obj) for k in range(a.runs)]
 n, total = sum(s for v in res.values() for s, _ in v), sum(map(len, res.values()))
 print(f"{vars(a)}\ndevelopment success {n}/{total}", res)
 if a.json:

@@ -158,6 +158,26 @@ def test_frame_actions_drive_the_hand_as_the_experts_world_actions_do(files, fra
         _cfg(files, action_frame="tool")
 
 
+def test_label_smoothing_keeps_the_targets_trend_and_removes_the_plans_jitter(files):
+    """A ramp of targets with step-to-step jitter: the centred window returns the ramp inside the
+    episode, leaves the ungrasp bit alone, and window 1 is the recording itself."""
+    t = np.arange(20, dtype=float)
+    ramp = np.outer(t, np.linspace(0.001, 0.011, 11))
+    jitter = 0.01 * (-1.0) ** t[:, None] * np.ones((1, 11))
+    a = np.c_[ramp + jitter, (t > 15).astype(float)]
+    out = ST.smooth_targets(a, 5)
+    inner = slice(2, -2)
+    assert np.abs(out[inner, :11] - ramp[inner]).max() <= 0.2 * np.abs(jitter).max() + 1e-6  # 1/5 of it stays
+    assert np.array_equal(out[:, 11], a[:, 11]) and np.allclose(ST.smooth_targets(a, 1), a)
+    cfg = _cfg(files, noise={"hand": 0.0, "fingers": 0.0}, action_frame="world")
+    tr = {"obs": np.zeros((20, len(G.STATE_NAMES))), "next_obs": np.zeros((20, len(G.STATE_NAMES))), "actions": a,
+          "rewards": np.zeros(20), "dones": (t == 19).astype(float), "episode": np.zeros(20, int),
+          "object_seen": np.zeros((20, 3))}
+    assert np.allclose(ST.expert_observations(tr, cfg, 0, 5)["actions"], out)
+    with pytest.raises(ValueError, match="label_smoothing"):
+        ST.expert_observations(tr, cfg, 0, 0)
+
+
 def test_imitation_brings_the_actor_to_the_demonstrated_actions_and_td3bc_keeps_it():
     import gymnasium as gym
     from stable_baselines3 import TD3

@@ -67,10 +67,26 @@ def env_config(name: str, base: dict, skins: str | None, encoders: str | None, r
     return SE.GraspEnvConfig.from_dict(d)
 
 
-def expert_observations(tr: dict, cfg: SE.GraspEnvConfig, seed: int) -> dict:
+def smooth_targets(actions: np.ndarray, window: int) -> np.ndarray:
+    """One episode's actions (T, 12) with the 11 position targets averaged over a centred window of
+    `window` control steps (the edges repeat the first and last target); the ungrasp bit untouched.
+    An MPPI plan's first action jitters from step to step with its 16 samples' draw, which no state
+    predicts: a clone fitted to it learns the jitter; the window keeps the trend the plan follows."""
+    a = np.array(actions, dtype=np.float32, copy=True)
+    if window > 1:
+        from scipy.ndimage import uniform_filter1d
+
+        a[:, :11] = uniform_filter1d(a[:, :11], size=window, axis=0, mode="nearest")
+    return a
+
+
+def expert_observations(tr: dict, cfg: SE.GraspEnvConfig, seed: int, smoothing: int = 1) -> dict:
     """tactile-expert's transitions (privileged states) -> the student's (obs, actions, rewards,
     next_obs, dones) for environment `cfg`: the same noise, skin frames at the method's mean skin,
-    encoder and history as the environment's observations."""
+    encoder and history as the environment's observations; the expert's targets averaged over
+    `smoothing` control steps (`smooth_targets`; 1: as recorded) before they enter the student's frame."""
+    if smoothing < 1:
+        raise ValueError(f"tactile.student.label_smoothing: expected a window of >= 1 control steps, got {smoothing}")
     if "object_seen" not in tr:
         raise ValueError("expert transitions lack `object_seen` (the vision estimate the student is given); "
                          "expected the output of the current tactile-expert stage: re-run it")
@@ -87,7 +103,8 @@ def expert_observations(tr: dict, cfg: SE.GraspEnvConfig, seed: int) -> dict:
         full = np.concatenate([hist, np.tile(seen / SE.POS_SCALE, (len(hist), 1))], axis=1).astype(np.float32)
         out["obs"].append(full[:-1])
         out["next_obs"].append(full[1:])
-        out["actions"].append(SE.to_frame(tr["actions"][k], seen, cfg.action_frame, tr["obs"][k], tr["obs"][k[0], 2]))
+        out["actions"].append(SE.to_frame(smooth_targets(tr["actions"][k], smoothing), seen, cfg.action_frame,
+                                          tr["obs"][k], tr["obs"][k[0], 2]))
         out["rewards"].append(tr["rewards"][k])
         out["dones"].append(tr["dones"][k])
     return {k: np.concatenate(v) for k, v in out.items()}
