@@ -22,8 +22,6 @@ import yaml
 from realgap.tactile import student as ST
 from realgap.tactile import student_dagger as DG
 from realgap.tactile import student_stage as SS
-from realgap.tactile import grasp as G
-from realgap.tactile import student_env as SE
 from realgap.tactile.grasp_stage import read_transitions
 from realgap.tactile.student_env import GraspEnv
 
@@ -105,15 +103,12 @@ def run_episode(seed: int, obj: str):
         act = lambda o: model.predict(o, deterministic=True)[0]  # noqa: E731
     else:
         mppi, to_plan = handover.planner(env, seed)
-        state = lambda: G.observe(env.model, env.data, env.layout)  # noqa: E731
 
         def act(o):
             expert_turn = t < a.handover if a.handover >= 0 else t >= -a.handover
-            plan = mppi.step(to_plan(env.data)) if (expert_turn or a.handover < 0) else None  # keeps its warm start
-            if expert_turn:
-                return SE.to_frame(np.r_[plan, 0.0], env.setup_.object_seen, env.cfg.action_frame, state(),
-                                   env.setup_.hand0[2])
-            return model.predict(o, deterministic=True)[0]
+            # the planner runs along while the student acts first, so it takes over warm-started
+            label = DG.expert_label(env, mppi, to_plan) if (expert_turn or a.handover < 0) else None
+            return label if expert_turn else model.predict(o, deterministic=True)[0]
     while not done:
         obs, r, term, trunc, info = env.step(act(obs))
         done, t = term or trunc, t + 1

@@ -191,13 +191,13 @@ class Belief:
 
     def __init__(self, mode: str, st: "Setup", pm: mujoco.MjModel, taxel_scale: float):
         self.touched = mode == "true"
-        self._map, self._full = StateMap(st.model, pm), st.layout  # a copy even for the full scene: it is moved
+        self._map = StateMap(st.model, pm)  # a copy even for the full scene: the object is moved in it
+        self._touch = GraspCost(st.layout, st.hand0, st.object_true, taxel_scale=taxel_scale)  # the full scene's
         L = Layout.of(pm)
         self.true_cost = GraspCost(L, st.hand0, st.object_true, taxel_scale=taxel_scale)
         self.seen_cost = GraspCost(L, st.hand0, st.object_seen, taxel_scale=taxel_scale)
         self._shift = st.object_seen[:2] - st.object_true[:2]
         self._q = pm.jnt_qposadr[mujoco.mj_name2id(pm, mujoco.mjtObj.mjOBJ_JOINT, "object")]
-        self._scale = taxel_scale
 
     @property
     def cost(self) -> GraspCost:
@@ -206,9 +206,7 @@ class Belief:
     def update(self, sens: np.ndarray) -> None:
         """Latch "touched" once either fingertip of the full scene reads a touch (`sens`: its sensordata)."""
         if not self.touched:
-            L = self._full
-            act = np.clip(sens[np.r_[L.index_taxels, L.thumb_taxels]] / self._scale, 0, 1).sum()
-            self.touched = bool(act >= self.true_cost.contact)
+            self.touched = bool(sum(self._touch.activation(sens)) >= self._touch.contact)
 
     def __call__(self, d: mujoco.MjData) -> mujoco.MjData:
         e = self._map(d)

@@ -66,11 +66,15 @@ class GraspCost:
     contact: float = 0.5  # S' below this: the fingertip "reads nothing"
     below: float = 1e-3  # m: "below its initial height" means lower by more than this (contact settling)
 
+    def activation(self, sens: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """S' of the index and the thumb for sensordata (..., nsensordata): activated taxels."""
+        act = lambda idx: np.clip(sens[..., idx] / self.taxel_scale, 0.0, 1.0).sum(axis=-1)  # noqa: E731
+        return act(self.layout.index_taxels), act(self.layout.thumb_taxels)
+
     def terms(self, sens: np.ndarray) -> dict[str, np.ndarray]:
         """Each term of Eq. 6.2 for sensordata (..., nsensordata)."""
         L = self.layout
-        act = lambda idx: np.clip(sens[..., idx] / self.taxel_scale, 0.0, 1.0).sum(axis=-1)  # noqa: E731
-        s_index, s_thumb = act(L.index_taxels), act(L.thumb_taxels)
+        s_index, s_thumb = self.activation(sens)
         touching = (s_index >= self.contact) & (s_thumb >= self.contact)
         obj, hand = sens[..., L.obj], sens[..., L.hand]
         dz_obj = obj[..., 2] - self.object0[2]

@@ -85,6 +85,13 @@ class Expert:
         return mppi, lambda d: belief.plan_state(mppi, d)
 
 
+def expert_label(env, mppi: MPPI, to_plan) -> np.ndarray:
+    """The expert's action at `env`'s current state (one planning step of `mppi`), in the env's action
+    frame, with the ungrasp bit the expert never sets."""
+    return SE.to_frame(np.r_[mppi.step(to_plan(env.data)), 0.0], env.setup_.object_seen, env.cfg.action_frame,
+                       G.observe(env.model, env.data, env.layout), env.setup_.hand0[2])
+
+
 def relabelled_episode(env, act, expert: Expert, obj: str, seed: int, beta: float) -> dict:
     """One episode of the student (`act(obs) -> action`) in `env`, every visited state labelled by
     the expert, the expert's action executed with probability `beta`. -> arrays: obs, actions (the
@@ -97,9 +104,7 @@ def relabelled_episode(env, act, expert: Expert, obj: str, seed: int, beta: floa
     done, info = False, {}
     with mppi:
         while not done:
-            label = SE.to_frame(np.r_[mppi.step(to_plan(env.data)), 0.0],  # the expert never ungrasps
-                                env.setup_.object_seen, env.cfg.action_frame,
-                                G.observe(env.model, env.data, env.layout), env.setup_.hand0[2])
+            label = expert_label(env, mppi, to_plan)
             use = coin.random() < beta
             run = label if use else np.asarray(act(obs), float)
             nxt, r, term, trunc, info = env.step(run)

@@ -86,9 +86,10 @@ def stage_train(p, calib_dir: Path, indent_dir: Path, omega_file: Path, encoders
     tr = read_transitions(expert_file)
     expert = dagger_expert(p, omega_file) if dc.rounds else None
     model_dir, t0 = Path(model_dir), time.perf_counter()
+    window = int(s.get("label_smoothing", 1))
     with tracking.stage_run(PIPELINE, "tactile-train", {"methods": ",".join(names), **{
             f"td3.{k}": v for k, v in sc.hyper.items()}, "imitation_epochs": sc.imitation_epochs,
-            "action_frame": s.get("action_frame", "world"), "label_smoothing": int(s.get("label_smoothing", 1)),
+            "action_frame": s.get("action_frame", "world"), "label_smoothing": window,
             **{f"dagger.{k}": v for k, v in dc.__dict__.items()}}) as run:
         skins = build_skins(p, calib_dir, indent_dir, omega_file).save(model_dir / SKINS)
         report = {"methods": {}, "expert_transitions": int(len(tr["costs"])), "objects": objects}
@@ -96,7 +97,7 @@ def stage_train(p, calib_dir: Path, indent_dir: Path, omega_file: Path, encoders
         for name in names:
             t = time.perf_counter()
             cfg = ST.env_config(name, {**_base(s), "objects": objects}, str(skins), str(encoders_file))
-            demos = ST.expert_observations(tr, cfg, sc.seed, int(s.get("label_smoothing", 1)))
+            demos = ST.expert_observations(tr, cfg, sc.seed, window)
             model, curve, seeded = ST.train(name, cfg, demos, sc, dc, expert)
             ST.save(model, model_dir / f"{name}.zip")
             last = curve[-1] if curve else {}
