@@ -631,6 +631,7 @@ stages:
       - src/realgap/tactile/grasp.py
       - src/realgap/tactile/grasp_scene.py
       - src/realgap/tactile/grasp_cost.py
+      - src/realgap/rl/ensemble.py
       - data/tactile/probe
       - data/tactile/calibration
       - data/tactile/indent
@@ -689,6 +690,7 @@ stages:
       - src/realgap/rl/algorithms.py
       - src/realgap/rl/seeding.py
       - src/realgap/rl/mppi.py
+      - src/realgap/rl/ensemble.py
       - data/tactile/calibration
       - data/tactile/indent
       - models/tactile/omega.npz

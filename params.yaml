@@ -262,6 +262,7 @@ tactile:
     taxel_scale: 0.05          # N: C_tactile's scaling, the expert's
     action_frame: relative     # base and finger targets as offsets from where they are (seen, hand, world: README)
     label_smoothing: 5         # control steps: the expert's targets averaged over a centred window (1: as recorded; README)
+    ensemble: 5                # students per method (td3.seed + k), their actions averaged (1: one student; README)
     episode: {duration: 3.0, control: 0.04, vision_error: 0.02, workspace: 0.03, open: -0.35, lift: 0.05, hold: 1.0}
     td3:
       seed: 0

@@ -6,7 +6,7 @@ environment. The evidence tables of README "The TD3 student and Tab. 6.1" come f
 Never point it at a test object.
 
   .venv/bin/python benchmarks/tactile_student_dev.py --data data/tactile/expert/transitions.npz --root . \
-      --duration 3.0 --runs 4 [--alpha 2.5 --steps 200 --critic 200] [--vision 0] [--own] [--real] [--save f.zip | --load f.zip]
+      --duration 3.0 --runs 4 [--alpha 2.5 --steps 200 --critic 200] [--vision 0] [--own] [--real] [--save f.zip | --load f.zip [g.zip ...]]
       [--dagger 2 --dagger-episodes 4 --beta 0.5 --beta-decay 0.5 --refit 30] [--handover 40] [--seed 1] [--smooth 9]
       [--frame relative] [--json benchmarks/results/x.json]
 """
@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from realgap.rl.ensemble import Ensemble
 from realgap.tactile import student as ST
 from realgap.tactile import student_dagger as DG
 from realgap.tactile import student_stage as SS
@@ -40,7 +41,7 @@ ap.add_argument("--own", action="store_true", help="the expert's own start state
 ap.add_argument("--real", action="store_true", help="on the stand-in's skin (else the method's training skin)")
 ap.add_argument("--filter", help="expert.json: keep its successful episodes only")
 ap.add_argument("--save")
-ap.add_argument("--load")
+ap.add_argument("--load", nargs="+", help="saved students: with several, their actions averaged (an ensemble)")
 ap.add_argument("--dagger", type=int, default=0, help="DAgger rounds after the imitation")
 ap.add_argument("--dagger-episodes", type=int, default=4)
 ap.add_argument("--beta", type=float, default=0.5)
@@ -69,7 +70,7 @@ base = {"episode": ep, "history": a.history, "noise": {"hand": 1e-3, "fingers": 
 cfg = ST.env_config(a.method, {**base, "episode": {**ep, "duration": a.duration}, "objects": objs}, skins, enc)
 rep = {}
 if a.load:
-    model = ST.load(a.load)
+    model = Ensemble([ST.load(f) for f in a.load])  # one saved student: its own actions
 else:
     demos = ST.expert_observations(tr, cfg, 0, a.smooth)
     hyper = {"total_timesteps": a.steps, "learning_starts": 0, "batch_size": 128, "buffer_size": 50000,
@@ -96,11 +97,15 @@ if a.handover is not None:  # the expert of params.yaml (this repository's), on 
     handover = SS.dagger_expert(yaml.safe_load(Path("params.yaml").read_text())["tactile"], root / "models/tactile/omega.npz")
 
 
+def student_action(o):
+    return model.predict(o, deterministic=True)[0]
+
+
 def run_episode(seed: int, obj: str):
     obs, _ = env.reset(seed=seed, options={"object": obj})
     done, t, info = False, 0, {}
     if handover is None:
-        act = lambda o: model.predict(o, deterministic=True)[0]  # noqa: E731
+        act = student_action
     else:
         mppi, to_plan = handover.planner(env, seed)
 
@@ -108,7 +113,7 @@ def run_episode(seed: int, obj: str):
             expert_turn = t < a.handover if a.handover >= 0 else t >= -a.handover
             # the planner runs along while the student acts first, so it takes over warm-started
             label = DG.expert_label(env, mppi, to_plan) if (expert_turn or a.handover < 0) else None
-            return label if expert_turn else model.predict(o, deterministic=True)[0]
+            return label if expert_turn else student_action(o)
     while not done:
         obs, r, term, trunc, info = env.step(act(obs))
         done, t = term or trunc, t + 1

@@ -167,3 +167,27 @@ def test_rl_imports_no_method_package_nor_gap_nor_cli():
     for f in (ROOT / "src" / "realgap" / "rl").glob("*.py"):
         found = re.findall(r"^\s*(?:from|import) realgap\.(droid|gap|cli|sewing|bottleneck|tactile)\b", f.read_text(), re.M)
         assert not found, (f.name, found)
+
+
+def test_an_ensemble_acts_as_the_mean_of_its_members_and_refuses_a_missing_one(tmp_path):
+    from realgap.rl import ensemble
+
+    class Fixed:  # a policy with one action whatever it sees
+        def __init__(self, a):
+            self.a = np.asarray(a, np.float32)
+
+        def predict(self, obs, deterministic=True):
+            return self.a.copy(), None
+
+    team = ensemble.Ensemble([Fixed([0.0, 1.0]), Fixed([1.0, -1.0]), Fixed([0.5, 3.0])])
+    action, _ = team.predict(np.zeros(4), deterministic=True)
+    assert np.allclose(action, [0.5, 1.0]) and action.dtype == np.float32 and len(team) == 3
+    paths = ensemble.member_paths(tmp_path, "B3", 3)
+    assert [p.name for p in paths] == ["B3.zip", "B3.1.zip", "B3.2.zip"]  # member 0 where one student was
+    for p in paths[:2]:
+        p.write_text("x")
+    with pytest.raises(FileNotFoundError, match=r"expected 3 members, missing .*B3\.2\.zip"):
+        ensemble.load(tmp_path, "B3", 3, lambda p: Fixed([0.0]))
+    assert len(ensemble.load(tmp_path, "B3", 2, lambda p: Fixed([0.0]))) == 2
+    with pytest.raises(ValueError, match="at least one"):
+        ensemble.Ensemble([])

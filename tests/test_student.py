@@ -3,6 +3,7 @@ reality), the expert's transitions converted to exactly those observations, imit
 train + evaluate of two methods, and Tab. 6.1's statistics."""
 
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -261,9 +262,11 @@ def test_tiny_train_and_evaluate_of_two_methods(files, tiny_expert, tmp_path):
         if dagger:
             assert [r["aggregate"] for r in rep["dagger"]] == [9, 15] and [r["beta"] for r in rep["dagger"]] == [0.5, 0.25]
         ST.save(model, model_dir / f"{name}.zip")
+        second, _, _ = ST.train(name, cfg, demos, replace(sc, seed=1), None, None)  # the ensemble's member 1
+        ST.save(second, model_dir / f"{name}.1.zip")
     with pytest.raises(ValueError, match="need the expert"):
         ST.train("B1", cfg, demos, sc, dc, None)
-    p = {"student": student, "evaluate": {"grasp": {"objects": ["sphere_small", "box_flat"], "sim_trials": 1,
+    p = {"student": {**student, "ensemble": 2}, "evaluate": {"grasp": {"objects": ["sphere_small", "box_flat"], "sim_trials": 1,
                                                     "real_trials": 1, "seed": 100}}}
     res = SS.evaluate_students(p, model_dir, Path(files["encoders"]))
     assert set(res["gap"]) == {"B1", "proposed"}
@@ -304,6 +307,10 @@ def test_bad_settings_are_refused_clearly(files):
         DG.DaggerConfig.from_dict({"beta": 2})
     with pytest.raises(ValueError, match="bc_alpha must be >= 0"):
         ST.StudentConfig.from_params({"hyper": {}, "bc_alpha": -1})
+    for bad in (0, 2.5, True):
+        with pytest.raises(ValueError, match="tactile.student.ensemble: expected an integer >= 1"):
+            SS.ensemble_size({"ensemble": bad})
+    assert SS.ensemble_size({}) == 1
     with pytest.raises(ValueError, match="test objects"):
         SS.stage_train({"student": {"td3": {"hyper": {}}, "objects": ["box_tall"], "methods": ["B1"]}},
                        *(Path("/nonexistent"),) * 7)

@@ -7,12 +7,14 @@ from __future__ import annotations
 
 import json
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from realgap import tracking
 from realgap.io import atomic_write_json
+from realgap.rl import ensemble
 from realgap.tactile import evaluate as ev
 from realgap.tactile import files
 from realgap.tactile import grasp_scene as GS
@@ -76,6 +78,14 @@ def dagger_expert(p, omega_file: Path | None) -> DG.Expert:
                      planning_from_params(e.get("planning")), pad_dynamics(omega_file), float(e["taxel_scale"]))
 
 
+def ensemble_size(s) -> int:
+    """tactile.student.ensemble: students per method, their actions averaged (1: one student)."""
+    n = s.get("ensemble", 1)
+    if not isinstance(n, int) or isinstance(n, bool) or n < 1:
+        raise ValueError(f"tactile.student.ensemble: expected an integer >= 1 (students per method), got {n!r}")
+    return n
+
+
 def stage_train(p, calib_dir: Path, indent_dir: Path, omega_file: Path, encoders_file: Path,
                 expert_file: Path, model_dir: Path, report_dir: Path) -> dict:
     s = p["student"]
@@ -86,10 +96,10 @@ def stage_train(p, calib_dir: Path, indent_dir: Path, omega_file: Path, encoders
     tr = read_transitions(expert_file)
     expert = dagger_expert(p, omega_file) if dc.rounds else None
     model_dir, t0 = Path(model_dir), time.perf_counter()
-    window = int(s.get("label_smoothing", 1))
+    window, n_members = int(s.get("label_smoothing", 1)), ensemble_size(s)
     with tracking.stage_run(PIPELINE, "tactile-train", {"methods": ",".join(names), **{
             f"td3.{k}": v for k, v in sc.hyper.items()}, "imitation_epochs": sc.imitation_epochs,
-            "action_frame": s.get("action_frame", "world"), "label_smoothing": window,
+            "action_frame": s.get("action_frame", "world"), "label_smoothing": window, "ensemble": n_members,
             **{f"dagger.{k}": v for k, v in dc.__dict__.items()}}) as run:
         skins = build_skins(p, calib_dir, indent_dir, omega_file).save(model_dir / SKINS)
         report = {"methods": {}, "expert_transitions": int(len(tr["costs"])), "objects": objects}
@@ -98,17 +108,21 @@ def stage_train(p, calib_dir: Path, indent_dir: Path, omega_file: Path, encoders
             t = time.perf_counter()
             cfg = ST.env_config(name, {**_base(s), "objects": objects}, str(skins), str(encoders_file))
             demos = ST.expert_observations(tr, cfg, sc.seed, window)
-            model, curve, seeded = ST.train(name, cfg, demos, sc, dc, expert)
-            ST.save(model, model_dir / f"{name}.zip")
-            last = curve[-1] if curve else {}
-            report["methods"][name] = {
-                "obs_dim": cfg.obs_dim, "buffer_rows_seeded": seeded["buffer_rows"],
-                "imitation_loss": [round(seeded["imitation_loss"][i], 5) for i in (0, -1)] if seeded["imitation_loss"] else [],
-                "critic_loss_last": round(seeded["critic_loss"][-1], 4) if seeded["critic_loss"] else None,
-                "dagger": seeded["dagger"],
-                "train_success_recent": last.get("success_rate"), "train_return_recent": last.get("return_mean"),
-                "wall_s": round(time.perf_counter() - t, 1)}
-            curves[name] = curve
+            members = []
+            for k, path in enumerate(ensemble.member_paths(model_dir, name, n_members)):
+                model, curve, seeded = ST.train(name, cfg, demos, replace(sc, seed=sc.seed + k), dc, expert)
+                ST.save(model, path)
+                last = curve[-1] if curve else {}
+                members.append({
+                    "seed": sc.seed + k, "buffer_rows_seeded": seeded["buffer_rows"],
+                    "imitation_loss": [round(seeded["imitation_loss"][i], 5) for i in (0, -1)] if seeded["imitation_loss"] else [],
+                    "critic_loss_last": round(seeded["critic_loss"][-1], 4) if seeded["critic_loss"] else None,
+                    "dagger": seeded["dagger"],
+                    "train_success_recent": last.get("success_rate"), "train_return_recent": last.get("return_mean")})
+                curves[name if k == 0 else f"{name}.{k}"] = curve
+            # member 0's numbers where a single student's were, every member's under "members"
+            report["methods"][name] = {"obs_dim": cfg.obs_dim, **members[0], "members": members,
+                                       "wall_s": round(time.perf_counter() - t, 1)}
             run.log_metrics({f"{name}_wall_s": time.perf_counter() - t})
         report["wall_s"] = round(time.perf_counter() - t0, 1)
         atomic_write_json(model_dir / "curves.json", curves)
@@ -183,7 +197,7 @@ def evaluate_students(p, model_dir: Path, encoders_file: Path) -> dict:
     skins = str(Path(model_dir) / SKINS)
     gap, t0 = {}, time.perf_counter()
     for name in _methods(s["methods"]):
-        model = ST.load(Path(model_dir) / f"{name}.zip")
+        model = ensemble.load(Path(model_dir), name, ensemble_size(s), ST.load)
         per = {}
         for i, obj in enumerate(objects):
             runs = {}
