@@ -10,15 +10,15 @@ apart from the expert's (0+), DAgger's (20000+), development (50000+) and evalua
 import argparse
 import json
 import time
+from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
 import yaml
 
-from realgap.rl.mppi import MPPIConfig
 from realgap.tactile import grasp as G
 from realgap.tactile import grasp_scene as GS
-from realgap.tactile.grasp_stage import episode_from_params, pad_dynamics, planning_from_params
+from realgap.tactile.grasp_stage import episode_from_params
+from realgap.tactile.student_stage import dagger_expert
 
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("--omega", required=True, help="tactile-identify's omega.npz (the expert's pad dynamics)")
@@ -30,16 +30,15 @@ ap.add_argument("--seed", type=int, default=300000)
 ap.add_argument("--json")
 a = ap.parse_args()
 
-e = yaml.safe_load(open("params.yaml"))["tactile"]["expert"]
-ep_p = {**e["episode"], **({} if a.duration is None else {"duration": a.duration})}
+p = yaml.safe_load(open("params.yaml"))["tactile"]
+x = dagger_expert(p, Path(a.omega))  # the expert as tactile-expert builds it: MPPI, planning model, pads
+planning = replace(x.planning, execution_noise=a.noise)
+ep_p = {**p["expert"]["episode"], **({} if a.duration is None else {"duration": a.duration})}
 ep = episode_from_params(ep_p)
-cfg = MPPIConfig.from_params(dict(e["mppi"]))
-planning = planning_from_params({**e.get("planning", {}), "execution_noise": a.noise})
-dyn = pad_dynamics(Path(a.omega))
 t0 = time.perf_counter()
 per = {}
 for i, name in enumerate(a.objects):
-    outs = [G.expert_episode(GS.get_object(name), ep, cfg, a.seed + 100 * i + k, float(e["taxel_scale"]), dyn, planning)
+    outs = [G.expert_episode(GS.get_object(name), ep, x.mppi, a.seed + 100 * i + k, x.taxel_scale, x.dyn, planning)
             for k in range(a.episodes)]
     per[name] = {"success": [bool(r.success) for r in outs], "max_lift_m": [round(float(r.max_lift), 4) for r in outs]}
     print(name, f"{sum(per[name]['success'])}/{a.episodes}", per[name]["max_lift_m"], flush=True)
