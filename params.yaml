@@ -194,7 +194,7 @@ tactile:
     depth: 1.0e-3              # m, thesis: 1 mm +- 0.1 mm
     depth_tol: 1.0e-4
     per_taxel: 3               # small-sphere indentations of every taxel (identification set)
-    encoder: {indenters: [small_sphere, large_sphere, flat_head, cross], per_indenter: 12}  # paired, trains the real encoder
+    encoder: {indenters: [small_sphere, large_sphere, flat_head, cross], per_indenter: 25}  # paired, trains the real encoder (12 before session 24: README)
     heldout: {indenters: [large_sphere, flat_head, cross], per_indenter: 12}                 # evaluation only
     seed: 2
   prior:                       # Omega_init: log-normal around mu_init (hand-set, like the thesis's)
@@ -228,6 +228,8 @@ tactile:
     lr: 1.0e-3
     sheets: 4                  # sheets drawn from Omega* that generate the autoencoder's frames
     threshold: 0.05            # a frame is used when some taxel exceeds this share of its scale
+    align: 10.0                # joint phase: weight of the pairs' latent error (0: the thesis's two steps);
+    align_epochs: 40           #   both chosen on a fresh development stream (benchmarks/tactile_latent_align.py)
     seed: 0
   expert:                      # MPPI expert on task grasp (thesis 6.2.4); M, N, lambda, filter: not in the thesis,
     objects: [box_small, cylinder_mid, sphere_mid, capsule_mid]   # chosen on these training objects only (README)

@@ -232,6 +232,43 @@ def test_encoders_round_trip_and_map_reality_onto_the_sim_latent(tmp_path):
     np.testing.assert_array_equal(enc.encode(back["sim_decoder"], zs), enc.encode(s_dec, zs))
 
 
+def test_the_joint_phase_drops_what_no_real_encoder_can_undo_frame_by_frame():
+    """Reality adds a fixed pattern of random strength to every frame: the real frame does not say
+    how much of that pattern the simulated twin had, so the two-step real encoder cannot land on
+    the sim latent; the joint phase lets the sim latent drop the pattern and the gap on unseen pairs
+    falls (≥ 3×) while the autoencoder still reconstructs unseen simulated frames."""
+    from realgap.tactile import encoders as enc
+
+    rng = np.random.default_rng(1)
+    r, c = np.meshgrid(np.arange(S.ROWS), np.arange(S.COLS), indexing="ij")
+
+    def blobs(n):
+        cr, cc, w, a = rng.uniform(0, 11, n), rng.uniform(0, 5, n), rng.uniform(0.6, 2.0, n), rng.uniform(0.2, 1, n)
+        return a[:, None] * np.exp(-((r.ravel() - cr[:, None]) ** 2 + (c.ravel() - cc[:, None]) ** 2) / (2 * w[:, None] ** 2))
+
+    pattern = np.exp(-((r.ravel() - 5.5) ** 2 + (c.ravel() - 2.5) ** 2) / (2 * 1.5 ** 2))
+    to_real = lambda x: x + rng.uniform(0, 0.4, (len(x), 1)) * pattern  # noqa: E731
+    cfg = enc.Config(epochs=20, seed=0, align=10.0, align_epochs=20)
+    sim, pairs, test = blobs(1500), blobs(600), blobs(300)
+    pairs_real, test_real = to_real(pairs), to_real(test)
+    s_enc, s_dec, _ = enc.train_sim(sim, cfg)
+    r_enc, _ = enc.train_real(pairs_real, pairs, s_enc, cfg)
+
+    def gap():
+        zs = enc.encode(s_enc, test)
+        return enc.minmax_mse(zs, enc.encode(r_enc, test_real), zs), np.mean((enc.encode(s_dec, zs) - test) ** 2)
+
+    two_step, _ = gap()
+    losses = enc.align(s_enc, s_dec, r_enc, sim, pairs_real, pairs, cfg)
+    joint, reconstruction = gap()
+    assert joint < two_step / 3
+    assert reconstruction < 0.1 * np.var(test)
+    assert len(losses) == cfg.align_epochs and losses[-1]["pairs"] < losses[0]["pairs"]
+    with pytest.raises(ValueError, match="align must be >= 0"):
+        enc.Config.from_params({"latent": 16, "hidden": [8], "batch": 8, "epochs": 1, "lr": 1e-3, "seed": 0,
+                                "align": -1.0})
+
+
 # ---- end to end -------------------------------------------------------------------------------
 @pytest.mark.slow
 def test_pipeline_end_to_end_tiny(params, tmp_path):

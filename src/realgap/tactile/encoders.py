@@ -6,6 +6,13 @@ on simulated frames (MSE, mini-batches of 128); its training frames come from mo
 taxel dynamics are drawn from Ω*. The real encoder has the same architecture and is trained
 supervised: real frames of an indentation → the sim encoder's latent of the same indentation
 simulated with the calibrated model (paired samples), MSE.
+
+Beyond the thesis, `align` > 0 then trains the three networks together for `align_epochs`: the
+autoencoder's loss on simulated frames plus `align` times the pairs' latent error (the real
+encoder's supervised loss, now also moving the sim encoder). A real frame does not determine its
+simulated twin where an edge falls on a taxel; left alone, the sim latent keeps that detail and no
+real encoder can reach it. The joint loss lets the sim latent drop what reality cannot reproduce
+while it still has to reconstruct the simulated frames (README, "Encoders").
 """
 
 from __future__ import annotations
@@ -28,13 +35,19 @@ class Config:
     epochs: int = 40
     lr: float = 1e-3
     seed: int = 0
+    align: float = 0.0  # weight of the pairs' latent error in the joint phase (0: the thesis's two steps)
+    align_epochs: int = 40
 
     @classmethod
     def from_params(cls, p) -> "Config":
         c = cls(latent=int(p["latent"]), hidden=tuple(int(h) for h in p["hidden"]), batch=int(p["batch"]),
-                epochs=int(p["epochs"]), lr=float(p["lr"]), seed=int(p["seed"]))
+                epochs=int(p["epochs"]), lr=float(p["lr"]), seed=int(p["seed"]),
+                align=float(p.get("align", 0.0)), align_epochs=int(p.get("align_epochs", 40)))
         if c.latent < 1 or not c.hidden or c.batch < 1 or c.epochs < 1:
             raise ValueError(f"tactile.encode: latent, hidden, batch and epochs must be positive; got {c}")
+        if c.align < 0 or (c.align > 0 and c.align_epochs < 1):
+            raise ValueError(f"tactile.encode: align must be >= 0 and align_epochs positive; got align={c.align}, "
+                             f"align_epochs={c.align_epochs}")
         return c
 
 
@@ -96,6 +109,45 @@ def train_real(real: np.ndarray, sim: np.ndarray, sim_encoder: nn.Module, cfg: C
     enc.load_state_dict(sim_encoder.state_dict())
     losses = _fit(enc, real, target, cfg, lambda m, x: m(x))
     return enc.eval(), losses
+
+
+def align(s_enc: nn.Sequential, s_dec: nn.Sequential, r_enc: nn.Sequential, frames: np.ndarray,
+          real: np.ndarray, sim: np.ndarray, cfg: Config) -> list[dict]:
+    """The joint phase, in place: Adam on MSE(s_dec(s_enc(f)), f) over simulated frames plus
+    cfg.align * |r_enc(real) - s_enc(sim)|² over the pairs, divided by the batch's latent variance
+    so that shrinking the latent buys nothing. Every epoch visits every frame once, with the pairs
+    spread over the same number of batches. Losses per epoch: {'reconstruction', 'pairs'}."""
+    torch.set_num_threads(1)
+    torch.manual_seed(cfg.seed + 2)
+    g = torch.Generator().manual_seed(cfg.seed + 2)
+    F = torch.as_tensor(frames, dtype=torch.float32)
+    R, P = torch.as_tensor(real, dtype=torch.float32), torch.as_tensor(sim, dtype=torch.float32)
+    nets = (s_enc, s_dec, r_enc)
+    opt = torch.optim.Adam([w for n in nets for w in n.parameters()], lr=cfg.lr)
+    n_batch = -(-len(F) // cfg.batch)
+    per = -(-len(P) // n_batch)
+    for n in nets:
+        n.train()
+    out = []
+    for _ in range(cfg.align_epochs):
+        pf, pp = torch.randperm(len(F), generator=g), torch.randperm(len(P), generator=g)
+        rec_sum = pair_sum = 0.0
+        for i in range(n_batch):
+            f = F[pf[i * cfg.batch:(i + 1) * cfg.batch]]
+            j = pp[i * per:(i + 1) * per]
+            z = s_enc(f)
+            rec = nn.functional.mse_loss(s_dec(z), f)
+            pairs = (((r_enc(R[j]) - s_enc(P[j])) ** 2).mean() / z.var(dim=0).mean().clamp_min(1e-8)
+                     if len(j) else torch.zeros(()))
+            loss = rec + cfg.align * pairs
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            rec_sum, pair_sum = rec_sum + float(rec.detach()), pair_sum + float(pairs.detach())
+        out.append({"reconstruction": rec_sum / n_batch, "pairs": pair_sum / n_batch})
+    for n in nets:
+        n.eval()
+    return out
 
 
 def encode(enc: nn.Module, frames: np.ndarray) -> np.ndarray:

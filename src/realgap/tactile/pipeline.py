@@ -74,10 +74,11 @@ def plan(p, uv: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray, list[str]
     n_cal = S.N_TAXELS * int(q["per_taxel"])
     out = {"calibration": (np.repeat(uv, int(q["per_taxel"]), axis=0), rng.uniform(depth - tol, depth + tol, n_cal),
                            ["small_sphere"] * n_cal)}
-    for name in ("encoder", "heldout"):
+    for i, name in enumerate(("encoder", "heldout"), start=1):
         kinds, m = list(q[name]["indenters"]), int(q[name]["per_indenter"])
-        out[name] = (rng.uniform(inner[0], inner[1], (m * len(kinds), 2)),
-                     rng.uniform(depth - tol, depth + tol, m * len(kinds)), [k for k in kinds for _ in range(m)])
+        r = np.random.default_rng([int(q["seed"]), i])  # a stream per set: one set's size leaves the others' trials
+        out[name] = (r.uniform(inner[0], inner[1], (m * len(kinds), 2)),
+                     r.uniform(depth - tol, depth + tol, m * len(kinds)), [k for k in kinds for _ in range(m)])
     return out
 
 
@@ -273,6 +274,7 @@ def stage_encode(p, calib_dir: Path, indent_dir: Path, omega_file: Path, model_d
         pr = np.concatenate([real[k] for k in ("encoder", "calibration")]) / r_scale
         pair = _frames(ps, pr, threshold=thr)
         r_enc, real_loss = enc.train_real(pr[pair], ps[pair], s_enc, cfg)
+        align_loss = enc.align(s_enc, s_dec, r_enc, sim_frames, pr[pair], ps[pair], cfg) if cfg.align > 0 else []
         enc.save(Path(model_dir) / "encoders.pt", cfg, S.N_TAXELS, sim_encoder=s_enc, sim_decoder=s_dec,
                  real_encoder=r_enc)
         hs, hr = paired["heldout"] / s_scale, real["heldout"] / r_scale
@@ -285,7 +287,8 @@ def stage_encode(p, calib_dir: Path, indent_dir: Path, omega_file: Path, model_d
                    "frames": {"sim_train": int(len(sim_frames)), "paired_train": int(pair.sum()),
                               "heldout": int(act.sum())}}
         metrics["ratio"] = metrics["mse_encoded"] / metrics["mse_raw"]
-        atomic_write_json(Path(report_dir) / "latent.json", {**metrics, "ae_loss": ae_loss, "real_loss": real_loss})
+        atomic_write_json(Path(report_dir) / "latent.json", {**metrics, "ae_loss": ae_loss, "real_loss": real_loss,
+                                                                "align_loss": align_loss})
         fig = figures.fig_6_4(sets["heldout"], hs, hr, s_enc, r_enc, Path(report_dir) / "fig6_4_latents.png")
         run.log_metrics({k: v for k, v in metrics.items() if not isinstance(v, dict)})
         run.log_artifact(fig)

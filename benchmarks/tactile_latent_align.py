@@ -1,0 +1,81 @@
+"""The encoders' joint phase (tactile.encode.align) on development data only: the latent sim–real
+MSE ratio (encoded over raw, both min–max scaled as the stage scores them) on a fresh stream of
+stand-in indentations (12 per indenter, positions and noise from seeds apart from the pipeline's),
+for the thesis's two steps (align 0) and joint phases of several weights and lengths, two seeds
+each. The pairs are the stage's (encoder and calibration sets); the held-out set is never read.
+Run:  python benchmarks/tactile_latent_align.py [--root DIR]   (results: tactile_latent_align.json)
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+from _common import ROOT, write_json
+
+from realgap.params import stage_params
+from realgap.tactile import encoders as enc
+from realgap.tactile import evaluate as ev
+from realgap.tactile import files, reality
+from realgap.tactile import identify as idf
+from realgap.tactile import indentation as ind
+from realgap.tactile import pipeline as P
+
+VARIANTS = [(0.0, 40), (1.0, 40), (10.0, 40), (30.0, 40), (10.0, 20), (10.0, 60), (10.0, 100)]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--root", type=Path, default=ROOT, help="a checkout whose tactile data and Ω* to read")
+    a = ap.parse_args()
+    p, pi = stage_params("tactile-encode", ROOT)["tactile"], stage_params("tactile-indent", ROOT)["tactile"]
+    e = p["encode"]
+    cfg, thr = enc.Config.from_params(e), float(e["threshold"])
+    uv, prof, prior = P.load_uv(a.root / "data/tactile/calibration"), ind.Profile.from_params(p["profile"]), \
+        idf.Prior.from_params(p["prior"])
+    omega = P.load_omega(a.root / "models/tactile/omega.npz")
+    mu = P.calibrated(omega, prior)
+    sets = {k: files.read_indentations(a.root / f"data/tactile/indent/{k}.parquet") for k in ("calibration", "encoder")}
+    real = {k: ev.baseline_free(d.responses, 3) for k, d in sets.items()}
+    paired = {k: P.respond(uv, mu, None, d, prof, 2) for k, d in sets.items()}
+    rng = np.random.default_rng(int(e["seed"]))
+    s_scale, r_scale = ev.scales(paired["calibration"]), ev.scales(real["calibration"])
+    randomised = [P.respond(uv, x, None, sets["encoder"], prof, 2) / s_scale
+                  for x in P.sample_dynamics(omega, prior, int(e["sheets"]), rng)]
+    frames = np.concatenate([x[P._frames(x, threshold=thr)] for x in randomised])
+    ps = np.concatenate([paired[k] for k in ("encoder", "calibration")]) / s_scale
+    pr = np.concatenate([real[k] for k in ("encoder", "calibration")]) / r_scale
+    pair = P._frames(ps, pr, threshold=thr)
+    # the development stream: 12 fresh indentations per indenter, away from the pad's edges
+    g = np.random.default_rng(4242)
+    lo, hi = uv.min(0), uv.max(0)
+    names = [i for i in pi["indent"]["encoder"]["indenters"] for _ in range(12)]
+    tips = ind.tip_paths(prof, g.uniform(lo + 0.15 * (hi - lo), hi - 0.15 * (hi - lo), (len(names), 2)),
+                         g.uniform(0.9e-3, 1.1e-3, len(names)), P.GEO)
+    counts = reality.indent(reality.make_sheet(pi["reality"], P.GEO), tips, names, prof, 4343, P.GEO, 2)
+    hr = ev.baseline_free(counts, 3) / r_scale
+    hs = P.respond(uv, mu, None, files.Indentations(tips, counts, names, prof.rate, {}), prof, 2) / s_scale
+    act = P._frames(hs, hr, threshold=thr)
+    raw = enc.minmax_mse(hs[act], hr[act], hs[act])
+    out = {"raw_mse": raw, "dev_frames": int(act.sum()), "variants": []}
+    for weight, epochs in VARIANTS:
+        for seed in (0, 1):
+            c = dataclasses.replace(cfg, align=weight, align_epochs=epochs, seed=seed)
+            s_enc, s_dec, _ = enc.train_sim(frames, c)
+            r_enc, _ = enc.train_real(pr[pair], ps[pair], s_enc, c)
+            if weight > 0:
+                enc.align(s_enc, s_dec, r_enc, frames, pr[pair], ps[pair], c)
+            zs = enc.encode(s_enc, hs[act])
+            row = {"align": weight, "align_epochs": epochs, "seed": seed,
+                   "ratio": enc.minmax_mse(zs, enc.encode(r_enc, hr[act]), zs) / raw,
+                   "ratio_sim_encoder_on_real": enc.minmax_mse(zs, enc.encode(s_enc, hr[act]), zs) / raw,
+                   "reconstruction_mse": float(np.mean((enc.encode(s_dec, zs) - hs[act]) ** 2))}
+            out["variants"].append(row)
+            print({k: round(v, 4) if isinstance(v, float) else v for k, v in row.items()}, flush=True)
+    write_json("tactile_latent_align", out)
+
+
+if __name__ == "__main__":
+    main()
