@@ -14,8 +14,9 @@ Per reality (the default `door` and sampled held-out realities `Task.sample_real
 6. Eq. 5.1 along each finger friction alone from the estimate (`profile`): flat across the hidden
    value means the record does not tell the two apart, whatever the local sigma says.
 Target (issue 12): the finger frictions' sigma falls by >= 3x and the hidden values lie within 2 sigma.
-A friction the data bound from one side only (`gap.uncertainty.stick_slip_ranges`: a pad that never
-slipped) is also checked against that bound (`inside_range_after`).
+A friction's stick-slip range (`gap.uncertainty.stick_slip_ranges`: identify's 2-sigma statement for
+an element that acts through stick and slip, one-sided for a pad that never slipped) is also
+checked (`inside_range_after`).
 
 With `--rounds R` steps 2-3 repeat: each round designs at the last Phi* and appends its proposal.
 With `--record A B` the candidates A, then B are recorded instead (one identification at the end).
@@ -96,7 +97,7 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
                      "inside_2sigma_after": abs(r1.mu[k] - h) <= 2 * s1 if h is not None else None,
                      "not_identified_after": r1.uncertainty["not_identified"].get(n)})
         rng = r1.uncertainty.get("stick_slip_ranges", {}).get(n)
-        if rng is not None and rng["open"] is not None:  # a one-sided bound: no sigma describes it
+        if rng is not None:  # identify's 2-sigma statement for a stick-slip element (one-sided if `open`)
             rows[-1].update(range_after=rng, inside_range_after=rng["lower"] <= h <= rng["upper"] if h is not None else None)
     focus = [r for r in rows if r["element"].startswith(FOCUS)]
     # is a miss the optimiser's or the data's? Eq. 5.1 on demonstration + segment at the hidden values

@@ -226,6 +226,28 @@ def test_close_segments_let_the_door_back_and_keep_the_grasp(demo_a, droid_param
     assert abs(angle) < np.deg2rad(5.0)
 
 
+def test_an_eased_squeeze_makes_the_stronger_pad_slip_too(demo_a, droid_params):
+    """Known answer on the default door (hidden right pad 1.78 / 1.84 against the left's 0.47 / 1.38):
+    at the hidden values the full-squeeze slide leaves the right pad stuck, so its record can bound
+    that friction from below only; with the squeeze eased to a quarter both pads slide, and the
+    grasp holds. The eased command returns to the demonstration's squeeze at the end."""
+    from realgap.gap.reality import reality_spec
+
+    spec = ModelSpec.from_dict(droid_params["model"])
+    reality = Reality(reality_spec("door"), seed=0)
+    mode = comparison_mode(reality.measure(demo_a, n_trials=1))
+    truth = reality.hidden_values()
+    x = np.array([truth[n] for n in spec.free_names])
+    segs = {s.name: s for s in dz.segments(mode.task, mode.command) if s.name in ("close_slide", "close_slide_loose")}
+    s, n = dz._noise(mode)
+    right = {"finger_friction.sliding[right]", "finger_friction.torsional[right]"}
+    stuck = {k: set(dz.bound_only(dz.extended(mode, seg), spec, x, s**2 / n, nthread=2)) for k, seg in segs.items()}
+    assert stuck["close_slide"] == right and stuck["close_slide_loose"] == set()
+    assert dz.grasp_lost_at(mode, spec, x, [segs["close_slide_loose"]], nthread=2)["close_slide_loose"] is None
+    grip, closed = segs["close_slide_loose"].command.gripper_cmd, demo_a.gripper_cmd[-1]
+    assert grip[0] == pytest.approx(closed) and grip[-1] == pytest.approx(closed) and grip.max() > closed
+
+
 def test_diagnose_proposes_no_motion_that_loses_the_grasp(demo_a, droid_params):
     """On the 1-spring door the twist pulls the knob out of the pads (the test above): the blind
     spots' exposing motions leave it out and name it refused."""

@@ -108,6 +108,27 @@ def test_identify_config_refuses_an_empty_start_list():
         IdentifyConfig(warm_starts=[])
 
 
+def test_a_warm_start_can_place_each_pad_apart(droid_params):
+    """A start listing one offset per contact puts each pad's frictions at their own mu_init + k sigma
+    (the order of `uncertainty.contacts`: left, then right); a list of the wrong length is refused
+    with the contacts it should have named."""
+    from realgap.gap.identify import IdentifyConfig, _start_offsets
+    from realgap.spec import ModelSpec
+
+    spec = ModelSpec.from_dict(droid_params["model"])
+    cfg = IdentifyConfig(warm_starts=[0, [0, 2], [2.0, 0.0]])
+    assert cfg.warm_starts == (0.0, (0.0, 2.0), (2.0, 0.0))
+    k = _start_offsets(spec, cfg.warm_starts[1])
+    names = spec.free_names
+    assert {names[i] for i in np.flatnonzero(k == 2.0)} == {"finger_friction.sliding[right]",
+                                                              "finger_friction.torsional[right]"}
+    assert np.count_nonzero(k) == 2 and _start_offsets(spec, 2.0) == 2.0
+    with pytest.raises(ValueError, match=r"lists 3 offsets; expected one per stick-slip contact of the spec \(2: "
+                                         r"finger_friction.sliding\[left\] \+ finger_friction.torsional\[left\]; "
+                                         r"finger_friction.sliding\[right\]"):
+        _start_offsets(spec, (0.0, 1.0, 2.0))
+
+
 # ---------------------------------------------------------------- held-out realities (issue 12)
 
 def _heldout_params(fresh_droid_params):

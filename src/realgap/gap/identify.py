@@ -18,7 +18,7 @@ from realgap.gap.cost import LOST_DISTANCE, droid_cost, grasp_phase
 from realgap.gap.leastsq import map_fit, trusted_jacobian
 from realgap.gap.linear import linear_fit
 from realgap.gap.noise import noise_floor_of
-from realgap.gap.uncertainty import calibrated
+from realgap.gap.uncertainty import calibrated, contacts
 from realgap.spec import ModelSpec
 from realgap.sim.modes import comparison_mode
 
@@ -40,8 +40,10 @@ class IdentifyConfig:
     # one fits to the floor; 0 runs all warm_iters of every start
     ls_tol: float = 1e-3
     # least-squares fits start with the untrusted (stick-slip) elements at mu_init + k sigma_init for
-    # each k; the fit with the lowest cost wins (their cost surface has several narrow valleys)
-    warm_starts: tuple[float, ...] = (0.0, 2.0)
+    # each k; the fit with the lowest cost wins (their cost surface has several narrow valleys). An
+    # entry may also list one k per contact (`uncertainty.contacts`' order): mirror-image contacts such
+    # as two pads leave a swapped valley that a start with both at the same k may fall into
+    warm_starts: tuple = (0.0, 2.0)
     sigma0: float = 1.0  # initial CMA-ES step, in units of the per-parameter scale
     min_iter: int = 5  # generations before the noise-floor test may stop the search
     floor_factor: float = 1.1  # converged once the population's mean cost is within this of the noise floor
@@ -60,7 +62,8 @@ class IdentifyConfig:
             raise ValueError(f"identify: need popsize >= 2 and 1 <= elite < popsize, got {self.popsize}, {self.elite}")
         if self.max_iter < 1:
             raise ValueError(f"identify.max_iter must be >= 1, got {self.max_iter}")
-        object.__setattr__(self, "warm_starts", tuple(float(k) for k in self.warm_starts))
+        object.__setattr__(self, "warm_starts", tuple(tuple(float(x) for x in k) if isinstance(k, (list, tuple))
+                                                      else float(k) for k in self.warm_starts))
         if not self.warm_starts:
             raise ValueError("identify.warm_starts must list at least one start (0 = mu_init)")
 
@@ -230,7 +233,7 @@ def identify(spec: ModelSpec, measurements, cfg: IdentifyConfig = IdentifyConfig
             J_pts = obj(np.array([mu, x_map]))[0]
             if J_pts[1] < J_pts[0]:
                 mu = x_map
-                reason += f"; mean: least-squares estimate from start {start:g} (lower cost than the CMA-ES mean)"
+                reason += f"; mean: least-squares estimate from start {_start_text(start)} (lower cost than the CMA-ES mean)"
         final_spec = spec.with_distribution(mu, cov)
         unc = calibrated(obj.replayer, obj.tau_real, mu, obj.fit)
         cost_final = float(obj(final_spec.sample(rng, cfg.popsize))[0].mean())
@@ -262,7 +265,7 @@ def _point_result(spec: ModelSpec, obj: DroidObjective, x: np.ndarray, cov: np.n
     final_spec = spec.with_distribution(x, cov)
     unc = calibrated(obj.replayer, obj.tau_real, x, obj.fit)
     cost_final = float(obj(final_spec.sample(rng, cfg.popsize))[0].mean())
-    how = "linear" if lin is not None else f"from start {start:g}"
+    how = "linear" if lin is not None else f"from start {_start_text(start)}"
     return IdentifyResult(final_spec, spec.free_names, [e.unit for e in spec.free], spec.mean(), spec.std(), x, cov,
                           cost_init, cost_final, [], obj.steps, time.perf_counter() - t0,
                           f"point estimate: least squares {how}; no CMA-ES (distribution: false)", unc,
@@ -281,7 +284,7 @@ def _least_squares(obj: DroidObjective, floor: float, cfg: IdentifyConfig) -> tu
     trusted, J_mu0 = trusted_jacobian(rep, obj.fit)
     fits, costs = [], []
     for k in cfg.warm_starts:
-        x0 = mu0 + k * sd0 * ~trusted
+        x0 = mu0 + _start_offsets(rep.spec, k) * sd0 * ~trusted
         fits.append(map_fit(rep, obj.tau_real.mean(axis=0), floor, cfg.warm_iters, group=obj.fit, x0=x0,
                             trusted=trusted, tol=cfg.ls_tol, J0=J_mu0 if np.array_equal(np.clip(x0, lo, hi), mu0) else None)[:2])
         costs.append(float(obj(fits[-1][0][None])[0][0]))
@@ -289,6 +292,25 @@ def _least_squares(obj: DroidObjective, floor: float, cfg: IdentifyConfig) -> tu
             break
     best = int(np.argmin(costs))
     return fits[best][0], fits[best][1], cfg.warm_starts[best]
+
+
+def _start_text(k) -> str:
+    return "/".join(f"{v:g}" for v in k) if isinstance(k, tuple) else f"{k:g}"
+
+
+def _start_offsets(spec, k) -> np.ndarray | float:
+    """A warm start's offsets in prior sigmas: k for every element, or per contact one k of the list."""
+    if not isinstance(k, tuple):
+        return k
+    groups = contacts(spec)
+    if len(k) != len(groups):
+        raise ValueError(f"identify.warm_starts: the entry {list(k)} lists {len(k)} offsets; expected one per "
+                         f"stick-slip contact of the spec ({len(groups)}: "
+                         f"{'; '.join(' + '.join(spec.free_names[j] for j in ks) for ks in groups.values()) or 'none'})")
+    out = np.zeros(len(spec.free))
+    for v, ks in zip(k, groups.values()):
+        out[ks] = v
+    return out
 
 
 def _phys_distribution(es: cma.CMAEvolutionStrategy, mu0: np.ndarray, sd0: np.ndarray):

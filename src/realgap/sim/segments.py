@@ -16,6 +16,10 @@ nominal scene, splined to the command's rate. The segments differ in what they l
             whenever the hand holds the door open (on the 2-spring door even a pause loses the grasp
             within a second); with the door back at its closed angle the spring's load is gone, so
             these are the friction probes a door with a closer allows.
+* `close_slide_loose`, `close_twist_loose` ease the squeeze to a quarter first. A pad's friction
+            is only seen once that pad slips: at the full squeeze the stronger pad holds while the
+            weaker one slips, and the record bounds the stronger one from below only (README,
+            issue 12); at a quarter of the squeeze the arm's push exceeds both pads' grip.
 """
 
 from __future__ import annotations
@@ -41,6 +45,7 @@ class Motion:
     # (t array) -> (door angle change [rad], vertical shift [m], twist about the closing axis [rad])
     path: object
     close: float = 0.0  # s: first let the door back by the demonstration's opening (0: start where it ends)
+    squeeze: object = None  # (t array) -> share of the demonstration's final squeeze (None: kept throughout)
 
 
 @dataclass(frozen=True)
@@ -62,6 +67,19 @@ def _zero(t):
 
 
 CLOSE_S = 1.5  # s to let the door back (the `close*` segments); chosen on development realities (README)
+EASE_S, LOOSE = 0.3, 0.25  # s to ease and restore the squeeze, and its share meanwhile (`*_loose`; README)
+
+
+def _eased(inner: float):
+    """A squeeze profile: 1 -> LOOSE over EASE_S, held for `inner` s, -> 1 over EASE_S."""
+    def f(t):
+        return 1.0 - (1.0 - LOOSE) * (_minjerk(t / EASE_S) - _minjerk((t - EASE_S - inner) / EASE_S))
+    return f
+
+
+def _after_ease(profile):
+    """`profile` started once the squeeze is eased."""
+    return lambda t: profile(t - EASE_S)
 
 
 DOOR_MOTIONS = (
@@ -81,6 +99,14 @@ DOOR_MOTIONS = (
            2.0, lambda t: (_zero(t), _zero(t), _there_and_back(np.deg2rad(5.0), 0.8, 0.2)(t)), close=CLOSE_S),
     Motion("close_slide", "let the door back, then slide the hand 3 cm up the knob bar and back", 2.0,
            lambda t: (_zero(t), _there_and_back(0.03, 0.8, 0.2)(t), _zero(t)), close=CLOSE_S),
+    Motion("close_slide_loose", "let the door back, ease the squeeze to a quarter, slide the hand 3 cm up the bar "
+           "and back, squeeze again (both pads slide)", 2.0 + 2 * EASE_S,
+           lambda t: (_zero(t), _after_ease(_there_and_back(0.03, 0.8, 0.2))(t), _zero(t)),
+           close=CLOSE_S, squeeze=_eased(2.0)),
+    Motion("close_twist_loose", "let the door back, ease the squeeze to a quarter, turn the hand 5 deg and back, "
+           "squeeze again (both pads twist)", 2.0 + 2 * EASE_S,
+           lambda t: (_zero(t), _zero(t), _after_ease(_there_and_back(np.deg2rad(5.0), 0.8, 0.2))(t)),
+           close=CLOSE_S, squeeze=_eased(2.0)),
 )
 
 
@@ -127,8 +153,20 @@ def motion_command(end: Command, motion: Motion, model: mujoco.MjModel, rate: fl
         raise RuntimeError(f"segment {motion.name}: IK did not reach the path (worst pose error {worst:.4f})")
     t = np.arange(0.0, length + 1e-9, 1.0 / rate)
     q_cmd = CubicSpline(tw, np.array(qs), axis=0, bc_type="clamped")(t)
-    grip = None if end.gripper_cmd is None else np.full(len(t), end.gripper_cmd[-1])
+    grip = None if end.gripper_cmd is None else _grip(m, end.gripper_cmd[-1], motion, t)
     return Command(t=t, q_cmd=q_cmd, gripper_cmd=grip)
+
+
+def _grip(m: mujoco.MjModel, closed: float, motion: Motion, t: np.ndarray) -> np.ndarray:
+    """The finger command over `t`: the demonstration's last (`closed`), or with `motion.squeeze` its
+    share of the squeeze: a position actuator squeezes in proportion to how far its target lies
+    inside the knob, and the pads meet the bar at an opening of the bar's radius (pad faces at the
+    finger frame's origin plus the pad's offset)."""
+    if motion.squeeze is None:
+        return np.full(len(t), closed)
+    pad = m.geom("pad_left")
+    touch = float(m.geom("knob_bar").size[0] - (pad.pos[1] - pad.size[1]))
+    return touch - np.asarray(motion.squeeze(np.maximum(t - motion.close, 0.0)), float) * (touch - closed)
 
 
 def _opening(m, d, jid: int, hinge: np.ndarray, z: np.ndarray, grip: np.ndarray) -> float:
