@@ -28,7 +28,6 @@ from realgap.params import stage_params
 from realgap.tactile import encoders as enc
 from realgap.tactile import evaluate as ev
 from realgap.tactile import files, reality
-from realgap.tactile import identify as idf
 from realgap.tactile import indentation as ind
 from realgap.tactile import pipeline as P
 
@@ -44,18 +43,10 @@ def main() -> None:
     ap.add_argument("--omega", type=Path, default=ROOT / "models/tactile/omega.npz")
     a = ap.parse_args()
     p, pi = _p("tactile-encode"), _p("tactile-indent")
-    e = p["encode"]
-    cfg, thr = enc.Config.from_params(e), float(e["threshold"])
-    uv, prof, prior = P.load_uv(a.calib), ind.Profile.from_params(p["profile"]), idf.Prior.from_params(p["prior"])
-    omega = P.load_omega(a.omega)
-    mu = P.calibrated(omega, prior)
-    sets = {k: files.read_indentations(a.indent / f"{k}.parquet") for k in ("calibration", "encoder")}
-    real = {k: ev.baseline_free(d.responses, 3) for k, d in sets.items()}
-    paired = {k: P._respond(uv, mu, None, d, prof, 2) for k, d in sets.items()}
-    rng = np.random.default_rng(int(e["seed"]))
-    randomised = [P._respond(uv, x, None, sets["encoder"], prof, 2) for x in P.sample_dynamics(omega, prior, int(e["sheets"]), rng)]
-    s_scale, r_scale = ev.scales(paired["calibration"]), ev.scales(real["calibration"])
-    sim_frames = np.concatenate([x[P._frames(x, threshold=thr)] for x in [r / s_scale for r in randomised]])
+    cfg = enc.Config.from_params(p["encode"])
+    D = P.encoder_data(p, a.calib, a.indent, a.omega, sets=("calibration", "encoder"))
+    uv, prof, mu, thr, sim_frames = D.uv, D.prof, D.mu, D.threshold, D.sim_frames
+    sets, real, paired, s_scale, r_scale = D.sets, D.real, D.paired, D.s_scale, D.r_scale
     s_enc, _, _ = enc.train_sim(sim_frames, cfg)
     span = np.ptp(enc.encode(s_enc, sim_frames), axis=0)
 
@@ -103,7 +94,7 @@ def main() -> None:
         names = [i for i in pi["indent"]["encoder"]["indenters"] for _ in range(m)]
         tips = ind.tip_paths(prof, g.uniform(inner[0], inner[1], (len(names), 2)), g.uniform(0.9e-3, 1.1e-3, len(names)), P.GEO)
         counts = reality.indent(sheet, tips, names, prof, 900 + k, P.GEO, 2)
-        fresh[name] = (ev.baseline_free(counts, 3), P._respond(uv, mu, None, files.Indentations(tips, counts, names, prof.rate, {}),
+        fresh[name] = (ev.baseline_free(counts, 3), P.respond(uv, mu, None, files.Indentations(tips, counts, names, prof.rate, {}),
                                                              prof, 2), np.array(names))
     hr, hs, dev_kinds = fresh["dev"][0] / r_scale, fresh["dev"][1] / s_scale, fresh["dev"][2]
     curve = {"sim_encoder_only": ratio(s_enc, hs, hr)}

@@ -21,7 +21,6 @@ from realgap.params import stage_params
 from realgap.tactile import encoders as enc
 from realgap.tactile import evaluate as ev
 from realgap.tactile import files, reality
-from realgap.tactile import identify as idf
 from realgap.tactile import indentation as ind
 from realgap.tactile import pipeline as P
 
@@ -34,22 +33,12 @@ def main() -> None:
     ap.add_argument("--tag", default="")
     a = ap.parse_args()
     p, pi = stage_params("tactile-encode", ROOT)["tactile"], stage_params("tactile-indent", ROOT)["tactile"]
-    e = p["encode"]
-    cfg, thr = enc.Config.from_params(e), float(e["threshold"])
-    uv, prof, prior = P.load_uv(a.root / "data/tactile/calibration"), ind.Profile.from_params(p["profile"]), \
-        idf.Prior.from_params(p["prior"])
-    omega = P.load_omega(a.root / "models/tactile/omega.npz")
-    mu = P.calibrated(omega, prior)
-    sets = {k: files.read_indentations(a.root / f"data/tactile/indent/{k}.parquet") for k in ("calibration", "encoder")}
-    real = {k: ev.baseline_free(d.responses, 3) for k, d in sets.items()}
-    paired = {k: P.respond(uv, mu, None, d, prof, 2) for k, d in sets.items()}
-    rng = np.random.default_rng(int(e["seed"]))
-    s_scale, r_scale = ev.scales(paired["calibration"]), ev.scales(real["calibration"])
-    randomised = [P.respond(uv, x, None, sets["encoder"], prof, 2) / s_scale
-                  for x in P.sample_dynamics(omega, prior, int(e["sheets"]), rng)]
-    frames = np.concatenate([x[P._frames(x, threshold=thr)] for x in randomised])
-    ps = np.concatenate([paired[k] for k in ("encoder", "calibration")]) / s_scale
-    pr = np.concatenate([real[k] for k in ("encoder", "calibration")]) / r_scale
+    cfg = enc.Config.from_params(p["encode"])
+    D = P.encoder_data(p, a.root / "data/tactile/calibration", a.root / "data/tactile/indent",
+                       a.root / "models/tactile/omega.npz", sets=("calibration", "encoder"))
+    uv, prof, mu, thr, frames = D.uv, D.prof, D.mu, D.threshold, D.sim_frames
+    r_scale, s_scale = D.r_scale, D.s_scale
+    pr, ps = D.pairs()
     lo, hi = uv.min(0), uv.max(0)
     sheet = reality.make_sheet(pi["reality"], P.GEO)
 
@@ -68,13 +57,13 @@ def main() -> None:
     raw = enc.minmax_mse(hs[act], hr[act], hs[act])
 
     def run(c, pr, ps) -> dict:
-        pair = P._frames(ps, pr, threshold=thr)
+        """Train on active pairs (real, sim); score on the development stream."""
         s_enc, s_dec, _ = enc.train_sim(frames, c)
-        r_enc, _ = enc.train_real(pr[pair], ps[pair], s_enc, c)
+        r_enc, _ = enc.train_real(pr, ps, s_enc, c)
         if c.align > 0:
-            enc.align(s_enc, s_dec, r_enc, frames, pr[pair], ps[pair], c)
+            enc.align(s_enc, s_dec, r_enc, frames, pr, ps, c)
         zs = enc.encode(s_enc, hs[act])
-        row = {"align": c.align, "align_epochs": c.align_epochs, "seed": c.seed, "pairs": int(pair.sum()),
+        row = {"align": c.align, "align_epochs": c.align_epochs, "seed": c.seed, "pairs": int(len(pr)),
                "ratio": enc.minmax_mse(zs, enc.encode(r_enc, hr[act]), zs) / raw,
                "ratio_sim_encoder_on_real": enc.minmax_mse(zs, enc.encode(s_enc, hr[act]), zs) / raw,
                "reconstruction_mse": float(np.mean((enc.encode(s_dec, zs) - hs[act]) ** 2))}
@@ -89,8 +78,9 @@ def main() -> None:
     per = len(fr) // 4
     for extra in (13, 38):
         sel = np.concatenate([np.arange(k * per, k * per + extra) for k in range(4)])
-        out["more_pairs"][extra] = [run(dataclasses.replace(cfg, seed=seed), np.concatenate([pr, fr[sel]]),
-                                        np.concatenate([ps, fs[sel]])) for seed in (0, 1)]
+        on = P._frames(fs[sel], fr[sel], threshold=thr)
+        out["more_pairs"][extra] = [run(dataclasses.replace(cfg, seed=seed), np.concatenate([pr, fr[sel][on]]),
+                                        np.concatenate([ps, fs[sel][on]])) for seed in (0, 1)]
     write_json("tactile_latent_align" + (f"_{a.tag}" if a.tag else ""), out)
 
 

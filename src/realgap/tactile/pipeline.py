@@ -10,6 +10,7 @@ view their dvc.yaml entry declares.
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -246,6 +247,53 @@ def _frames(x: np.ndarray, *others: np.ndarray, threshold: float) -> np.ndarray:
     return np.max([a.max(axis=2) for a in (x, *others)], axis=0) > threshold
 
 
+@dataclass(frozen=True)
+class EncoderData:
+    """What the encoders train on and are scored on, as tactile-encode builds it (the encoder
+    benchmarks build it the same way)."""
+
+    uv: np.ndarray
+    prof: ind.Profile
+    mu: np.ndarray  # μ* of every taxel (72, 6)
+    sets: dict  # set name -> Indentations
+    real: dict  # set -> baseline-free real responses (n, T, 72)
+    paired: dict  # set -> the calibrated model's responses to the same trials
+    s_scale: np.ndarray  # per-channel calibration scales of the model and of reality
+    r_scale: np.ndarray
+    sim_frames: np.ndarray  # the autoencoder's: the encoder set on sheets drawn from Ω*, scaled, active samples
+    threshold: float
+
+    def frames(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """(real, sim) responses of one set, each over its calibration scale."""
+        return self.real[name] / self.r_scale, self.paired[name] / self.s_scale
+
+    def pairs(self, names=("encoder", "calibration")) -> tuple[np.ndarray, np.ndarray]:
+        """(real, sim) active frames of the paired sets (never the held-out one)."""
+        pr, ps = (np.concatenate(x) for x in zip(*(self.frames(k) for k in names)))
+        m = _frames(ps, pr, threshold=self.threshold)
+        return pr[m], ps[m]
+
+
+def encoder_data(p, calib_dir: Path, indent_dir: Path, omega_file: Path,
+                 sets=("calibration", "encoder", "heldout")) -> EncoderData:
+    """Read the sets, simulate them with μ*, and simulate the encoder set on `encode.sheets` sheets
+    drawn from Ω* (rng `encode.seed`) for the autoencoder's frames."""
+    e = p["encode"]
+    uv, prof, prior = load_uv(calib_dir), ind.Profile.from_params(p["profile"]), idf.Prior.from_params(p["prior"])
+    omega, threads = load_omega(omega_file), int(p["workers"])
+    n_base, thr = int(p["evaluate"]["baseline_samples"]), float(e["threshold"])
+    data = {k: files.read_indentations(Path(indent_dir) / f"{k}.parquet") for k in sets}
+    mu = calibrated(omega, prior)
+    rng = np.random.default_rng(int(e["seed"]))
+    real = {k: ev.baseline_free(d.responses, n_base) for k, d in data.items()}
+    paired = {k: respond(uv, mu, None, d, prof, threads) for k, d in data.items()}
+    s_scale, r_scale = ev.scales(paired["calibration"]), ev.scales(real["calibration"])
+    randomised = [respond(uv, x, None, data["encoder"], prof, threads) / s_scale
+                  for x in sample_dynamics(omega, prior, int(e["sheets"]), rng)]
+    sim_frames = np.concatenate([x[_frames(x, threshold=thr)] for x in randomised])
+    return EncoderData(uv, prof, mu, data, real, paired, s_scale, r_scale, sim_frames, thr)
+
+
 def stage_encode(p, calib_dir: Path, indent_dir: Path, omega_file: Path, model_dir: Path, report_dir: Path) -> dict:
     """Sim autoencoder on frames randomised over Ω*, real encoder on the encoder set's pairs,
     latent sim–real MSE against the raw one on the held-out set; Fig. 6.4."""
@@ -254,42 +302,28 @@ def stage_encode(p, calib_dir: Path, indent_dir: Path, omega_file: Path, model_d
 
     e = p["encode"]
     cfg = enc.Config.from_params(e)
-    uv, prof, prior = load_uv(calib_dir), ind.Profile.from_params(p["profile"]), idf.Prior.from_params(p["prior"])
-    omega, threads = load_omega(omega_file), int(p["workers"])
-    n_base, thr = int(p["evaluate"]["baseline_samples"]), float(e["threshold"])
-    sets = {k: files.read_indentations(Path(indent_dir) / f"{k}.parquet") for k in ("calibration", "encoder", "heldout")}
-    mu = calibrated(omega, prior)
-    rng = np.random.default_rng(int(e["seed"]))
     with tracking.stage_run(PIPELINE, "tactile-encode", _plain(e)) as run:
-        real = {k: ev.baseline_free(d.responses, n_base) for k, d in sets.items()}
-        paired = {k: respond(uv, mu, None, d, prof, threads) for k, d in sets.items()}
-        s_scale, r_scale = ev.scales(paired["calibration"]), ev.scales(real["calibration"])
-        train = sets["encoder"]
-        randomised = [respond(uv, x, None, train, prof, threads) / s_scale
-                      for x in sample_dynamics(omega, prior, int(e["sheets"]), rng)]
-        sim_frames = np.concatenate([x[_frames(x, threshold=thr)] for x in randomised])
+        data = encoder_data(p, calib_dir, indent_dir, omega_file)
+        sim_frames, thr = data.sim_frames, data.threshold
         s_enc, s_dec, ae_loss = enc.train_sim(sim_frames, cfg)
-        # pairs: the encoder set and the calibration set (never the held-out one)
-        ps = np.concatenate([paired[k] for k in ("encoder", "calibration")]) / s_scale
-        pr = np.concatenate([real[k] for k in ("encoder", "calibration")]) / r_scale
-        pair = _frames(ps, pr, threshold=thr)
-        r_enc, real_loss = enc.train_real(pr[pair], ps[pair], s_enc, cfg)
-        align_loss = enc.align(s_enc, s_dec, r_enc, sim_frames, pr[pair], ps[pair], cfg) if cfg.align > 0 else []
+        pr, ps = data.pairs()
+        r_enc, real_loss = enc.train_real(pr, ps, s_enc, cfg)
+        align_loss = enc.align(s_enc, s_dec, r_enc, sim_frames, pr, ps, cfg) if cfg.align > 0 else []
         enc.save(Path(model_dir) / "encoders.pt", cfg, S.N_TAXELS, sim_encoder=s_enc, sim_decoder=s_dec,
                  real_encoder=r_enc)
-        hs, hr = paired["heldout"] / s_scale, real["heldout"] / r_scale
+        hr, hs = data.frames("heldout")
         act = _frames(hs, hr, threshold=thr)
         zs, zr, zshared = enc.encode(s_enc, hs[act]), enc.encode(r_enc, hr[act]), enc.encode(s_enc, hr[act])
         metrics = {"mse_raw": enc.minmax_mse(hs[act], hr[act], hs[act]),
                    "mse_encoded": enc.minmax_mse(zs, zr, zs),
                    "mse_encoded_sim_encoder_only": enc.minmax_mse(zs, zshared, zs),
                    "reconstruction_mse_heldout": float(np.mean((enc.encode(s_dec, zs) - hs[act]) ** 2)),
-                   "frames": {"sim_train": int(len(sim_frames)), "paired_train": int(pair.sum()),
+                   "frames": {"sim_train": int(len(sim_frames)), "paired_train": int(len(pr)),
                               "heldout": int(act.sum())}}
         metrics["ratio"] = metrics["mse_encoded"] / metrics["mse_raw"]
         atomic_write_json(Path(report_dir) / "latent.json", {**metrics, "ae_loss": ae_loss, "real_loss": real_loss,
                                                                 "align_loss": align_loss})
-        fig = figures.fig_6_4(sets["heldout"], hs, hr, s_enc, r_enc, Path(report_dir) / "fig6_4_latents.png")
+        fig = figures.fig_6_4(data.sets["heldout"], hs, hr, s_enc, r_enc, Path(report_dir) / "fig6_4_latents.png")
         run.log_metrics({k: v for k, v in metrics.items() if not isinstance(v, dict)})
         run.log_artifact(fig)
     return metrics
