@@ -47,7 +47,7 @@ POLISH = 8  # Levenberg-Marquardt iterations of the diagnostic polish (fixed bef
 
 
 def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid: dict | None = None,
-                rounds: int = 1, record: list[str] | None = None) -> dict:
+                rounds: int = 1, record: list[str] | None = None, rehearse: int = 0, draws: int = 2) -> dict:
     mp = p["measure"]
     cfg = IdentifyConfig.from_params(p, nthread=threads)
     cfg1 = dataclasses.replace(cfg, **(reid or {}))
@@ -60,7 +60,7 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
     r0 = identify(spec, m0, cfg, progress=False)
     t_id0 = time.perf_counter() - t0
     t0 = time.perf_counter()
-    d = design(r0.spec, m0, nthread=threads)
+    d = design(r0.spec, m0, nthread=threads, rehearse=rehearse, prior=spec, cfg=cfg1, draws=draws)
     t_design = time.perf_counter() - t0
     if not d["proposals"]:  # every candidate loses the grasp at Phi*: nothing safe to record
         return {"reality": name, "reidentify_overrides": reid or {}, "unidentified": d["unidentified"],
@@ -115,7 +115,7 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
     finally:
         obj.close()
     return {"reality": name, "reidentify_overrides": reid or {}, "unidentified": d["unidentified"],
-            "ranking": [{k: r[k] for k in ("segment", "information_gain")} for r in d["proposals"]],
+            "ranking": [{k: r[k] for k in ("segment", "information_gain", "rehearsal") if k in r} for r in d["proposals"]],
             "recorded": " + ".join(recorded), "elements": rows,
             "focus_min_fall": min(r["fall"] for r in focus),
             "focus_all_inside_2sigma": all(r["inside_2sigma_after"] for r in focus),
@@ -176,6 +176,9 @@ def main():
     ap.add_argument("--record", nargs="*", default=None,
                     help="record these candidate segments in turn instead of the design's first (a diagnostic: "
                          "their predicted sigma is the first design's)")
+    ap.add_argument("--rehearse", type=int, default=0,
+                    help="rehearse up to this many proposals (gap.rehearse) with the re-identification's settings")
+    ap.add_argument("--draws", type=int, default=2, help="rehearsal truths per candidate")
     ap.add_argument("--out", default="design", help="results/NAME.json")
     a = ap.parse_args()
     p = droid_params()
@@ -195,7 +198,7 @@ def main():
     out = []
     for name, hidden in cases:
         r = one_reality(name, hidden, p, spec, a.threads, seed=p["seed"] + 500 + 2 * hash_seed(name), reid=reid, rounds=a.rounds,
-                        record=a.record)
+                        record=a.record, rehearse=a.rehearse, draws=a.draws)
         out.append(r)
         if r["recorded"] is None:
             print(f"{name}: every candidate refused ({r['refused']}); identify {r['wall_s']['identify_demo']:.0f} s")
@@ -204,6 +207,11 @@ def main():
         print(f"{name}: recorded {r['recorded']} (ranking {', '.join(x['segment'] for x in r['ranking'])}); "
               f"identify {r['wall_s']['identify_demo']:.0f} s + {r['wall_s']['identify_with_segment']:.0f} s, "
               f"design {r['wall_s']['design']:.0f} s")
+        for x in r["ranking"]:
+            if "rehearsal" in x:
+                fails = sorted({y["why"] for y in x["rehearsal"]["rehearsals"] if not y["recovered"]})
+                print(f"  rehearsed {x['segment']}: recovered {x['rehearsal']['recovered']}/{x['rehearsal']['draws']}"
+                      + (f" ({'; '.join(fails)})" if fails else ""))
         for e in r["elements"]:
             if e["element"].startswith(FOCUS) or not e["inside_2sigma_after"]:
                 print(f"  {e['element']:34s} hidden {e['hidden']:.3f}: {e['mu_before']:.3f} ± {e['sigma_before']:.3g} -> "

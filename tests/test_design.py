@@ -173,6 +173,15 @@ def test_design_command_line(still, toy, tmp_path):
     bad = runner.invoke(app, ["design", "--data", str(data), "--model", str(model), "--command-out", str(cmd),
                               "--segment", "cartwheel"])
     assert bad.exit_code == 2 and "cartwheel" in bad.output and "still, swing" in bad.output
+    params = tmp_path / "p.yaml"
+    params.write_text("toy: {seed: 0, identify: {max_iter: 6, popsize: 8, elite: 3}}\n")
+    reh = runner.invoke(app, ["design", "--data", str(data), "--model", str(model), "--rehearse", "2", "--prior",
+                              str(model), "--params", f"{params}:toy"])
+    assert reh.exit_code == 0, reh.output
+    assert "rehearsed: identification recovered 2 of 2 simulated truths" in reh.output
+    other = runner.invoke(app, ["design", "--data", str(data), "--model", str(model), "--rehearse", "1", "--prior",
+                                "params.yaml:droid.model"])
+    assert other.exit_code == 2 and "for task 'door'" in other.output
 
 
 def test_design_refuses_a_segment_that_loses_the_grasp(demo_a, droid_params):
@@ -277,3 +286,60 @@ def test_rank_credits_no_information_on_elements_a_candidate_can_only_bound():
     assert plain[0]["segment"] == "sticks"
     aware = rank(now, after, np.array([1.0, 1.0]), ["a", "b"], [0], bound={"sticks": [0]})
     assert aware[0]["segment"] == "slips" and aware[1]["information_gain"] < 1e-9
+
+
+def test_rehearsal_credits_the_record_whose_identification_recovers_its_truth(still, toy):
+    """Known answer: rehearsed from the plain model, the swing's identification recovers both truths
+    (converged, inside 2 sigma, sigma well below the prior's) and holding still recovers none (its
+    sigma stays the prior's); `design(rehearse=)` stops at the swing, the first that recovers all."""
+    from realgap.gap import rehearse as rh
+    from realgap.gap.identify import IdentifyConfig
+
+    m, spec, _ = still
+    cfg = IdentifyConfig(max_iter=6, popsize=8, elite=3, nthread=2)
+    names = spec.free_names
+    X, drawn = rh.truths(spec, spec, m, names, cfg, n=2)
+    assert X.shape == (2, len(names)) and not np.allclose(X[0], X[1])  # drawn where the data are blind
+    s, N = dz._noise(comparison_mode(m))
+    got = {seg: rh.rehearse(spec, spec, dz.command_with(m, seg), X, names, {"tau": s}, N, cfg)
+           for seg in ("swing", "still")}
+    assert got["swing"]["recovered"] == 2, [r["why"] for r in got["swing"]["rehearsals"]]
+    assert got["still"]["recovered"] == 0 and got["still"]["score"] == 0.0 < got["swing"]["score"] == 1.0
+    assert all("prior's" in r["why"] for r in got["still"]["rehearsals"])
+    d = dz.design(spec, m, nthread=2, rehearse=2, prior=spec, cfg=cfg, draws=2)
+    assert d["proposals"][0]["segment"] == "swing" and d["proposals"][0]["rehearsal"]["share"] == 1.0
+    assert "rehearsal" not in d["proposals"][1]  # stopped at the first that recovers every truth
+
+
+def test_rehearsal_puts_a_candidate_that_recovered_nothing_last():
+    from realgap.gap.rehearse import reorder
+
+    props = [{"segment": "a", "rehearsal": {"score": 0.0}}, {"segment": "b", "rehearsal": {"score": 0.5}},
+             {"segment": "c"}, {"segment": "d", "rehearsal": {"score": 1.0}}, {"segment": "e", "rehearsal": {"score": 0.5}}]
+    assert [p["segment"] for p in reorder(props)] == ["d", "b", "e", "c", "a"]
+
+
+def test_rehearsal_truths_keep_the_grasp_the_recording_kept(demo_a, droid_params):
+    """The recorded demonstration held the knob, so a rehearsal truth under which it would have
+    slipped out is dropped: of the widened prior's finger-friction draws (a quarter of them clip a
+    pad at zero) some lose the grasp and none of those is kept; the identified elements stay at
+    Phi*'s mean."""
+    from realgap.gap import rehearse as rh
+    from realgap.gap.cost import LOST_DISTANCE, grasp_phase, lost_mask
+    from realgap.gap.identify import IdentifyConfig
+    from realgap.gap.reality import reality_spec
+
+    spec = ModelSpec.from_dict(droid_params["model"])
+    m = Reality(reality_spec("door"), seed=0).measure(demo_a, n_trials=1)
+    fr = [n for n in spec.free_names if n.startswith("finger_friction")]
+    X, drawn = rh.truths(spec, spec, m, fr, IdentifyConfig(nthread=2), n=rh.POOL)
+    assert 0 < drawn["grasp_kept"] < rh.POOL and len(X) == drawn["grasp_kept"]
+    others = [k for k, n in enumerate(spec.free_names) if n not in fr]
+    assert np.allclose(X[:, others], spec.mean()[others])
+    mode = comparison_mode(m)
+    sim = mode.simulator(spec, nthread=2)
+    try:
+        offset = sim.simulate(X)["knob_offset"]
+    finally:
+        sim.close()
+    assert not lost_mask(offset, grasp_phase(mode.command.gripper_cmd), LOST_DISTANCE).any()

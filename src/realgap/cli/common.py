@@ -88,6 +88,19 @@ def _log_revision(spec, data: Path, m, command: str, extra: dict | None = None, 
         typer.echo(f"warning: could not log to MLflow ({exc})", err=True)
 
 
+def _identify_config(params: Optional[str], max_iter: Optional[int] = None, seed: Optional[int] = None):
+    """IdentifyConfig from a params section FILE:KEY holding `identify` and `seed` (IdentifyConfig's
+    defaults without one), with --max-iter and --seed laid over it; bad settings fail clearly."""
+    from realgap.gap.identify import IdentifyConfig
+
+    section = _params_section(params) if params else {}
+    src, _, key = (params or "").partition(":")
+    try:
+        return IdentifyConfig.from_params(section, where=key, source=src or "<defaults>", max_iter=max_iter, seed=seed)
+    except (TypeError, ValueError) as exc:
+        _fail(str(exc))
+
+
 def _spec_and_data(model: str, data: Path):
     """The spec and the measurements, refused together when they are for different tasks or the
     measurements do not suit the task's comparison mode (e.g. arm trials that are different motions)."""

@@ -9,7 +9,7 @@ from typing import Optional
 
 import typer
 
-from realgap.cli.common import (DEFAULT_MODEL, _emit, _fail, _log_revision, _params_section, _spec_and_data, _use_ray,
+from realgap.cli.common import (DEFAULT_MODEL, _emit, _fail, _identify_config, _log_revision, _spec_and_data, _use_ray,
                                 app)
 
 
@@ -144,15 +144,9 @@ def identify(data: list[Path] = typer.Option(..., help=DATA_HELP),
              as_json: bool = typer.Option(False, "--json", help="machine-readable output")):
     """Identify the distribution Phi* of the spec's free parameters (DROID, CMA-ES). --data may be
     a glob: its files identify one model together, or each its own with --each."""
-    from realgap.gap.identify import IdentifyConfig
     from realgap.gap.identify import identify as run_identify
 
-    section = _params_section(params) if params else {}
-    try:
-        src, _, key = (params or "").partition(":")
-        cfg = IdentifyConfig.from_params(section, where=key, source=src or "<defaults>", max_iter=max_iter, seed=seed)
-    except (TypeError, ValueError) as exc:
-        _fail(str(exc))
+    cfg = _identify_config(params, max_iter, seed)
     # threads only choose how the batch is spread over cores: they never change a result
     cfg = dataclasses.replace(cfg, nthread=threads, distribution=cfg.distribution and not point)
     data = _data(data)

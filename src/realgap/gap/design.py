@@ -41,6 +41,11 @@ For each blind spot the candidates are simulated with the same change; those tha
 above BLIND expose it, the largest first. A candidate that loses the grasp (Safety, above) is
 not proposed, here or for ties (`refused_segments`).
 
+Rehearsal (opt-in, `gap.rehearse`). The ranking is local: much information can still lie in a
+cost surface the identifier does not descend (two pads trading frictions). `design(rehearse=K)`
+simulates the first proposals at truths drawn where the data are blind, re-identifies them with
+the user's settings and puts first the candidates whose identification recovers its truths.
+
 Ties. Two effects that fit the data alike are simulated at their refitted values under each
 candidate; the candidate whose predictions differ most (RMS over the appended record, in
 noise floors) tells them apart.
@@ -49,6 +54,7 @@ noise floors) tells them apart.
 from __future__ import annotations
 
 import copy
+import dataclasses
 
 import numpy as np
 
@@ -223,10 +229,15 @@ def rank(info_now: np.ndarray, info_after: dict[str, np.ndarray], prior_sd: np.n
     return out
 
 
-def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str = "<measurements>") -> dict:
+def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str = "<measurements>",
+           rehearse: int = 0, prior: ModelSpec | None = None, cfg=None, draws: int | None = None,
+           progress: bool = False) -> dict:
     """Which candidate segment, recorded after the measured command, best identifies what these
     measurements do not: the unidentified elements, the ranked candidates and each one's
-    predicted sigma (at the spec's mean, e.g. Phi*)."""
+    predicted sigma (at the spec's mean, e.g. Phi*). With `rehearse` K > 0 the first K proposals
+    are rehearsed in turn (`gap.rehearse`: simulated, re-identified from `prior` with IdentifyConfig
+    `cfg`, judged at `draws` truths) until one recovers every truth, and the ranking puts those
+    that recover first."""
     mode = comparison_mode(measurements)
     _replayed(mode, where)
     if not spec.free:
@@ -277,6 +288,20 @@ def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str
         r["description"], r["duration_s"] = desc[r["segment"]]
         r["bound_only"] = bounded[r["segment"]]
     out["proposals"] = ranked
+    if rehearse > 0:
+        from realgap.gap import rehearse as rh
+        from realgap.gap.identify import IdentifyConfig
+
+        if prior is None:
+            raise ValueError("rehearsal re-identifies from a prior: pass the spec Phi* was identified from")
+        cfg = cfg or IdentifyConfig()
+        if cfg.nthread is None:
+            cfg = dataclasses.replace(cfg, nthread=nthread)
+        local = np.linalg.inv(info_now + np.diag(1.0 / (rh.WIDEN * sd0) ** 2))  # smooth elements' truths (rehearse doc)
+        out["rehearsal"] = rh.rehearse_proposals(ranked, prior, spec, measurements, out["unidentified"], {mode.fit: s},
+                                                 N, cfg, rehearse, draws or rh.DRAWS, progress=progress, cov=local)
+        out["proposals"] = rh.reorder(ranked)
+        out["method"] += "; rehearsed: " + out["rehearsal"]["method"]
     return out
 
 
