@@ -321,8 +321,8 @@ def test_rehearsal_puts_a_candidate_that_recovered_nothing_last():
 
 def test_rehearsal_truths_keep_the_grasp_the_recording_kept(demo_a, droid_params):
     """The recorded demonstration held the knob, so a rehearsal truth under which it would have
-    slipped out is dropped: of the widened prior's finger-friction draws (a quarter of them clip a
-    pad at zero) some lose the grasp and none of those is kept; the identified elements stay at
+    slipped out is dropped: with a prior that puts the finger frictions low (0.1 +- 0.05, widened
+    3x) some draws lose the grasp, and none of those is kept; the identified elements stay at
     Phi*'s mean."""
     from realgap.gap import rehearse as rh
     from realgap.gap.cost import LOST_DISTANCE, grasp_phase, lost_mask
@@ -332,7 +332,11 @@ def test_rehearsal_truths_keep_the_grasp_the_recording_kept(demo_a, droid_params
     spec = ModelSpec.from_dict(droid_params["model"])
     m = Reality(reality_spec("door"), seed=0).measure(demo_a, n_trials=1)
     fr = [n for n in spec.free_names if n.startswith("finger_friction")]
-    X, drawn = rh.truths(spec, spec, m, fr, IdentifyConfig(nthread=2), n=rh.POOL)
+    idx = [spec.free_names.index(n) for n in fr]
+    mean, sd = spec.mean(), spec.std()
+    mean[idx], sd[idx] = 0.1, 0.05
+    low = spec.with_distribution(mean, np.diag(sd**2))
+    X, drawn = rh.truths(low, spec, m, fr, IdentifyConfig(nthread=2), n=rh.POOL)
     assert 0 < drawn["grasp_kept"] < rh.POOL and len(X) == drawn["grasp_kept"]
     others = [k for k, n in enumerate(spec.free_names) if n not in fr]
     assert np.allclose(X[:, others], spec.mean()[others])

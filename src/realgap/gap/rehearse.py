@@ -16,7 +16,7 @@ about them, and the prior may be far from the truth): an element that acts throu
 from the widened prior itself (no local statement holds for it), the smooth ones from the local
 posterior about Phi*'s mean, inv(J^T J / v + widened prior), when the design passes it (so that two
 masses the data see only in combination are drawn along their ridge, not across it). Draws are
-clipped to the bounds, with a fixed seed, and a draw under which the recorded command would have
+truncated to the bounds (redrawn), with a fixed seed, and a draw under which the recorded command would have
 lost the grasp is dropped (the measurements show that it held; one batched rollout of POOL
 draws). The truths are not conditioned on the recorded torques beyond that: on the default door
 the demonstration's fit leaves a thin, curved set of finger frictions (Phi*'s 0.22 / 0.49 fits
@@ -54,6 +54,7 @@ SHRINK = 3.0  # sigma at most a third of the prior's: issue 12's "falls by >= 3x
 SEED = 0  # truths and noise are fixed: the same inputs give the same verdict
 WIDEN = 3.0  # the prior's sigma widened for the unidentified truths: droid.policy.unidentified_widen's 3
 POOL = 64  # prior draws screened against the recorded data (one batched rollout)
+MAX_REDRAW = 100  # redraws of a truth outside the bounds before it is clipped
 
 
 def truths(prior: ModelSpec, phi: ModelSpec, measurements, unidentified: list[str], cfg: IdentifyConfig,
@@ -69,12 +70,22 @@ def truths(prior: ModelSpec, phi: ModelSpec, measurements, unidentified: list[st
     X = np.repeat(phi.mean()[None], POOL + 1, 0)
     U = [phi.free_names.index(n) for n in unidentified]
     local = [j for j in U if phi.free[j].smooth] if cov is not None else []
-    if local:
-        X[1:, local] += rng.multivariate_normal(np.zeros(len(local)), cov[np.ix_(local, local)], POOL, method="eigh")
-    for j in U:
-        if j not in local:
-            k = prior.free_names.index(phi.free_names[j])
-            X[1:, j] = prior.mean()[k] + WIDEN * prior.std()[k] * rng.standard_normal(POOL)
+    wide = [j for j in U if j not in local]
+    k = [prior.free_names.index(phi.free_names[j]) for j in wide]
+
+    def draw(rows: np.ndarray) -> None:
+        if local:
+            X[rows[:, None], local] = phi.mean()[local] + rng.multivariate_normal(
+                np.zeros(len(local)), cov[np.ix_(local, local)], len(rows), method="eigh")
+        X[rows[:, None], wide] = prior.mean()[k] + WIDEN * prior.std()[k] * rng.standard_normal((len(rows), len(wide)))
+
+    # truncated, not clipped: a clip would pile draws on a bound (a pad of zero friction)
+    rows = np.arange(1, POOL + 1)
+    for _ in range(MAX_REDRAW):
+        draw(rows)
+        rows = rows[((X[rows] < lo) | (X[rows] > hi)).any(axis=1)]
+        if not len(rows):
+            break
     X = np.clip(X, lo, hi)
     obj = DroidObjective(phi, measurements, cfg)
     try:
