@@ -236,8 +236,8 @@ def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str
     measurements do not: the unidentified elements, the ranked candidates and each one's
     predicted sigma (at the spec's mean, e.g. Phi*). With `rehearse` K > 0 the first K proposals
     are rehearsed in turn (`gap.rehearse`: simulated, re-identified from `prior` with IdentifyConfig
-    `cfg`, judged at `draws` truths) until one recovers every truth, and the ranking puts those
-    that recover first."""
+    `cfg`, judged at `draws` truths) until one recovers every truth, and the ranking puts the
+    higher rehearsal scores first."""
     mode = comparison_mode(measurements)
     _replayed(mode, where)
     if not spec.free:

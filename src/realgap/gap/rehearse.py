@@ -53,7 +53,7 @@ CONVERGED = 1.05  # Eq. 5.1 at the estimate within 5 % of its value at the truth
 SHRINK = 3.0  # sigma at most a third of the prior's: issue 12's "falls by >= 3x"
 SEED = 0  # truths and noise are fixed: the same inputs give the same verdict
 WIDEN = 3.0  # the prior's sigma widened for the unidentified truths: droid.policy.unidentified_widen's 3
-POOL = 64  # prior draws screened against the recorded data (one batched rollout)
+POOL = 64  # draws screened for a grasp the recorded command keeps (one batched rollout)
 MAX_REDRAW = 100  # redraws of a truth outside the bounds before it is clipped
 
 
@@ -112,14 +112,13 @@ def judge(prior: ModelSpec, res, truth: dict[str, float], unidentified: list[str
         elements[name] = {"truth": h, "mu": mu, "sigma": sd, "inside": bool(inside),
                           "shrink": float(sd0[name] / sd) if sd > 0 else float("inf")}
     converged = bool(cost_est <= CONVERGED * cost_truth)
-    learned = all(e["shrink"] >= SHRINK for e in elements.values())
-    inside = all(e["inside"] for e in elements.values())
+    outside = [n for n, e in elements.items() if not e["inside"]]
+    wide = [n for n, e in elements.items() if e["shrink"] < SHRINK]
     why = ([] if converged else [f"the search stopped at {cost_est / cost_truth:.2f}x the cost at the truth"]) + \
-          ([] if inside else ["truth outside 2 sigma: " + ", ".join(n for n, e in elements.items() if not e["inside"])]) + \
-          ([] if learned else [f"sigma not below 1/{SHRINK:g} of the prior's: "
-                               + ", ".join(n for n, e in elements.items() if e["shrink"] < SHRINK)])
-    good = [e["inside"] and e["shrink"] >= SHRINK for e in elements.values()]
-    return {"recovered": converged and inside and learned, "converged": converged,
+          ([f"truth outside 2 sigma: {', '.join(outside)}"] if outside else []) + \
+          ([f"sigma not below 1/{SHRINK:g} of the prior's: {', '.join(wide)}"] if wide else [])
+    good = [n not in outside and n not in wide for n in elements]
+    return {"recovered": converged and all(good), "converged": converged,
             "score": float(np.mean(good)) if converged and good else 0.0,
             "cost_at_estimate": float(cost_est), "cost_at_truth": float(cost_truth),
             "elements": elements, "why": "; ".join(why)}
