@@ -298,8 +298,10 @@ def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str
         if cfg.nthread is None:
             cfg = dataclasses.replace(cfg, nthread=nthread)
         local = np.linalg.inv(info_now + np.diag(1.0 / (rh.WIDEN * sd0) ** 2))  # smooth elements' truths (rehearse doc)
-        out["rehearsal"] = rh.rehearse_proposals(ranked, prior, spec, measurements, out["unidentified"], {mode.fit: s},
-                                                 N, cfg, rehearse, draws or rh.DRAWS, progress=progress, cov=local)
+        commands = {c: m.command for c, m in ext.items()}  # the candidates' IK is done once, above
+        out["rehearsal"] = rh.rehearse_proposals(ranked, commands, prior, spec, measurements, out["unidentified"],
+                                                 {mode.fit: s}, N, cfg, rehearse, draws or rh.DRAWS,
+                                                 progress=progress, cov=local)
         out["proposals"] = rh.reorder(ranked)
         out["method"] += "; rehearsed: " + out["rehearsal"]["method"]
     return out

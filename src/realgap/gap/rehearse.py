@@ -155,17 +155,18 @@ def reorder(proposals: list[dict]) -> list[dict]:
     def key(ip):
         i, p = ip
         r = p.get("rehearsal")
-        return (0, -r["score"], i) if r and r["score"] > 0 else ((1, 0, i) if not r else (2, 0, i))
+        group = 1 if r is None else (0 if r["score"] > 0 else 2)
+        return group, -r["score"] if group == 0 else 0.0, i
     return [p for _, p in sorted(enumerate(proposals), key=key)]
 
 
-def rehearse_proposals(proposals: list[dict], prior: ModelSpec, phi: ModelSpec, measurements, unidentified: list[str],
-                       noise: dict, trials: int, cfg: IdentifyConfig, candidates: int, draws: int = DRAWS,
-                       seed: int = SEED, progress: bool = True, cov: np.ndarray | None = None) -> dict:
+def rehearse_proposals(proposals: list[dict], commands: dict, prior: ModelSpec, phi: ModelSpec, measurements,
+                       unidentified: list[str], noise: dict, trials: int, cfg: IdentifyConfig, candidates: int,
+                       draws: int = DRAWS, seed: int = SEED, progress: bool = True,
+                       cov: np.ndarray | None = None) -> dict:
     """Rehearse the design's proposals in its order, at most `candidates` of them, stopping at the first
-    that recovers every truth; sets each rehearsed proposal's `rehearsal` and returns the summary."""
-    from realgap.gap.design import command_with
-
+    that recovers every truth; `commands`: per proposal, the recorded command with it appended. Sets
+    each rehearsed proposal's `rehearsal` and returns the summary."""
     X, drawn = truths(prior, phi, measurements, unidentified, cfg, draws, seed, cov)
     if not len(X):
         return {"draws": 0, "candidates": 0, "truths": [], **drawn, "method": "not rehearsed",
@@ -175,8 +176,7 @@ def rehearse_proposals(proposals: list[dict], prior: ModelSpec, phi: ModelSpec, 
     bar = tqdm(total=len(todo) * len(X), desc="rehearse", unit="identification", disable=not progress, leave=False)
     try:
         for p in todo:
-            p["rehearsal"] = rehearse(prior, phi, command_with(measurements, p["segment"]), X, unidentified, noise,
-                                      trials, cfg, seed, bar)
+            p["rehearsal"] = rehearse(prior, phi, commands[p["segment"]], X, unidentified, noise, trials, cfg, seed, bar)
             if p["rehearsal"]["share"] == 1.0:
                 break
     finally:
