@@ -115,7 +115,8 @@ def one_reality(name: str, hidden, p: dict, spec, threads: int, seed: int, reid:
     finally:
         obj.close()
     return {"reality": name, "reidentify_overrides": reid or {}, "unidentified": d["unidentified"],
-            "ranking": [{k: r[k] for k in ("segment", "information_gain", "rehearsal") if k in r} for r in d["proposals"]],
+            "ranking": [{k: r[k] for k in ("segment", "information_gain", "rehearsal", "slip_coverage") if k in r}
+                        for r in d["proposals"]],
             "recorded": " + ".join(recorded), "elements": rows,
             "focus_min_fall": min(r["fall"] for r in focus),
             "focus_all_inside_2sigma": all(r["inside_2sigma_after"] for r in focus),
@@ -210,7 +211,8 @@ def main():
         for x in r["ranking"]:
             if "rehearsal" in x:
                 fails = sorted({y["why"] for y in x["rehearsal"]["rehearsals"] if not y["recovered"]})
-                print(f"  rehearsed {x['segment']}: recovered {x['rehearsal']['recovered']}/{x['rehearsal']['draws']}"
+                print(f"  rehearsed {x['segment']}: recovered {x['rehearsal']['recovered']}/{x['rehearsal']['draws']}, "
+                      f"score {x['rehearsal']['score']:.2f}, slip coverage {x['slip_coverage']['share']:.2f}"
                       + (f" ({'; '.join(fails)})" if fails else ""))
         for e in r["elements"]:
             if e["element"].startswith(FOCUS) or not e["inside_2sigma_after"]:

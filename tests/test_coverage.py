@@ -202,3 +202,16 @@ def test_design_flags_a_record_in_which_the_contact_does_not_slip():
     mode = SimpleNamespace(simulator=lambda spec, nthread=None: toy, fit="tau")
     assert bound_only(mode, toy.spec, np.array([0.7]), 0.002**2) == ["contact.mu[pad]"]
     assert bound_only(mode, toy.spec, np.array([0.3]), 0.002**2) == []
+
+
+def test_slip_coverage_counts_the_truths_under_which_the_contact_slips():
+    """The toy block slides below mu 0.6 (pushed at 6 m/s^2 against 10 mu); a record is only informative
+    about mu where it slides, so over the truths 0.2, 0.3, 0.7 and 1.0 the contact slips in half."""
+    from types import SimpleNamespace
+
+    from realgap.gap.design import slip_coverage
+
+    toy = _Block()
+    mode = SimpleNamespace(simulator=lambda spec, nthread=None: toy, fit="tau")
+    c = slip_coverage(mode, toy.spec, np.array([[0.2], [0.3], [0.7], [1.0]]), 0.002**2)
+    assert c["share"] == 0.5 and c["per_contact"] == {"contact.mu[pad]": 0.5} and c["grasp_lost"] == 0.0

@@ -317,6 +317,10 @@ def test_rehearsal_puts_a_candidate_that_recovered_nothing_last():
     props = [{"segment": "a", "rehearsal": {"score": 0.0}}, {"segment": "b", "rehearsal": {"score": 0.5}},
              {"segment": "c"}, {"segment": "d", "rehearsal": {"score": 1.0}}, {"segment": "e", "rehearsal": {"score": 0.5}}]
     assert [p["segment"] for p in reorder(props)] == ["d", "b", "e", "c", "a"]
+    # a tie on the score goes to the record whose contacts slip under more of the plausible truths
+    props[4]["slip_coverage"] = {"share": 0.9}
+    props[1]["slip_coverage"] = {"share": 0.4}
+    assert [p["segment"] for p in reorder(props)] == ["d", "e", "b", "c", "a"]
 
 
 def test_rehearsal_truths_keep_the_grasp_the_recording_kept(demo_a, droid_params):

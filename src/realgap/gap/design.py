@@ -184,18 +184,50 @@ def bound_only(mode, spec: ModelSpec, x: np.ndarray, v: float, nthread: int | No
     groups = contacts(spec)
     if not groups:
         return []
+    stuck, _ = stuck_contacts(mode, spec, np.asarray(x, float)[None], v, nthread)
+    names = spec.free_names
+    return [names[k] for s, ks in zip(stuck[0], groups.values()) if s for k in ks]
+
+
+def stuck_contacts(mode, spec: ModelSpec, X: np.ndarray, v: float, nthread: int | None = None
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """At each row of X (S, p): which contacts (`contacts(spec)`, in its order) the record bounds
+    from one side only (`bound_only`'s test), (S, C), and whether the grasp is lost, (S,) (False for
+    tasks that do not grasp). One batched rollout of S x (C + 1) rows."""
+    groups = list(contacts(spec).values())
+    S, C = len(X), len(groups)
     _, hi = spec.bounds()
-    X = np.repeat(x[None], len(groups) + 1, 0)
-    for r, ks in enumerate(groups.values(), start=1):
-        X[r, ks] = np.minimum(x[ks] * LADDER[-1], hi[ks])
+    rows = np.repeat(X[:, None], C + 1, 1)
+    for c, ks in enumerate(groups, start=1):
+        rows[:, c, ks] = np.minimum(X[:, ks] * LADDER[-1], hi[ks])
     sim = mode.simulator(spec, nthread=nthread)
     try:
-        y = sim.simulate(X)[mode.fit]
+        sig = sim.simulate(rows.reshape(S * (C + 1), -1))
     finally:
         sim.close()
-    chi = ((y[1:] - y[0][None]) ** 2).sum(axis=(1, 2)) / v
+    y = sig[mode.fit].reshape(S, C + 1, *sig[mode.fit].shape[1:])
+    chi = ((y[:, 1:] - y[:, :1]) ** 2).reshape(S, C, -1).sum(-1) / v
+    lost = np.zeros(S, bool)
+    if "knob_offset" in sig and "grip_penalty" in mode.task.cost_terms:
+        off = sig["knob_offset"].reshape(S, C + 1, *sig["knob_offset"].shape[1:])[:, 0]
+        lost = lost_mask(off, grasp_phase(mode.command.gripper_cmd), LOST_DISTANCE).any(1)
+    return chi < CHI2_2SIGMA, lost
+
+
+def slip_coverage(mode, spec: ModelSpec, X: np.ndarray, v: float, nthread: int | None = None) -> dict:
+    """How widely a record excites the stick-slip contacts over plausible truths X (S, p): the share
+    of (truth, contact) pairs in which the contact slips and the grasp holds. Where a contact never
+    slips the record only bounds its friction, whatever the local information at one point says (the
+    design's bound_only judges Phi*'s mean alone, and a pad stronger than Phi* says stays stuck)."""
+    groups = contacts(spec)
+    if not groups or not len(X):
+        return {"share": None, "truths": int(len(X))}
+    stuck, lost = stuck_contacts(mode, spec, X, v, nthread)
+    ok = ~stuck & ~lost[:, None]
     names = spec.free_names
-    return [names[k] for c, ks in zip(chi, groups.values()) if c < CHI2_2SIGMA for k in ks]
+    return {"share": float(ok.mean()), "truths": int(len(X)), "grasp_lost": float(lost.mean()),
+            "per_contact": {"/".join(names[k] for k in ks): float(ok[:, c].mean())
+                            for c, ks in enumerate(groups.values())}}
 
 
 def _logdet(S: np.ndarray) -> float:
@@ -298,8 +330,7 @@ def design(spec: ModelSpec, measurements, nthread: int | None = None, where: str
         if cfg.nthread is None:
             cfg = dataclasses.replace(cfg, nthread=nthread)
         local = np.linalg.inv(info_now + np.diag(1.0 / (rh.WIDEN * sd0) ** 2))  # smooth elements' truths (rehearse doc)
-        commands = {c: m.command for c, m in ext.items()}  # the candidates' IK is done once, above
-        out["rehearsal"] = rh.rehearse_proposals(ranked, commands, prior, spec, measurements, out["unidentified"],
+        out["rehearsal"] = rh.rehearse_proposals(ranked, ext, prior, spec, measurements, out["unidentified"],
                                                  {mode.fit: s}, N, cfg, rehearse, draws or rh.DRAWS,
                                                  progress=progress, cov=local)
         out["proposals"] = rh.reorder(ranked)

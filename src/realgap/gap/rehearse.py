@@ -37,6 +37,14 @@ Score. An element may be beyond any candidate (the door's and knob's masses trad
 only the inertia about the hinge resolves), so candidates are ordered by a finer score than
 "recovered": per truth, the share of the unidentified elements that meet (b) and (c), zero where
 the search did not converge (a); averaged over the truths.
+
+Coverage. A few truths score coarsely, and candidates tie. A stick-slip element is identified only
+where its contact slips in the record (a pad that holds throughout is bounded from below, however
+much local information Phi*'s mean promises), so every proposal's record is also simulated over the
+whole screened pool, each contact's parameters scaled up as `design.bound_only` does: its
+`slip_coverage` is the share of (truth, contact) pairs in which the contact slips and the grasp
+holds. One batched rollout per candidate, no identification; candidates that tie on the score are
+ordered by it.
 """
 
 from __future__ import annotations
@@ -150,41 +158,53 @@ def rehearse(prior: ModelSpec, phi: ModelSpec, command, X: np.ndarray, unidentif
 
 def reorder(proposals: list[dict]) -> list[dict]:
     """The design's ranking with rehearsals applied: rehearsed candidates with a positive score first
-    (the higher first, then the design's order), then those not rehearsed (design's order), then
-    those rehearsed that recovered nothing."""
+    (the higher first; on a tie the wider slip coverage, then the design's order), then those not
+    rehearsed (design's order), then those rehearsed that recovered nothing."""
     def key(ip):
         i, p = ip
         r = p.get("rehearsal")
         group = 1 if r is None else (0 if r["score"] > 0 else 2)
-        return group, -r["score"] if group == 0 else 0.0, i
+        if group:
+            return group, 0.0, 0.0, i
+        return group, -r["score"], -(p.get("slip_coverage", {}).get("share") or 0.0), i
     return [p for _, p in sorted(enumerate(proposals), key=key)]
 
 
-def rehearse_proposals(proposals: list[dict], commands: dict, prior: ModelSpec, phi: ModelSpec, measurements,
+def rehearse_proposals(proposals: list[dict], modes: dict, prior: ModelSpec, phi: ModelSpec, measurements,
                        unidentified: list[str], noise: dict, trials: int, cfg: IdentifyConfig, candidates: int,
                        draws: int = DRAWS, seed: int = SEED, progress: bool = True,
                        cov: np.ndarray | None = None) -> dict:
     """Rehearse the design's proposals in its order, at most `candidates` of them, stopping at the first
-    that recovers every truth; `commands`: per proposal, the recorded command with it appended. Sets
-    each rehearsed proposal's `rehearsal` and returns the summary."""
-    X, drawn = truths(prior, phi, measurements, unidentified, cfg, draws, seed, cov)
+    that recovers every truth; `modes`: per proposal, the comparison mode replaying the recorded
+    command with it appended. Sets each rehearsed proposal's `rehearsal`, every proposal's
+    `slip_coverage` over the whole pool of truths (Coverage, module doc), and returns the summary."""
+    from realgap.gap.design import slip_coverage
+
+    pool, drawn = truths(prior, phi, measurements, unidentified, cfg, POOL, seed, cov)
+    X = pool[:draws]  # the pool's first draws: the same truths as truths(n=draws)
     if not len(X):
         return {"draws": 0, "candidates": 0, "truths": [], **drawn, "method": "not rehearsed",
                 "message": f"no rehearsal: under every one of {POOL} draws of the unidentified elements the recorded "
                            "command would have lost the grasp"}
+    (_, s), = noise.items()
+    for p in proposals:
+        p["slip_coverage"] = slip_coverage(modes[p["segment"]], phi, pool, s**2 / trials, cfg.nthread)
     todo = proposals[:candidates]
     bar = tqdm(total=len(todo) * len(X), desc="rehearse", unit="identification", disable=not progress, leave=False)
     try:
         for p in todo:
-            p["rehearsal"] = rehearse(prior, phi, commands[p["segment"]], X, unidentified, noise, trials, cfg, seed, bar)
+            p["rehearsal"] = rehearse(prior, phi, modes[p["segment"]].command, X, unidentified, noise, trials, cfg,
+                                      seed, bar)
             if p["rehearsal"]["share"] == 1.0:
                 break
     finally:
         bar.close()
+    drawn["cost_at_truths"] = drawn["cost_at_truths"][:len(X)]
     return {"draws": len(X), "seed": seed, "candidates": candidates, "prior": prior.source, **drawn,
             "truths": [dict(zip(phi.free_names, x.tolist())) for x in X],
             "criteria": {"converged": CONVERGED, "shrink": SHRINK},
             "method": "simulate demonstration + candidate at each truth (identified elements at Phi*'s mean, "
                       f"unidentified ones drawn with the prior's sigma widened {WIDEN:g}x, kept where the recorded "
                       "command keeps the grasp), white noise at the measured floor, identify "
-                      "from the prior with the given settings, judge against the truth"}
+                      "from the prior with the given settings, judge against the truth; ties broken by the share "
+                      "of the pool's truths under which each contact slips"}
