@@ -27,7 +27,7 @@ browser:
 	  { echo "install Debian's chromium (apt-get install chromium) for the report tests" >&2; exit 1; }
 
 test: $(STAMP) browser
-	$(BIN)/python -m pytest -q --durations=15
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup --durations=15
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/identify_throughput.py

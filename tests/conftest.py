@@ -51,3 +51,15 @@ def stage_view():
     from realgap.tracking import project_root
 
     return lambda p, stage: pv.pipeline_view({"droid": p}, stage, project_root())
+
+
+# With pytest-xdist (`make test` runs two workers, `--dist loadgroup`): one group per test file, so a
+# module's fixtures are built once, except that the files that start a local Ray cluster share one
+# group: two clusters at once on two cores would starve each other's workers.
+RAY_FILES = {"test_exec.py", "test_flow.py"}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        name = item.path.name
+        item.add_marker(pytest.mark.xdist_group("ray" if name in RAY_FILES else name))
