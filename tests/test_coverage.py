@@ -214,4 +214,4 @@ def test_slip_coverage_counts_the_truths_under_which_the_contact_slips():
     toy = _Block()
     mode = SimpleNamespace(simulator=lambda spec, nthread=None: toy, fit="tau")
     c = slip_coverage(mode, toy.spec, np.array([[0.2], [0.3], [0.7], [1.0]]), 0.002**2)
-    assert c["share"] == 0.5 and c["per_contact"] == {"contact.mu[pad]": 0.5} and c["grasp_lost"] == 0.0
+    assert c["share"] == 0.5 and c["per_contact"] == {"contact[pad]": 0.5} and c["grasp_lost"] == 0.0

@@ -67,8 +67,7 @@ def design(data: Path = typer.Option(..., help="measurements file (the recorded 
         if (p.get("slip_coverage") or {}).get("share") is not None:
             c = p["slip_coverage"]
             lines.append(f"     contacts slip under {c['share']:.0%} of {c['truths']} plausible truths ("
-                         + ", ".join(f"{k.split('.', 1)[0]} {k[k.find('['):k.find(']') + 1]} {v:.0%}"
-                                     for k, v in c["per_contact"].items())
+                         + ", ".join(f"{k} {v:.0%}" for k, v in c["per_contact"].items())
                          + (f"; the grasp is lost under {c['grasp_lost']:.0%}" if c["grasp_lost"] else "") + ")")
         if p.get("bound_only"):
             lines.append(f"     the contact does not slip in this record at the spec's mean: it would bound "

@@ -224,10 +224,11 @@ def slip_coverage(mode, spec: ModelSpec, X: np.ndarray, v: float, nthread: int |
         return {"share": None, "truths": int(len(X))}
     stuck, lost = stuck_contacts(mode, spec, X, v, nthread)
     ok = ~stuck & ~lost[:, None]
-    names = spec.free_names
+    def label(e):  # the contact by its effect and instance, e.g. finger_friction[left]
+        return e.effect + e.name[len(f"{e.effect}.{e.param}"):]
+
     return {"share": float(ok.mean()), "truths": int(len(X)), "grasp_lost": float(lost.mean()),
-            "per_contact": {"/".join(names[k] for k in ks): float(ok[:, c].mean())
-                            for c, ks in enumerate(groups.values())}}
+            "per_contact": {label(spec.free[ks[0]]): float(ok[:, c].mean()) for c, ks in enumerate(groups.values())}}
 
 
 def _logdet(S: np.ndarray) -> float:
