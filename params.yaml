@@ -71,7 +71,7 @@ droid:
   heldout:
     realities: []
     run: []                   # [heldout]: DR's policies (once for every reality) and the table
-    dev_seeds: [1, 2, 3, 4]   # looked at while building this (benchmarks/design.py, the rest-angle probe)
+    dev_seeds: [1, 2, 3, 4, 9, 10, 11, 12]   # looked at while building this (benchmarks/design.py, the rest-angle probe; 9-12 the transfer probe)
     eval_seeds: [5, 6, 7, 8]  # evaluation only: no setting was chosen on them
     dev_variants: [door, door_1spring]  # door variants settings were chosen on (door_2spring: evaluation)
     model: {}                 # laid over droid.model; a free rest angle was tried on door_1spring and not kept (README)
@@ -80,9 +80,10 @@ droid:
       seeds: 6                # 6 x 100 k: the PPO steps of 3 x 200 k, twice the policies (README "Six seeds of 100 k steps")
       eval_runs: 60           # per cell, run k by training seed k mod seeds
       total_timesteps: 100000
-      # training check in simulation only (realgap.droid.policy.Gate): a policy opening its own
-      # training distribution in < 80 % of 10 episodes is retrained with seed + 100 k, k <= 2
-      gate: {runs: 10, success: 0.8, retries: 2}
+      # training check in simulation only (realgap.droid.policy.Gate): a policy opening < 90 % of 30
+      # doors drawn uniformly over its distribution's mean +- 2 sigma (box) is retrained with seed +
+      # 100 k, k <= 2; chosen on development realities 3, 9, 10 (README "A stress check")
+      gate: {runs: 30, success: 0.9, retries: 2, box: 2.0}
     bootstrap: 2000           # replicates of the seeds-and-runs bootstrap
 
 # Sewing pipeline (thesis ch. 3). Default profile sized for `dvc repro --glob 'sewing-*'` in

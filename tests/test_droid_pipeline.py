@@ -141,8 +141,9 @@ def _heldout_params(fresh_droid_params):
     p["identify"].update(popsize=8, elite=3, max_iter=2, min_iter=1, warm_start=False)
     p["policy"].update(workers=1)  # in process: a spawned worker's imports cost more than 256 PPO steps
     p["policy"]["ppo"].update(n_envs=2, n_steps=64, batch_size=64, n_epochs=1)
-    p["heldout"]["policy"].update(seeds=2, eval_runs=2, total_timesteps=256,
-                                  gate={"runs": 2, "success": 0.0})  # the check runs; its retries: the test below
+    # the check runs, with params.yaml's stress draws; its retries: the test below
+    gate = {**p["heldout"]["policy"]["gate"], "runs": 2, "success": 0.0}
+    p["heldout"]["policy"].update(seeds=2, eval_runs=2, total_timesteps=256, gate=gate)
     p["heldout"].update(bootstrap=200, realities=["sample1"], run=["heldout"])
     return p
 
@@ -289,3 +290,5 @@ def test_a_policy_that_fails_its_simulation_check_is_retrained_with_new_seeds_an
     assert [a["seed"] for a in easy["gate"]["attempts"]] == [5] and easy["gate"]["passed"]
     with pytest.raises(ValueError, match="unknown"):
         Gate.from_dict({"episodes": 3})
+    with pytest.raises(ValueError, match="box >= 0"):
+        Gate.from_dict({"runs": 3, "box": -1})

@@ -116,6 +116,11 @@ def test_domain_randomisation_wraps_any_env_with_a_model_spec():
     np.testing.assert_array_equal(again.unwrapped.applied[0], draws[0])
     with pytest.raises(TypeError, match="model_spec"):
         DomainRandomization(gym.make("CartPole-v1"))
+    box = DomainRandomization(_Spring(spec), box=2.0)  # the stress check's draws: uniform over 1.0 +- 1.0
+    for s in range(200):
+        box.reset(seed=s)
+    d = np.array(box.unwrapped.applied)[:, 0]
+    assert d.min() >= 0.0 and d.max() <= 2.0 and abs(np.mean(d > 1.75) - 0.125) < 0.06
 
 
 def test_algorithm_registry_offers_ppo_dqn_td3_sac_and_checks_the_action_space(tmp_path):

@@ -37,6 +37,23 @@ def test_samples_respect_bounds(droid_params):
     assert np.mean(X[:, k] == lo[k]) == 0.0
 
 
+def test_box_samples_weight_the_tails_like_the_centre_within_bounds(droid_params):
+    """The stress check's draws: uniform over mean +- 2 std, cut at the physical bounds. A Gaussian puts
+    ~13 % of a parameter beyond 1.5 std (of a two-sided +- 2 std window); the box puts 25 % there."""
+    spec = ModelSpec.from_dict(droid_params["model"])
+    rng = np.random.default_rng(0)
+    X = spec.sample_box(rng, 4000, 2.0)
+    lo, hi = spec.bounds()
+    mu, sd = spec.mean(), spec.std()
+    assert np.all(X >= np.maximum(lo, mu - 2 * sd)) and np.all(X <= np.minimum(hi, mu + 2 * sd))
+    k = spec.free_names.index("door_mass.mass")  # 1.144 +- 0.5: the box lies inside the bounds
+    z = np.abs(X[:, k] - mu[k]) / sd[k]
+    g = np.abs(spec.sample(rng, 4000)[:, k] - mu[k]) / sd[k]
+    assert abs(np.mean(z > 1.5) - 0.25) < 0.03 and np.mean(g > 1.5) < 0.16
+    j = spec.free_names.index("knob_mass.mass")  # 0.199 +- 0.1: mean - 2 std is below the 0.01 bound
+    assert X[:, j].min() >= lo[j] and X[:, j].min() < lo[j] + 0.01
+
+
 @pytest.mark.parametrize("doc, field", [
     ({"task": "door", "effects": {"hinge_sprong": {}}}, "effects.hinge_sprong"),
     ({"task": "door", "effects": {"hinge_spring": {"stiffnes": {"value": 1.0}}}}, "effects.hinge_spring.stiffnes"),

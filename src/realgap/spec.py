@@ -254,6 +254,14 @@ class ModelSpec:
         out[todo] = np.clip(rng.multivariate_normal(mean, cov, size=len(todo), method="eigh"), lo, hi)
         return out
 
+    def sample_box(self, rng: np.random.Generator, n: int, k: float) -> np.ndarray:
+        """Draw n free vectors uniformly over mean +- k std per element, within physical bounds:
+        every value the distribution holds plausible, weighted alike. Where `sample` puts a tail
+        at a few per cent, this puts it at its share of the box, so a policy that fails there shows."""
+        lo, hi = self.bounds()
+        mean, std = self.mean(), self.std()
+        return rng.uniform(np.maximum(lo, mean - k * std), np.minimum(hi, mean + k * std), size=(n, len(mean)))
+
     def with_distribution(self, mean: np.ndarray, cov: np.ndarray) -> "ModelSpec":
         """Same effects, free elements replaced by N(mean, cov) (e.g. an identified Phi*)."""
         new = copy.deepcopy(self.effects)

@@ -32,25 +32,32 @@ class Gate:
     distribution it was trained on (episode seeds `seed` + the training seed, apart from every
     evaluation's); below `success` it is retrained with seed + `seed_step` · attempt, at most
     `retries` times, and the best attempt is kept. A PPO run that never learned to open its own
-    simulated door says nothing about transfer; this keeps such runs out of the tables. runs 0: off."""
+    simulated door says nothing about transfer; this keeps such runs out of the tables. runs 0: off.
+
+    `box` > 0 draws the check's episodes uniformly over the distribution's mean +- box std instead
+    (`ModelSpec.sample_box`). Where the data do not identify a parameter, reality may lie anywhere in
+    that range; a policy that fails a tail the training distribution visits a few per cent of the
+    time passes a check on that distribution and then fails such a reality (README "A stress check")."""
 
     runs: int = 0
     success: float = 0.8
     retries: int = 2
     seed: int = 3000
     seed_step: int = 100
+    box: float = 0.0
 
     def __post_init__(self):
-        if self.runs < 0 or self.retries < 0 or self.seed_step < 1 or not 0 <= self.success <= 1:
-            raise ValueError(f"policy gate: expected runs >= 0, retries >= 0, seed_step >= 1 and success in [0, 1], "
-                             f"got {self}")
+        if (self.runs < 0 or self.retries < 0 or self.seed_step < 1 or not 0 <= self.success <= 1
+                or self.box < 0):
+            raise ValueError(f"policy gate: expected runs >= 0, retries >= 0, seed_step >= 1, success in [0, 1] "
+                             f"and box >= 0, got {self}")
 
     @classmethod
     def from_dict(cls, d) -> "Gate":
         from realgap.params import config_from_dict
 
         return config_from_dict(cls, d or {}, "policy gate", runs=int, success=float, retries=int, seed=int,
-                                seed_step=int)
+                                seed_step=int, box=float)
 
 
 @dataclass(frozen=True)
@@ -70,10 +77,12 @@ def train(job: TrainJob, progress: bool = False) -> dict:
     gate = Gate.from_dict(job.gate)
     if not gate.runs:
         return _train_once(job, progress)
-    from realgap.droid.env import make_env
+    from realgap.droid.env import DoorOpenEnv, make_env
+    from realgap.rl.randomisation import DomainRandomization
     from realgap.spec import ModelSpec
 
-    env = make_env(ModelSpec.from_dict(job.spec), job.env)
+    spec = ModelSpec.from_dict(job.spec)
+    env = DomainRandomization(DoorOpenEnv(spec, job.env), box=gate.box) if gate.box and spec.free else make_env(spec, job.env)
     attempts, best = [], None
     for k in range(gate.retries + 1):
         out = job.out if k == 0 else f"{job.out}.retry{k}.zip"
