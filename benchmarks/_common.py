@@ -29,6 +29,16 @@ def droid_params() -> dict:
     return yaml.safe_load(PARAMS.read_text())["droid"]
 
 
+def development_only(p: dict, realities) -> None:
+    """Refuse evaluation realities (droid.heldout's roles): a benchmark that informs a setting may read
+    development ones only."""
+    from realgap.droid import heldout
+
+    for r in realities:
+        if heldout.role(p["heldout"], r) != "development":
+            raise SystemExit(f"{r}: an evaluation reality; this benchmark informs a setting and reads development ones only")
+
+
 def load_spec() -> tuple[ModelSpec, str]:
     """The droid.model spec of params.yaml (thesis Tab. 5.1, Phi_init)."""
     return ModelSpec.load(PARAMS, key="droid.model"), f"{PARAMS}:droid.model"

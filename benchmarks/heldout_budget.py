@@ -18,7 +18,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import ROOT, droid_params, environment, write_json
+from _common import ROOT, development_only, droid_params, environment, write_json
 
 from realgap.droid import heldout
 from realgap.droid.env import DoorOpenEnv
@@ -35,9 +35,7 @@ def main():
     ap.add_argument("--tag", default="")
     a = ap.parse_args()
     p = droid_params()
-    for r in a.realities:
-        if heldout.role(p["heldout"], r) != "development":
-            raise SystemExit(f"{r}: an evaluation reality; this benchmark informs a setting and reads development ones only")
+    development_only(p, a.realities)
     work = Path(tempfile.mkdtemp(prefix="heldout_budget_"))
     out = {"seeds": a.seeds, "steps": a.steps, "realities": {}}
     for r in a.realities:

@@ -22,7 +22,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from _common import ROOT, droid_params, environment, write_json
+from _common import ROOT, development_only, droid_params, environment, write_json
 
 from realgap.droid import heldout
 from realgap.droid.env import DoorOpenEnv, make_env
@@ -43,9 +43,7 @@ def main():
     ap.add_argument("--tag", default="")
     a = ap.parse_args()
     p = droid_params()
-    for r in a.realities:
-        if heldout.role(p["heldout"], r) != "development":
-            raise SystemExit(f"{r}: an evaluation reality; this benchmark informs a setting and reads development ones only")
+    development_only(p, a.realities)
     q = copy.deepcopy(p)
     q["heldout"]["policy"].update(seeds=a.seeds, gate={})
     work = a.reuse or Path(tempfile.mkdtemp(prefix="heldout_gate_"))
