@@ -28,7 +28,6 @@ from realgap.droid import heldout
 from realgap.droid.env import DoorOpenEnv, make_env
 from realgap.droid.policy import Gate, evaluate
 from realgap.droid.training import env_config
-from realgap.rl.randomisation import DomainRandomization
 from realgap.spec import ModelSpec
 
 
@@ -60,7 +59,7 @@ def main():
         real = DoorOpenEnv(heldout.hidden_spec(r), env_config(p))
         n = int(p["heldout"]["policy"]["eval_runs"])
         transfer = evaluate(pols, real, n, seed=int(p["seed"]) + 2000).success  # run k: policy k mod seeds
-        own, box = make_env(spec, env_config(p)), DomainRandomization(DoorOpenEnv(spec, env_config(p)), box=a.box)
+        own, box = make_env(spec, env_config(p)), make_env(spec, env_config(p), box=a.box)
         rows = []
         for k, pol in enumerate(pols):
             s = json.loads(Path(str(pol) + ".curve.json").read_text())["seed"]

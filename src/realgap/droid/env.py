@@ -13,6 +13,8 @@ from realgap.spec import ModelSpec
 ENV_ID = envs.DOOR_ID
 
 
-def make_env(spec: ModelSpec | None = None, config: DoorEnvConfig | dict | None = None, randomize: bool = True):
-    """The door environment, wrapped in domain randomisation when the spec has free parameters."""
-    return envs.make(ENV_ID, spec, config, randomize)
+def make_env(spec: ModelSpec | None = None, config: DoorEnvConfig | dict | None = None, randomize: bool = True,
+             box: float = 0.0):
+    """The door environment, wrapped in domain randomisation when the spec has free parameters
+    (`box` > 0: uniform draws over mean +- box std, `envs.make`)."""
+    return envs.make(ENV_ID, spec, config, randomize, box)

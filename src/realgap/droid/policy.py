@@ -77,12 +77,10 @@ def train(job: TrainJob, progress: bool = False) -> dict:
     gate = Gate.from_dict(job.gate)
     if not gate.runs:
         return _train_once(job, progress)
-    from realgap.droid.env import DoorOpenEnv, make_env
-    from realgap.rl.randomisation import DomainRandomization
+    from realgap.droid.env import make_env
     from realgap.spec import ModelSpec
 
-    spec = ModelSpec.from_dict(job.spec)
-    env = DomainRandomization(DoorOpenEnv(spec, job.env), box=gate.box) if gate.box and spec.free else make_env(spec, job.env)
+    env = make_env(ModelSpec.from_dict(job.spec), job.env, box=gate.box)
     attempts, best = [], None
     for k in range(gate.retries + 1):
         out = job.out if k == 0 else f"{job.out}.retry{k}.zip"

@@ -76,15 +76,17 @@ def entry(env_id: str) -> EnvEntry:
     return e.resolve() if isinstance(e, LazyEnvEntry) else e
 
 
-def make(env_id: str, spec: ModelSpec | None = None, config: Any = None, randomize: bool = True) -> gym.Env:
-    """One environment, wrapped in domain randomisation when its spec has free parameters.
+def make(env_id: str, spec: ModelSpec | None = None, config: Any = None, randomize: bool = True,
+         box: float = 0.0) -> gym.Env:
+    """One environment, wrapped in domain randomisation when its spec has free parameters (with
+    `box` > 0 its draws are uniform over mean +- box std: a stress test's, `DomainRandomization`).
 
     Default spec: the task's plain model; default config: the entry's `default_config()`.
     """
     e = entry(env_id)
     spec = plain_spec(e.task) if spec is None else spec
     env = e.env_cls(spec, e.default_config() if config is None else config)
-    return DomainRandomization(env) if randomize and spec.free else env
+    return DomainRandomization(env, box=box) if randomize and spec.free else env
 
 
 def make_vec(env_id: str, spec: ModelSpec | None = None, config: Any = None, n_envs: int = 4,
